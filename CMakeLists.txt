@@ -1,0 +1,97 @@
+cmake_minimum_required(VERSION 3.25)
+# The version lives here only; the code reads it from the generated dynchan/version.hpp.
+project(dynchan VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Dynamic Channel crowd-navigation planner and benchmark")
+
+option(DYNCHAN_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(DYNCHAN_BUILD_BENCHMARKS "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
+option(DYNCHAN_BUILD_CLI "Build the dynchan command-line tool" ON)
+option(DYNCHAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(DYNCHAN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CGAL REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/dynchan/version.hpp @ONLY)
+
+# One static library per layer, in the order data flows; dynchan::core bundles the planner.
+function(dynchan_add_layer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(dynchan_${name} STATIC ${ARG_SOURCES})
+  add_library(dynchan::${name} ALIAS dynchan_${name})
+  target_include_directories(dynchan_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+  target_compile_options(dynchan_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  set_target_properties(dynchan_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(ARG_DEPS)
+    target_link_libraries(dynchan_${name} PUBLIC ${ARG_DEPS})
+  endif()
+  if(ARG_PRIVATE_DEPS)
+    target_link_libraries(dynchan_${name} PRIVATE ${ARG_PRIVATE_DEPS})
+  endif()
+endfunction()
+
+dynchan_add_layer(triangulation SOURCES src/triangulation/triangulation.cpp PRIVATE_DEPS CGAL::CGAL)
+dynchan_add_layer(gates SOURCES src/gates/gates.cpp)
+dynchan_add_layer(funnel SOURCES src/funnel/funnel.cpp)
+dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_astar.cpp
+                  DEPS dynchan::triangulation dynchan::gates)
+dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/plan.cpp
+                  DEPS dynchan::search dynchan::funnel)
+dynchan_add_layer(scenes SOURCES src/scenes/random_scene.cpp DEPS dynchan::planner)
+add_library(dynchan_core INTERFACE)
+add_library(dynchan::core ALIAS dynchan_core)
+target_link_libraries(dynchan_core INTERFACE dynchan::planner dynchan::scenes)
+
+# File formats live outside the core.
+dynchan_add_layer(io SOURCES src/io/scene_json.cpp DEPS dynchan::core nlohmann_json::nlohmann_json)
+
+# --- simulation layer: datasets (pedestrian tracks and their readers) ---
+dynchan_add_layer(datasets SOURCES src/datasets/dataset.cpp src/datasets/readers.cpp DEPS dynchan::core)
+
+# --- simulation layer: robot model, controller, synthetic crowd ---
+dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim/synthetic_crowd.cpp DEPS dynchan::core)
+
+if(DYNCHAN_BUILD_CLI)
+  find_package(CLI11 REQUIRED)
+  add_executable(dynchan src/cli/main.cpp src/cli/plan_command.cpp)
+  target_link_libraries(dynchan PRIVATE dynchan::io CLI11::CLI11)
+  target_compile_options(dynchan PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+if(DYNCHAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(DYNCHAN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+include(GNUInstallDirs)
+install(DIRECTORY include/dynchan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/dynchan/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dynchan)
+install(TARGETS dynchan_triangulation dynchan_gates dynchan_funnel dynchan_search dynchan_planner dynchan_scenes
+                dynchan_core dynchan_io
+        EXPORT dynchanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT dynchanTargets NAMESPACE dynchan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dynchan)
+if(DYNCHAN_BUILD_CLI)
+  install(TARGETS dynchan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_plan bench_plan.cpp)
+# CGAL is linked here only for the bare-triangulation floor the planner is compared with.
+target_link_libraries(bench_plan PRIVATE dynchan::core CGAL::CGAL benchmark::benchmark)

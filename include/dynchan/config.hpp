@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+// Every parameter of the Dynamic Channel planner, with its unit and default.
+#pragma once
+
+#include <span>
+#include <string_view>
+
+namespace dynchan {
+
+/// Parameters of the Dynamic Channel planner. Defaults follow the paper's experiments where it
+/// gives a value, and physical reasoning otherwise; none is tuned to a dataset.
+struct PlannerConfig {
+  /// Pedestrian radius expanded by the robot radius (m): the paper's r_obs. The evaluation counts a
+  /// collision when centres come within 1 m, so 1 m is the combined radius. [Limit: > 0]
+  double r_obs = 1.0;
+  /// Minimum safe distance between robot and pedestrians (m): the paper's S_safe. [Limit: >= 0]
+  double s_safe = 0.1;
+  /// Robot speed limit used for ETAs and timing (m/s). [Limit: > 0]
+  double v_max = 1.2;
+  /// Robot acceleration used for ETAs and timing (m/s^2). [Limit: > 0]
+  double a_max = 1.0;
+  /// Slowdown for turning: the robot passes a corner of turning angle phi at no more than
+  /// v_max * max(turn_speed_floor, cos(phi / 2)) (dimensionless). [Limit: 0 < x <= 1]
+  double turn_speed_floor = 0.25;
+  /// Beyond this ETA the gate feasibility check is released, as in the paper (s). [Limit: >= 0]
+  double horizon_s = 8.0;
+  /// Clearance gain k: a channel vertex's circle has radius r_base + k * |v'|, where v' is the
+  /// pedestrian's velocity projected on its gate, towards the channel (s). [Limit: >= 0]
+  double k_threat_s = 0.4;
+  /// Same gain for pedestrians moving away from the channel ("enlarging"): the circle shrinks
+  /// to r_base - k_enlarge * |v'|, never below r_obs (s). [Limit: >= 0]
+  double k_enlarge_s = 0.2;
+  /// Margin of the rectangular frame of static anchors put around start, goal and crowd so that
+  /// the robot can always go around the crowd (m). [Limit: > 0]
+  double frame_margin_m = 5.0;
+  /// Maximum number of A* expansions before giving up; 0 means unlimited. [Limit: >= 0]
+  double max_expansions = 0.0;
+  /// Spacing of the time-stamped polyline sampled along the path (m). [Limit: > 0]
+  double sample_step_m = 0.25;
+
+  /// Gate width threshold D_thresh = 2 (r_obs + S_safe) (m).
+  [[nodiscard]] double d_thresh() const { return 2.0 * (r_obs + s_safe); }
+  /// Base clearance radius r_obs + S_safe of a pedestrian's circle (m).
+  [[nodiscard]] double r_base() const { return r_obs + s_safe; }
+};
+
+/// Describes one parameter of PlannerConfig, for reading overrides by name and reporting.
+struct ParamInfo {
+  std::string_view name;          ///< Name used in JSON and on the command line.
+  double PlannerConfig::*member;  ///< The field.
+  std::string_view unit;          ///< Unit, e.g. "m", "s", "m/s", "1".
+  double min;                     ///< Smallest valid value.
+  bool min_exclusive;             ///< True when the value must be strictly greater than min.
+  double max;                     ///< Largest valid value.
+  std::string_view doc;           ///< One line of documentation.
+};
+
+/// All parameters of PlannerConfig, in declaration order.
+std::span<const ParamInfo> planner_params();
+
+/// Throws std::invalid_argument naming the first parameter out of its range.
+void validate(const PlannerConfig& config);
+
+}  // namespace dynchan

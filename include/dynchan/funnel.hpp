@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: MIT
+// The shortest path through a channel that keeps a clearance circle around every gate end:
+// the funnel algorithm over circles of Demyen & Buro (2006), with circles of unequal radii.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "dynchan/geometry.hpp"
+
+namespace dynchan {
+
+/// One gate of the channel as the funnel sees it: indices into the circle array of its left and
+/// right end, seen in the direction of travel. Consecutive portals share one end or the other.
+struct Portal {
+  int left = 0;
+  int right = 0;
+};
+
+/// A piece of the exact path: a straight segment or an arc around one circle.
+struct PathPiece {
+  enum class Kind { segment, arc };
+  Kind kind = Kind::segment;
+  Vec2 from;               ///< Start point (m).
+  Vec2 to;                 ///< End point (m).
+  int circle = -1;         ///< Arc: index of the circle it wraps; -1 for segments.
+  Vec2 center;             ///< Arc: centre of that circle.
+  double radius = 0.0;     ///< Arc: its radius (m).
+  double sweep_rad = 0.0;  ///< Arc: signed swept angle, > 0 counter-clockwise (rad).
+
+  /// Length of the piece (m).
+  [[nodiscard]] double length() const;
+  /// The point at arc length s from `from`, s in [0, length()].
+  [[nodiscard]] Vec2 point_at(double s) const;
+};
+
+/// The exact path: alternating segments and arcs from start to goal.
+struct FunnelPath {
+  std::vector<PathPiece> pieces;  ///< In order; each piece starts where the previous one ended.
+  double length_m = 0.0;          ///< Sum of the pieces' lengths.
+};
+
+/// Shrinks circles (never grows them) so that a funnel path exists and has no NaN: start and goal
+/// lie outside every circle, the two circles of every portal do not overlap, and no circle swallows
+/// a neighbour on the same side. Radii stay >= 0.
+void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
+                             std::span<const Portal> portals);
+
+/// Shortest path from start to goal that crosses the portals in order, passing each portal's left
+/// circle on its left and its right circle on its right. Requires consistent circles (see above).
+/// With no portals the path is the straight segment.
+FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
+                       std::span<const Portal> portals);
+
+/// Points along the path at most step_m apart, including both ends and every piece's ends.
+std::vector<Vec2> sample_path(const FunnelPath& path, double step_m);
+
+}  // namespace dynchan

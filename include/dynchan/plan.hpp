@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+// The Dynamic Channel planner's one entry point: plan().
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dynchan/config.hpp"
+#include "dynchan/funnel.hpp"
+#include "dynchan/gates.hpp"
+#include "dynchan/geometry.hpp"
+#include "dynchan/scene.hpp"
+
+namespace dynchan {
+
+/// Outcome of a planning call.
+enum class PlanStatus {
+  ok,       ///< A channel was found and a path computed through it.
+  no_path,  ///< No channel whose gates are all feasible at the robot's arrival; see reason.
+};
+
+/// "ok" or "no_path".
+std::string_view to_string(PlanStatus status);
+
+/// A vertex of the triangulation as reported: a pedestrian, or a static anchor (negative id).
+struct ChannelVertex {
+  PedId id;          ///< Pedestrian id; anchors have negative ids.
+  Vec2 position;     ///< Position at planning time (m).
+  bool is_anchor;    ///< True for static anchors (workspace or frame corners).
+};
+
+/// A gate crossed by the channel, in crossing order.
+struct GateCrossing {
+  PedId a;               ///< Left end, seen in the direction of travel.
+  PedId b;               ///< Right end.
+  Vec2 point;            ///< The crossing point used by the search (m).
+  double eta_s;          ///< Estimated time of arrival at the gate (s from now).
+  FeasibleSet feasible;  ///< Times at which the gate is wide enough.
+  bool checked;          ///< False when eta_s lay beyond the horizon and the check was released.
+};
+
+/// A time-stamped path for a controller.
+struct TimedPath {
+  std::vector<Vec2> points;     ///< Polyline from start to goal (m).
+  std::vector<double> times_s;  ///< Time of each point from now (s), non-decreasing.
+  double length_m = 0.0;        ///< Length of the exact segments-and-arcs path.
+  double duration_s = 0.0;      ///< Time to drive it under the speed profile.
+};
+
+/// Wall-clock time of each stage of one call, microseconds.
+struct PlanTiming {
+  double triangulation_us = 0.0;
+  double search_us = 0.0;
+  double funnel_us = 0.0;
+  double total_us = 0.0;
+};
+
+/// Everything plan() returns.
+struct PlanResult {
+  PlanStatus status = PlanStatus::no_path;
+  std::string reason;                        ///< Why not, when status != ok.
+  std::vector<ChannelVertex> vertices;       ///< Vertices referred to by `channel`, by index.
+  std::vector<std::array<int, 3>> channel;   ///< Faces of the channel, start to goal, as vertex indices.
+  std::vector<GateCrossing> gates;           ///< Gates crossed, in order.
+  std::vector<Circle> circles;               ///< Clearance circle of each gate end (parallel to vertices; radius 0 when unused).
+  FunnelPath funnel;                         ///< Exact path: segments and arcs.
+  TimedPath path;                            ///< Sampled, time-stamped path.
+  std::optional<Circle> local_free_circle;   ///< Circumcircle of the robot's face (always set when a face was found).
+  std::size_t expansions = 0;                ///< A* expansions made.
+  PlanTiming timing;                         ///< Stage timings.
+};
+
+/// Plans a path from scene.robot.position to scene.goal through the crowd.
+/// Throws std::invalid_argument for invalid input (non-finite numbers, start equal to goal,
+/// duplicate ids, a config out of range); otherwise returns ok or no_path with a reason.
+PlanResult plan(const Scene& scene, const PlannerConfig& config = {});
+
+/// Throws std::invalid_argument naming the first problem with the scene.
+void validate(const Scene& scene);
+
+}  // namespace dynchan

@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MIT
+// Timed A*: search of the triangulation's dual graph that crosses a gate only when it will be wide
+// enough at the robot's estimated time of arrival (ETA).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dynchan/gates.hpp"
+#include "dynchan/geometry.hpp"
+#include "dynchan/speed_profile.hpp"
+#include "dynchan/triangulation.hpp"
+
+namespace dynchan {
+
+/// A triangulation vertex as the search sees it.
+struct SearchVertex {
+  Vec2 position;       ///< Position now (m).
+  Vec2 velocity;       ///< Linear velocity (m/s); zero for static anchors.
+  double clearance_m;  ///< Clearance the robot keeps from it: r_obs + S_safe for pedestrians, 0 for anchors.
+};
+
+/// Everything the search needs. Spans must outlive the call.
+struct SearchProblem {
+  const Triangulation* triangulation = nullptr;  ///< The crowd's triangulation.
+  std::span<const SearchVertex> vertices;        ///< Indexed like the triangulation's input points.
+  Vec2 start;                                    ///< Robot position (m).
+  Vec2 goal;                                     ///< Goal position (m).
+  Vec2 heading;                                  ///< Robot heading as a unit vector (zero: none).
+  double speed_mps = 0.0;                        ///< Robot speed now (m/s).
+  SpeedProfile profile;                          ///< Time model for ETAs.
+  double horizon_s = 8.0;                        ///< ETAs beyond this release the feasibility check.
+  std::size_t max_expansions = 0;                ///< 0: unlimited.
+};
+
+/// One gate crossed by the channel.
+struct SearchGate {
+  int face = 0;          ///< Face the channel leaves through this gate.
+  int left = 0;          ///< Vertex index on the robot's left.
+  int right = 0;         ///< Vertex index on the robot's right.
+  Vec2 point;            ///< Crossing point (target-attractive placement at the ETA).
+  double eta_s = 0.0;    ///< ETA at the crossing point.
+  FeasibleSet feasible;  ///< When the gate is wide enough (threshold: sum of the ends' clearances).
+  bool checked = true;   ///< False when the ETA was beyond the horizon.
+};
+
+/// Result of the search.
+struct SearchResult {
+  bool found = false;
+  std::string reason;              ///< Why not, when !found.
+  int start_face = kOuterFace;     ///< Face containing the start.
+  int goal_face = kOuterFace;      ///< Face containing the goal.
+  std::vector<int> faces;          ///< The channel, start face to goal face (loopless).
+  std::vector<SearchGate> gates;   ///< faces.size() - 1 gates, in crossing order.
+  double eta_goal_s = 0.0;         ///< Estimated arrival time at the goal.
+  std::size_t expansions = 0;      ///< Nodes expanded.
+};
+
+/// The point q of segment [p0, p1] minimising |from - q| + |q - to| (the target-attractive node).
+Vec2 best_crossing_point(Vec2 p0, Vec2 p1, Vec2 from, Vec2 to);
+
+/// The part of gate (a, b) kept clear_a from a and clear_b from b; when the gate is narrower than
+/// clear_a + clear_b it collapses to the point dividing it in that ratio.
+std::array<Vec2, 2> usable_gate(Vec2 a, Vec2 b, double clear_a, double clear_b);
+
+/// Where the robot is at a node of the search: the state the next leg depends on.
+struct Waypoint {
+  Vec2 point;          ///< Position (m).
+  Vec2 dir;            ///< Unit direction of arrival (zero: none yet).
+  double eta_s = 0.0;  ///< Arrival time (s from now).
+  double speed = 0.0;  ///< Speed on arrival (m/s).
+};
+
+/// The robot's state after crossing the gate (left, right) from `from`, and whether it may.
+struct GateStep {
+  Waypoint at;           ///< State at the crossing point.
+  FeasibleSet feasible;  ///< Feasible set of the gate.
+  bool checked = true;   ///< False when beyond the horizon.
+  bool allowed = true;   ///< Unchecked, or the ETA lies in the feasible set.
+};
+
+/// One step of the search: target-attractive crossing point with the gate's ends where they will be
+/// at the ETA (one fixed-point refinement), ETA from the speed profile, and the feasibility check.
+GateStep cross_gate(const SearchProblem& problem, const Waypoint& from, int left, int right);
+
+/// Time to drive from `from` straight to the goal (the last leg of a channel).
+double time_to_goal(const SearchProblem& problem, const Waypoint& from);
+
+/// Runs Timed A* from the face containing problem.start to the face containing problem.goal.
+SearchResult timed_astar(const SearchProblem& problem);
+
+}  // namespace dynchan

@@ -1,0 +1,217 @@
+// SPDX-License-Identifier: MIT
+// plan(): triangulate the crowd, search the dual graph with Timed A*, pull the path taut through
+// the channel with the circle funnel, and time-stamp it.
+#include "dynchan/plan.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <unordered_set>
+
+#include "dynchan/speed_profile.hpp"
+#include "dynchan/timed_astar.hpp"
+#include "dynchan/triangulation.hpp"
+
+namespace dynchan {
+
+std::string_view to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::ok:
+      return "ok";
+    case PlanStatus::no_path:
+      return "no_path";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double micros_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+void require_finite(Vec2 v, const std::string& what) {
+  if (!is_finite(v)) throw std::invalid_argument(what + " must be finite");
+}
+
+/// The vertices the triangulation is built on: pedestrians first, then static anchors.
+struct VertexSet {
+  std::vector<Vec2> points;
+  std::vector<SearchVertex> search;
+  std::vector<ChannelVertex> report;
+};
+
+void add_anchor(VertexSet& set, Vec2 p, std::int64_t id) {
+  set.points.push_back(p);
+  set.search.push_back({p, {}, 0.0});
+  set.report.push_back({PedId{id}, p, true});
+}
+
+void add_rectangle(VertexSet& set, Vec2 lo, Vec2 hi, std::int64_t first_id) {
+  add_anchor(set, lo, first_id);
+  add_anchor(set, {hi.x, lo.y}, first_id - 1);
+  add_anchor(set, hi, first_id - 2);
+  add_anchor(set, {lo.x, hi.y}, first_id - 3);
+}
+
+bool strictly_inside(Vec2 p, const Workspace& w) {
+  return p.x > w.min.x && p.x < w.max.x && p.y > w.min.y && p.y < w.max.y;
+}
+bool inside_or_on(Vec2 p, const Workspace& w) {
+  return p.x >= w.min.x && p.x <= w.max.x && p.y >= w.min.y && p.y <= w.max.y;
+}
+
+VertexSet build_vertices(const Scene& scene, const PlannerConfig& config) {
+  VertexSet set;
+  const std::size_t n = scene.pedestrians.size();
+  set.points.reserve(n + 8);
+  set.search.reserve(n + 8);
+  set.report.reserve(n + 8);
+  for (const Pedestrian& p : scene.pedestrians) {
+    set.points.push_back(p.position);
+    set.search.push_back({p.position, p.velocity, config.r_base()});
+    set.report.push_back({p.id, p.position, false});
+  }
+  // Static anchors: the workspace corners (ids -1..-4), as in the paper's experiments, and a frame
+  // (ids -5..-8) around everything whenever the workspace does not already enclose it, so that the
+  // start and goal always lie in a triangle and the robot can always go around the crowd.
+  bool need_frame = true;
+  if (scene.workspace) {
+    add_rectangle(set, scene.workspace->min, scene.workspace->max, -1);
+    need_frame = !inside_or_on(scene.robot.position, *scene.workspace) ||
+                 !inside_or_on(scene.goal, *scene.workspace) ||
+                 std::any_of(scene.pedestrians.begin(), scene.pedestrians.end(),
+                             [&](const Pedestrian& p) { return !strictly_inside(p.position, *scene.workspace); });
+  }
+  if (need_frame) {
+    Vec2 lo = scene.robot.position;
+    Vec2 hi = lo;
+    for (const Vec2& p : set.points) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+    }
+    for (const Vec2& p : {scene.goal}) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+    }
+    const double m = config.frame_margin_m + config.d_thresh();
+    add_rectangle(set, lo - Vec2{m, m}, hi + Vec2{m, m}, -5);
+  }
+  return set;
+}
+
+/// Clearance radius of a gate end: larger when its pedestrian moves into the channel (towards the
+/// other end of the gate: "threatening"), smaller when it moves away ("enlarging").
+double clearance_radius(const SearchVertex& self, const SearchVertex& other, const PlannerConfig& c) {
+  if (self.clearance_m <= 0.0) return 0.0;  // static anchor
+  const Vec2 e = other.position - self.position;
+  const double len = norm(e);
+  const double v_proj = len > 0.0 ? dot(self.velocity, e) / len : 0.0;
+  if (v_proj >= 0.0) return self.clearance_m + c.k_threat_s * v_proj;
+  return std::max(c.r_obs, self.clearance_m + c.k_enlarge_s * v_proj);
+}
+
+}  // namespace
+
+void validate(const Scene& scene) {
+  require_finite(scene.robot.position, "robot.position");
+  require_finite(scene.goal, "goal");
+  if (!std::isfinite(scene.robot.heading_rad)) throw std::invalid_argument("robot.heading must be finite");
+  if (!std::isfinite(scene.robot.speed_mps) || scene.robot.speed_mps < 0.0) {
+    throw std::invalid_argument("robot.speed must be a finite number >= 0");
+  }
+  if (scene.robot.position == scene.goal) throw std::invalid_argument("the goal equals the robot's position");
+  if (scene.workspace) {
+    require_finite(scene.workspace->min, "workspace.min");
+    require_finite(scene.workspace->max, "workspace.max");
+    if (!(scene.workspace->min.x < scene.workspace->max.x && scene.workspace->min.y < scene.workspace->max.y)) {
+      throw std::invalid_argument("workspace.min must be below and left of workspace.max");
+    }
+  }
+  std::unordered_set<std::int64_t> ids;
+  ids.reserve(scene.pedestrians.size() * 2);
+  for (std::size_t i = 0; i < scene.pedestrians.size(); ++i) {
+    const Pedestrian& p = scene.pedestrians[i];
+    const std::string where = "pedestrians[" + std::to_string(i) + "]";
+    require_finite(p.position, where + ".position");
+    require_finite(p.velocity, where + ".velocity");
+    if (!ids.insert(p.id.value).second) {
+      throw std::invalid_argument(where + ".id " + std::to_string(p.id.value) + " is a duplicate");
+    }
+  }
+}
+
+PlanResult plan(const Scene& scene, const PlannerConfig& config) {
+  const auto t_start = Clock::now();
+  validate(config);
+  validate(scene);
+  PlanResult result;
+
+  VertexSet vs = build_vertices(scene, config);
+  const Triangulation tri(vs.points);
+  result.timing.triangulation_us = micros_since(t_start);
+
+  const auto t_search = Clock::now();
+  SearchProblem problem;
+  problem.triangulation = &tri;
+  problem.vertices = vs.search;
+  problem.start = scene.robot.position;
+  problem.goal = scene.goal;
+  problem.heading = scene.robot.speed_mps > 0.0
+                        ? Vec2{std::cos(scene.robot.heading_rad), std::sin(scene.robot.heading_rad)}
+                        : Vec2{};
+  problem.speed_mps = scene.robot.speed_mps;
+  problem.profile = SpeedProfile{config.v_max, config.a_max, config.turn_speed_floor};
+  problem.horizon_s = config.horizon_s;
+  problem.max_expansions = static_cast<std::size_t>(config.max_expansions);
+  SearchResult found = timed_astar(problem);
+  result.timing.search_us = micros_since(t_search);
+  result.expansions = found.expansions;
+  if (found.start_face != kOuterFace) result.local_free_circle = circumcircle(tri, found.start_face);
+
+  for (const int f : found.faces) {
+    const Face& face = tri.faces()[static_cast<std::size_t>(f)];
+    result.channel.push_back(face.v);
+  }
+  result.vertices = std::move(vs.report);
+  if (!found.found) {
+    result.status = PlanStatus::no_path;
+    result.reason = found.reason;
+    result.timing.total_us = micros_since(t_start);
+    return result;
+  }
+
+  // Clearance circles: one per gate end, the largest any of its gates asks for.
+  const auto t_funnel = Clock::now();
+  result.circles.assign(result.vertices.size(), Circle{});
+  std::vector<Portal> portals;
+  portals.reserve(found.gates.size());
+  for (const SearchGate& g : found.gates) {
+    const SearchVertex& l = vs.search[static_cast<std::size_t>(g.left)];
+    const SearchVertex& r = vs.search[static_cast<std::size_t>(g.right)];
+    Circle& cl = result.circles[static_cast<std::size_t>(g.left)];
+    Circle& cr = result.circles[static_cast<std::size_t>(g.right)];
+    cl = {l.position, std::max(cl.radius, clearance_radius(l, r, config))};
+    cr = {r.position, std::max(cr.radius, clearance_radius(r, l, config))};
+    portals.push_back({g.left, g.right});
+    result.gates.push_back({result.vertices[static_cast<std::size_t>(g.left)].id,
+                            result.vertices[static_cast<std::size_t>(g.right)].id, g.point, g.eta_s,
+                            g.feasible, g.checked});
+  }
+  make_circles_consistent(scene.robot.position, scene.goal, result.circles, portals);
+  result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals);
+  result.path.points = sample_path(result.funnel, config.sample_step_m);
+  result.path.times_s = time_stamps(problem.profile, result.path.points, scene.robot.speed_mps, problem.heading);
+  result.path.length_m = result.funnel.length_m;
+  result.path.duration_s = result.path.times_s.empty() ? 0.0 : result.path.times_s.back();
+  result.timing.funnel_us = micros_since(t_funnel);
+  result.status = PlanStatus::ok;
+  result.timing.total_us = micros_since(t_start);
+  return result;
+}
+
+}  // namespace dynchan

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+#include "dynchan/speed_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dynchan {
+
+double SpeedProfile::corner_speed(double phi_rad) const {
+  const double phi = std::clamp(phi_rad, 0.0, M_PI);
+  return v_max * std::max(turn_speed_floor, std::cos(0.5 * phi));
+}
+
+StretchTime drive_stretch(const SpeedProfile& profile, double length_m, double v_in) {
+  const double v_max = profile.v_max;
+  const double a = profile.a_max;
+  const double u = std::clamp(v_in, 0.0, v_max);
+  const double length = std::max(0.0, length_m);
+  // Distance needed to reach v_max from u.
+  const double d_accel = (v_max * v_max - u * u) / (2.0 * a);
+  if (length <= d_accel) {
+    const double v_end = std::sqrt(u * u + 2.0 * a * length);
+    return {(v_end - u) / a, v_end};
+  }
+  return {(v_max - u) / a + (length - d_accel) / v_max, v_max};
+}
+
+std::vector<double> time_stamps(const SpeedProfile& profile, std::span<const Vec2> points, double v0,
+                                Vec2 heading) {
+  std::vector<double> times(points.size(), 0.0);
+  double t = 0.0;
+  double v = std::clamp(v0, 0.0, profile.v_max);
+  Vec2 prev_dir = normalized(heading);
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const Vec2 step = points[i] - points[i - 1];
+    const double len = norm(step);
+    if (len > 0.0) {
+      const Vec2 dir = step / len;
+      // Slow down for the corner at points[i-1] (braking is taken as immediate).
+      v = std::min(v, profile.corner_speed(angle_between(prev_dir, dir)));
+      const StretchTime st = drive_stretch(profile, len, v);
+      t += st.time_s;
+      v = st.v_out;
+      prev_dir = dir;
+    }
+    times[i] = t;
+  }
+  return times;
+}
+
+}  // namespace dynchan

@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: MIT
+#include "dynchan/timed_astar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <stdexcept>
+
+#include "dynchan/tolerances.hpp"
+
+namespace dynchan {
+
+Vec2 best_crossing_point(Vec2 p0, Vec2 p1, Vec2 from, Vec2 to) {
+  const Vec2 e = p1 - p0;
+  const double len_sq = norm_sq(e);
+  if (len_sq <= tol::length_m * tol::length_m) return p0;
+  const auto clamp_param = [&](Vec2 q) {
+    return std::clamp(dot(q - p0, e) / len_sq, 0.0, 1.0);
+  };
+  const double d_from = cross(e, from - p0);
+  double d_to = cross(e, to - p0);
+  Vec2 target = to;
+  if (d_from * d_to > 0.0) {
+    // Same side: reflect the target across the gate line; the straight line to the mirror image
+    // crosses the line where |from - q| + |q - to| is least.
+    const Vec2 foot = p0 + e * (dot(to - p0, e) / len_sq);
+    target = foot * 2.0 - to;
+    d_to = -d_to;
+  }
+  double s = 0.0;
+  if (d_from == 0.0 && d_to == 0.0) {
+    s = clamp_param(lerp(from, target, 0.5));  // both on the line: any point between them
+  } else {
+    const Vec2 hit = from + (target - from) * (d_from / (d_from - d_to));
+    s = clamp_param(hit);  // the sum is convex along the line: clamping the minimiser is exact
+  }
+  return p0 + e * s;
+}
+
+std::array<Vec2, 2> usable_gate(Vec2 a, Vec2 b, double clear_a, double clear_b) {
+  const Vec2 ab = b - a;
+  const double len = norm(ab);
+  if (len <= tol::length_m) return {a, a};
+  const Vec2 u = ab / len;
+  if (clear_a + clear_b >= len) {
+    const double total = clear_a + clear_b;
+    const double s = total > 0.0 ? len * clear_a / total : 0.5 * len;
+    const Vec2 q = a + u * s;
+    return {q, q};
+  }
+  return {a + u * clear_a, b - u * clear_b};
+}
+
+namespace {
+
+struct Node {
+  int face;
+  int slot;         // which edge of `face` it was entered through (0..2), 3 for the start
+  int parent;       // node index, -1 for the start node
+  int left, right;  // the gate crossed to enter `face` (vertex indices); -1 for the start
+  Waypoint at;      // where and when the robot crosses it
+  double f_s;       // ETA + heuristic
+  bool checked;
+  FeasibleSet feasible;
+};
+
+struct QueueEntry {
+  double f_s;
+  int node;
+  bool operator>(const QueueEntry& o) const { return f_s > o.f_s || (f_s == o.f_s && node > o.node); }
+};
+
+/// Time to drive from a waypoint to q, turning from its arrival direction.
+StretchTime leg(const SearchProblem& pb, const Waypoint& from, Vec2 q, Vec2* dir_out) {
+  const Vec2 step = q - from.point;
+  const double len = norm(step);
+  const Vec2 dir = len > 0.0 ? step / len : from.dir;
+  double v = from.speed;
+  if (len > 0.0) v = std::min(v, pb.profile.corner_speed(angle_between(from.dir, dir)));
+  if (dir_out != nullptr) *dir_out = dir;
+  return drive_stretch(pb.profile, len, v);
+}
+
+Vec2 at(const SearchVertex& v, double t) { return v.position + v.velocity * t; }
+
+}  // namespace
+
+GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int right) {
+  const SearchVertex& vl = pb.vertices[static_cast<std::size_t>(left)];
+  const SearchVertex& vr = pb.vertices[static_cast<std::size_t>(right)];
+  // Place the node with the gate as it is at the arrival time at `from`, estimate the ETA, then
+  // place it again with the gate as it will be at that ETA and re-estimate (one fixed-point step).
+  GateStep step;
+  double t_gate = from.eta_s;
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto seg = usable_gate(at(vl, t_gate), at(vr, t_gate), vl.clearance_m, vr.clearance_m);
+    step.at.point = best_crossing_point(seg[0], seg[1], from.point, pb.goal);
+    const StretchTime st = leg(pb, from, step.at.point, &step.at.dir);
+    t_gate = from.eta_s + st.time_s;
+    step.at.speed = st.v_out;
+  }
+  step.at.eta_s = t_gate;
+  step.feasible = gate_feasible_set(vr.position - vl.position, vr.velocity - vl.velocity,
+                                    vl.clearance_m + vr.clearance_m);
+  step.checked = t_gate <= pb.horizon_s;
+  step.allowed = !step.checked || step.feasible.contains(t_gate);
+  return step;
+}
+
+double time_to_goal(const SearchProblem& pb, const Waypoint& from) {
+  return leg(pb, from, pb.goal, nullptr).time_s;
+}
+
+SearchResult timed_astar(const SearchProblem& pb) {
+  if (pb.triangulation == nullptr) throw std::invalid_argument("timed_astar: no triangulation");
+  const Triangulation& tri = *pb.triangulation;
+  const auto& faces = tri.faces();
+  SearchResult result;
+  const Location start_loc = tri.locate(pb.start);
+  const Location goal_loc = tri.locate(pb.goal);
+  result.start_face = start_loc.face;
+  result.goal_face = goal_loc.face;
+  if (start_loc.face == kOuterFace || goal_loc.face == kOuterFace) {
+    result.reason = start_loc.face == kOuterFace ? "the start lies outside the triangulated area"
+                                                 : "the goal lies outside the triangulated area";
+    return result;
+  }
+
+  std::vector<Node> nodes;
+  nodes.reserve(64);
+  // A search state is a face together with the edge it was entered through: the crossing point,
+  // and so the time, depend on it. Four slots per face: three edges and the start.
+  std::vector<char> closed(faces.size() * 4, 0);
+  const auto state = [](int face, int slot) { return static_cast<std::size_t>(face) * 4 + static_cast<std::size_t>(slot); };
+  // Channels are loopless: a face may not appear twice on one node's path.
+  const auto on_path = [&nodes](int node, int face) {
+    for (int n = node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
+      if (nodes[static_cast<std::size_t>(n)].face == face) return true;
+    }
+    return false;
+  };
+  std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>> open;
+  const double inv_v = 1.0 / pb.profile.v_max;
+
+  const Waypoint start{pb.start, pb.heading, 0.0, pb.speed_mps};
+  const double f_start = start_loc.face == goal_loc.face ? time_to_goal(pb, start)
+                                                         : distance(pb.start, pb.goal) * inv_v;
+  nodes.push_back(Node{start_loc.face, 3, -1, -1, -1, start, f_start, true, {}});
+  open.push({nodes[0].f_s, 0});
+
+  std::size_t blocked = 0;
+  int goal_node = -1;
+  while (!open.empty()) {
+    const QueueEntry top = open.top();
+    open.pop();
+    const int face = nodes[static_cast<std::size_t>(top.node)].face;
+    const std::size_t here = state(face, nodes[static_cast<std::size_t>(top.node)].slot);
+    if (closed[here]) continue;
+    if (face == goal_loc.face) {
+      goal_node = top.node;
+      break;
+    }
+    closed[here] = 1;
+    ++result.expansions;
+    if (pb.max_expansions != 0 && result.expansions > pb.max_expansions) {
+      result.reason = "search stopped at the expansion limit (max_expansions)";
+      return result;
+    }
+    const Face& f = faces[static_cast<std::size_t>(face)];
+    for (int i = 0; i < 3; ++i) {
+      const int next = f.neighbor[static_cast<std::size_t>(i)];
+      if (next == kOuterFace) continue;
+      const Face& nf = faces[static_cast<std::size_t>(next)];
+      const int slot = nf.neighbor[0] == face ? 0 : (nf.neighbor[1] == face ? 1 : 2);
+      if (closed[state(next, slot)] || on_path(top.node, next)) continue;
+      // Leaving `face` across the edge opposite v[i]: v[i+2] is on the left, v[i+1] on the right.
+      const int left = f.v[static_cast<std::size_t>((i + 2) % 3)];
+      const int right = f.v[static_cast<std::size_t>((i + 1) % 3)];
+      const Waypoint from = nodes[static_cast<std::size_t>(top.node)].at;
+      GateStep step = cross_gate(pb, from, left, right);
+      if (!step.allowed) {
+        ++blocked;
+        continue;
+      }
+      const double f_s = next == goal_loc.face ? step.at.eta_s + time_to_goal(pb, step.at)  // exact
+                                               : step.at.eta_s + distance(step.at.point, pb.goal) * inv_v;
+      Node child{next, slot, top.node, left, right, step.at, f_s, step.checked, std::move(step.feasible)};
+      nodes.push_back(std::move(child));
+      open.push({nodes.back().f_s, static_cast<int>(nodes.size() - 1)});
+    }
+  }
+
+  if (goal_node < 0) {
+    result.reason = "no channel: every route from the robot's face to the goal's face crosses a gate too "
+                    "narrow at the robot's arrival (" + std::to_string(blocked) + " gates blocked)";
+    return result;
+  }
+  result.found = true;
+  result.eta_goal_s = nodes[static_cast<std::size_t>(goal_node)].f_s;
+  for (int n = goal_node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
+    const Node& node = nodes[static_cast<std::size_t>(n)];
+    result.faces.push_back(node.face);
+    if (node.parent >= 0) {
+      result.gates.push_back(SearchGate{nodes[static_cast<std::size_t>(node.parent)].face, node.left,
+                                        node.right, node.at.point, node.at.eta_s, node.feasible, node.checked});
+    }
+  }
+  std::reverse(result.faces.begin(), result.faces.end());
+  std::reverse(result.gates.begin(), result.gates.end());
+  return result;
+}
+
+}  // namespace dynchan

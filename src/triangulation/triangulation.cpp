@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+// The only translation unit that sees CGAL: Delaunay triangulation with exact predicates,
+// copied into the project's own face arrays.
+#include "dynchan/triangulation.hpp"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+
+#include <stdexcept>
+#include <utility>
+
+namespace dynchan {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<int, Kernel>;
+using FaceBase = CGAL::Triangulation_face_base_with_info_2<int, Kernel>;
+using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
+using Point = Kernel::Point_2;
+
+}  // namespace
+
+struct Triangulation::Impl {
+  Delaunay dt;
+};
+
+Triangulation::Triangulation(std::span<const Vec2> points)
+    : impl_(std::make_unique<Impl>()), points_(points.begin(), points.end()) {
+  for (const Vec2& p : points_) {
+    if (!is_finite(p)) throw std::invalid_argument("triangulation: non-finite point");
+  }
+  std::vector<std::pair<Point, int>> input;
+  input.reserve(points_.size());
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    input.emplace_back(Point(points_[i].x, points_[i].y), static_cast<int>(i));
+  }
+  // Range insertion sorts spatially (Hilbert order) first: the fast path.
+  Delaunay& dt = impl_->dt;
+  dt.insert(input.begin(), input.end());
+
+  // Duplicates: range insertion keeps one vertex per distinct point, with some input's info.
+  duplicate_of_.assign(points_.size(), -1);
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+    duplicate_of_[static_cast<std::size_t>(v->info())] = v->info();
+  }
+  if (dt.number_of_vertices() < points_.size()) {
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (duplicate_of_[i] >= 0) continue;
+      const auto vh = dt.nearest_vertex(input[i].first);
+      duplicate_of_[i] = vh->info();
+    }
+  }
+
+  if (dt.dimension() < 2) return;
+  faces_.reserve(dt.number_of_faces());
+  int next = 0;
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) f->info() = next++;
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    Face face;
+    for (int i = 0; i < 3; ++i) {
+      face.v[static_cast<std::size_t>(i)] = f->vertex(i)->info();
+      const auto n = f->neighbor(i);
+      const bool outer = dt.is_infinite(n);
+      face.neighbor[static_cast<std::size_t>(i)] = outer ? kOuterFace : n->info();
+      if (outer) hull_edges_.push_back({f->info(), i});
+    }
+    faces_.push_back(face);
+  }
+}
+
+Triangulation::~Triangulation() = default;
+Triangulation::Triangulation(Triangulation&&) noexcept = default;
+Triangulation& Triangulation::operator=(Triangulation&&) noexcept = default;
+
+Location Triangulation::locate(Vec2 p) const {
+  const Delaunay& dt = impl_->dt;
+  if (dt.dimension() < 2 || !is_finite(p)) return {};
+  Delaunay::Locate_type type{};
+  int li = 0;
+  auto f = dt.locate(Point(p.x, p.y), type, li);
+  switch (type) {
+    case Delaunay::FACE:
+      return {f->info(), false};
+    case Delaunay::EDGE:
+    case Delaunay::VERTEX: {
+      // On an edge or a vertex: any finite incident face will do.
+      if (!dt.is_infinite(f)) return {f->info(), true};
+      if (type == Delaunay::EDGE) {
+        const auto n = f->neighbor(li);
+        if (!dt.is_infinite(n)) return {n->info(), true};
+      } else {
+        auto circ = dt.incident_faces(f->vertex(li));
+        const auto done = circ;
+        do {
+          if (!dt.is_infinite(circ)) return {circ->info(), true};
+        } while (++circ != done);
+      }
+      return {};
+    }
+    case Delaunay::OUTSIDE_CONVEX_HULL:
+    case Delaunay::OUTSIDE_AFFINE_HULL:
+      return {};
+  }
+  return {};
+}
+
+Circle circumcircle(const Triangulation& tri, int face) {
+  const Face& f = tri.faces().at(static_cast<std::size_t>(face));
+  const Vec2 a = tri.points()[static_cast<std::size_t>(f.v[0])];
+  const Vec2 b = tri.points()[static_cast<std::size_t>(f.v[1])];
+  const Vec2 c = tri.points()[static_cast<std::size_t>(f.v[2])];
+  // Centre relative to a, from the perpendicular bisectors (exact enough for reporting).
+  const Vec2 ab = b - a;
+  const Vec2 ac = c - a;
+  const double d = 2.0 * cross(ab, ac);
+  if (d == 0.0) return {a, 0.0};
+  const double ab2 = norm_sq(ab);
+  const double ac2 = norm_sq(ac);
+  const Vec2 rel{(ac.y * ab2 - ab.y * ac2) / d, (ab.x * ac2 - ac.x * ab2) / d};
+  return {a + rel, norm(rel)};
+}
+
+}  // namespace dynchan

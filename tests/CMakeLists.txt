@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared test helpers (random crowds, brute-force references) are written once, here.
+add_library(dynchan_testkit STATIC testkit/testkit.cpp)
+target_include_directories(dynchan_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dynchan_testkit PUBLIC dynchan::core GTest::gtest)
+
+# dynchan_add_test(name SOURCES ... [DEPS ...] [USES_CLI]): USES_CLI tests run the dynchan executable,
+# whose path they get in DYNCHAN_EXE; every test gets DYNCHAN_SOURCE_DIR.
+function(dynchan_add_test name)
+  cmake_parse_arguments(ARG "USES_CLI" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE dynchan_testkit GTest::gtest_main ${ARG_DEPS})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  set(env "DYNCHAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(ARG_USES_CLI)
+    add_dependencies(${name} dynchan)
+    set(env "${env};DYNCHAN_EXE=$<TARGET_FILE:dynchan>")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${env}")
+endfunction()
+
+dynchan_add_test(test_gates SOURCES gates/test_gates.cpp)
+dynchan_add_test(test_triangulation SOURCES triangulation/test_triangulation.cpp)
+dynchan_add_test(test_funnel SOURCES funnel/test_funnel.cpp)
+dynchan_add_test(test_search SOURCES search/test_speed_profile.cpp search/test_timed_astar.cpp)
+dynchan_add_test(test_planner SOURCES planner/test_plan.cpp planner/test_plan_properties.cpp)
+dynchan_add_test(test_io SOURCES io/test_scene_json.cpp DEPS dynchan::io)
+dynchan_add_test(test_cli SOURCES cli/test_cli.cpp USES_CLI DEPS nlohmann_json::nlohmann_json)
+dynchan_add_test(test_datasets SOURCES datasets/test_dataset.cpp datasets/test_readers.cpp
+                 DEPS dynchan::datasets nlohmann_json::nlohmann_json)
+dynchan_add_test(test_sim_parts SOURCES sim/test_robot.cpp sim/test_pure_pursuit.cpp sim/test_synthetic_crowd.cpp DEPS dynchan::sim)

@@ -1,0 +1,303 @@
+// SPDX-License-Identifier: MIT
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <set>
+#include <vector>
+
+#include "dynchan/config.hpp"
+#include "dynchan/timed_astar.hpp"
+#include "testkit/testkit.hpp"
+
+namespace dynchan {
+namespace {
+
+// The search problem for a scene: pedestrians keep r_base clearance, the workspace corners are anchors.
+struct Fixture {
+  std::vector<Vec2> points;
+  std::vector<SearchVertex> vertices;
+  std::unique_ptr<Triangulation> tri;
+  SearchProblem problem;
+
+  Fixture(const Scene& scene, const PlannerConfig& config) {
+    for (const Pedestrian& p : scene.pedestrians) {
+      points.push_back(p.position);
+      vertices.push_back({p.position, p.velocity, config.r_base()});
+    }
+    const Workspace w = scene.workspace.value();
+    for (const Vec2 c : {w.min, Vec2{w.max.x, w.min.y}, w.max, Vec2{w.min.x, w.max.y}}) {
+      points.push_back(c);
+      vertices.push_back({c, {}, 0.0});
+    }
+    tri = std::make_unique<Triangulation>(points);
+    problem.triangulation = tri.get();
+    problem.vertices = vertices;
+    problem.start = scene.robot.position;
+    problem.goal = scene.goal;
+    problem.heading = {};
+    problem.speed_mps = 0.0;
+    problem.profile = {config.v_max, config.a_max, config.turn_speed_floor};
+    problem.horizon_s = config.horizon_s;
+  }
+};
+
+TEST(BestCrossingPoint, AgreesWithDenseSampling) {
+  const std::uint64_t seed = testkit::test_seed();
+  testkit::Random rng(seed);
+  for (int k = 0; k < testkit::test_count(2000); ++k) {
+    const Vec2 p0{rng.uniform(-5, 5), rng.uniform(-5, 5)};
+    const Vec2 p1{rng.uniform(-5, 5), rng.uniform(-5, 5)};
+    const Vec2 from{rng.uniform(-10, 10), rng.uniform(-10, 10)};
+    const Vec2 to{rng.uniform(-10, 10), rng.uniform(-10, 10)};
+    const Vec2 q = best_crossing_point(p0, p1, from, to);
+    const double best = distance(from, q) + distance(q, to);
+    double sampled = kInfinity;
+    for (int s = 0; s <= 4000; ++s) {
+      const Vec2 x = lerp(p0, p1, s / 4000.0);
+      sampled = std::min(sampled, distance(from, x) + distance(x, to));
+    }
+    ASSERT_LE(best, sampled + 1e-9) << "seed " << seed << " case " << k;
+    ASSERT_LE(distance_to_segment(q, p0, p1), 1e-9);
+  }
+}
+
+TEST(UsableGate, KeepsTheClearanceFromBothEnds) {
+  const auto seg = usable_gate({0, 0}, {10, 0}, 1.0, 2.0);
+  EXPECT_NEAR(seg[0].x, 1.0, 1e-12);
+  EXPECT_NEAR(seg[1].x, 8.0, 1e-12);
+  // Too narrow: collapses to the point dividing the gate in the clearances' ratio.
+  const auto narrow = usable_gate({0, 0}, {2, 0}, 1.0, 3.0);
+  EXPECT_EQ(narrow[0], narrow[1]);
+  EXPECT_NEAR(narrow[0].x, 0.5, 1e-12);
+}
+
+TEST(TimedAStar, StartAndGoalInOneFaceGiveAOneFaceChannel) {
+  Scene scene;
+  scene.workspace = Workspace{{0, 0}, {10, 10}};
+  scene.robot.position = {1, 2};
+  scene.goal = {2, 1};
+  const Fixture fx(scene, PlannerConfig{});
+  const SearchResult r = timed_astar(fx.problem);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.faces.size(), 1u);
+  EXPECT_TRUE(r.gates.empty());
+}
+
+TEST(TimedAStar, ChannelIsLooplessAndItsGatesJoinConsecutiveFaces) {
+  const std::uint64_t seed = testkit::test_seed();
+  for (int k = 0; k < testkit::test_count(300); ++k) {
+    testkit::CrowdSpec spec;
+    spec.pedestrians = 5 + k % 60;
+    const Scene scene = testkit::random_crowd(spec, seed + static_cast<std::uint64_t>(k));
+    const PlannerConfig config;
+    const Fixture fx(scene, config);
+    const SearchResult r = timed_astar(fx.problem);
+    if (!r.found) continue;
+    SCOPED_TRACE(testkit::describe(scene));
+    ASSERT_EQ(r.gates.size() + 1, r.faces.size());
+    EXPECT_EQ(std::set<int>(r.faces.begin(), r.faces.end()).size(), r.faces.size()) << "loopless";
+    EXPECT_EQ(r.faces.front(), r.start_face);
+    EXPECT_EQ(r.faces.back(), r.goal_face);
+    double last_eta = 0.0;
+    for (std::size_t g = 0; g < r.gates.size(); ++g) {
+      const Face& a = fx.tri->faces()[static_cast<std::size_t>(r.faces[g])];
+      const Face& b = fx.tri->faces()[static_cast<std::size_t>(r.faces[g + 1])];
+      // The gate is the edge the two faces share, left/right as seen leaving face a.
+      int shared = 0;
+      for (int i = 0; i < 3; ++i) {
+        if (a.neighbor[static_cast<std::size_t>(i)] == r.faces[g + 1]) {
+          EXPECT_EQ(r.gates[g].left, a.v[static_cast<std::size_t>((i + 2) % 3)]);
+          EXPECT_EQ(r.gates[g].right, a.v[static_cast<std::size_t>((i + 1) % 3)]);
+          ++shared;
+        }
+      }
+      EXPECT_EQ(shared, 1);
+      EXPECT_GE(r.gates[g].eta_s, last_eta);
+      last_eta = r.gates[g].eta_s;
+      if (r.gates[g].checked) EXPECT_TRUE(r.gates[g].feasible.contains(r.gates[g].eta_s));
+      // The left end is on the robot's left of the crossing direction (centroid of a to centroid of b).
+      const auto centroid = [&](const Face& f) {
+        Vec2 c;
+        for (int v : f.v) c += fx.vertices[static_cast<std::size_t>(v)].position / 3.0;
+        return c;
+      };
+      const Vec2 l = fx.vertices[static_cast<std::size_t>(r.gates[g].left)].position;
+      const Vec2 rr = fx.vertices[static_cast<std::size_t>(r.gates[g].right)].position;
+      EXPECT_GT(cross(centroid(b) - centroid(a), l - rr), 0.0);
+    }
+  }
+}
+
+TEST(TimedAStar, AClosedRingOfStaticPedestriansAroundTheGoalHasNoChannel) {
+  Scene scene;
+  scene.workspace = Workspace{{0, 0}, {20, 20}};
+  scene.robot.position = {1, 10};
+  scene.goal = {12, 10};
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2 * M_PI * i / 16;
+    scene.pedestrians.push_back({PedId{i}, {12 + 3 * std::cos(a), 10 + 3 * std::sin(a)}, {}});
+  }
+  PlannerConfig config;
+  config.horizon_s = 60.0;  // check every gate
+  const Fixture fx(scene, config);
+  const SearchResult r = timed_astar(fx.problem);
+  EXPECT_FALSE(r.found);
+  EXPECT_NE(r.reason.find("no channel"), std::string::npos) << r.reason;
+}
+
+// A ring of pedestrians 1 m apart around the goal, whose two pedestrians facing the robot walk
+// apart (along their chord) at opening_speed each: a gate narrow now and opening. Whether the robot
+// may cross it depends on its ETA.
+Scene ring_with_opening_gate(double opening_speed) {
+  Scene scene;
+  scene.workspace = Workspace{{0, 0}, {20, 20}};
+  scene.robot.position = {1, 10};
+  scene.goal = {12, 10};
+  const int n = 24;
+  for (int i = 0; i < n; ++i) {
+    const double a = M_PI + 2 * M_PI * (i + 0.5) / n;  // i = 0 and i = n-1 straddle the robot's side
+    Vec2 v{};
+    if (i == 0) v = {0, -opening_speed};
+    if (i == n - 1) v = {0, opening_speed};
+    scene.pedestrians.push_back({PedId{i}, {12 + 4 * std::cos(a), 10 + 4 * std::sin(a)}, v});
+  }
+  return scene;
+}
+
+bool crosses_the_opening(const Fixture& fx, const SearchResult& r, const SearchGate** gate) {
+  for (const SearchGate& g : r.gates) {
+    const std::set<int> ends{g.left, g.right};
+    if (ends == std::set<int>{0, 23}) {
+      *gate = &g;
+      return true;
+    }
+  }
+  (void)fx;
+  return false;
+}
+
+TEST(TimedAStar, CrossesAGateThatIsNarrowNowButOpenAtTheRobotsArrival) {
+  // The two ends part at 0.3 m/s each: 1 m now, 2.2 m after 2 s; the robot needs ~7 s to get there.
+  const Scene scene = ring_with_opening_gate(0.3);
+  PlannerConfig config;
+  config.horizon_s = 60.0;
+  const Fixture fx(scene, config);
+  const SearchResult r = timed_astar(fx.problem);
+  ASSERT_TRUE(r.found) << r.reason;
+  const SearchGate* g = nullptr;
+  ASSERT_TRUE(crosses_the_opening(fx, r, &g));
+  EXPECT_TRUE(g->checked);
+  EXPECT_FALSE(g->feasible.contains(0.0)) << "narrow now";
+  EXPECT_TRUE(g->feasible.contains(g->eta_s)) << "open at the ETA";
+}
+
+TEST(TimedAStar, DoesNotCrossAGateThatWillStillBeNarrowAtArrival) {
+  // Parting at 0.01 m/s: still narrow at the ETA, and the rest of the ring is closed.
+  const Scene scene = ring_with_opening_gate(0.01);
+  PlannerConfig config;
+  config.horizon_s = 60.0;
+  const Fixture fx(scene, config);
+  EXPECT_FALSE(timed_astar(fx.problem).found);
+}
+
+TEST(TimedAStar, ReleasesTheCheckBeyondTheHorizon) {
+  const Scene scene = ring_with_opening_gate(0.01);
+  PlannerConfig config;
+  config.horizon_s = 2.0;  // the ring is ~7 s away
+  const Fixture fx(scene, config);
+  const SearchResult r = timed_astar(fx.problem);
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(std::any_of(r.gates.begin(), r.gates.end(), [](const SearchGate& g) { return !g.checked; }));
+}
+
+TEST(TimedAStar, StopsAtTheExpansionLimit) {
+  testkit::CrowdSpec spec;
+  spec.pedestrians = 200;
+  Fixture fx(testkit::random_crowd(spec, 7), PlannerConfig{});
+  fx.problem.max_expansions = 3;
+  const SearchResult r = timed_astar(fx.problem);
+  EXPECT_FALSE(r.found);
+  EXPECT_NE(r.reason.find("expansion limit"), std::string::npos);
+}
+
+// Exhaustive reference: every loopless channel of a small crowd, timed with the same gate step.
+struct Exhaustive {
+  bool found = false;
+  double best_s = kInfinity;
+};
+
+Exhaustive exhaustive_search(const Fixture& fx) {
+  const auto& faces = fx.tri->faces();
+  const int start = fx.tri->locate(fx.problem.start).face;
+  const int goal = fx.tri->locate(fx.problem.goal).face;
+  Exhaustive out;
+  std::vector<char> on_path(faces.size(), 0);
+  std::function<void(int, const Waypoint&)> dfs = [&](int face, const Waypoint& at) {
+    if (face == goal) {
+      out.found = true;
+      out.best_s = std::min(out.best_s, at.eta_s + time_to_goal(fx.problem, at));
+      return;
+    }
+    on_path[static_cast<std::size_t>(face)] = 1;
+    const Face& f = faces[static_cast<std::size_t>(face)];
+    for (int i = 0; i < 3; ++i) {
+      const int next = f.neighbor[static_cast<std::size_t>(i)];
+      if (next == kOuterFace || on_path[static_cast<std::size_t>(next)]) continue;
+      const GateStep step = cross_gate(fx.problem, at, f.v[static_cast<std::size_t>((i + 2) % 3)],
+                                       f.v[static_cast<std::size_t>((i + 1) % 3)]);
+      if (step.allowed) dfs(next, step.at);
+    }
+    on_path[static_cast<std::size_t>(face)] = 0;
+  };
+  dfs(start, Waypoint{fx.problem.start, {}, 0.0, 0.0});
+  return out;
+}
+
+// On static crowds the costs do not depend on arrival times and A* must be optimal. On moving crowds
+// a later arrival can find a gate open that an earlier one finds closed (the search keeps the
+// earliest arrival per state, as the paper's A* does), so it may miss a slower feasible channel or
+// pick a slower one: measured, and bounded here.
+TEST(TimedAStar, MatchesExhaustiveSearchOnSmallCrowds) {
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = testkit::test_count(300);
+  std::vector<double> static_ratios, moving_ratios;
+  int missed = 0;
+  for (int k = 0; k < count; ++k) {
+    testkit::CrowdSpec spec;
+    spec.pedestrians = 4 + k % 7;
+    spec.density_per_m2 = 0.3;
+    spec.speed_mps = k % 2 == 0 ? 0.0 : 1.3;
+    const Scene scene = testkit::random_crowd(spec, seed + 7919u * static_cast<std::uint64_t>(k));
+    PlannerConfig config;
+    // Static crowds with every gate checked: nothing depends on arrival times.
+    if (spec.speed_mps == 0.0) config.horizon_s = kInfinity;
+    const Fixture fx(scene, config);
+    const SearchResult r = timed_astar(fx.problem);
+    const Exhaustive ex = exhaustive_search(fx);
+    if (r.found) {
+      ASSERT_TRUE(ex.found) << "A* found a channel the exhaustive search did not: " << testkit::describe(scene);
+      ASSERT_GE(r.eta_goal_s, ex.best_s - 1e-9) << testkit::describe(scene);
+      const double ratio = r.eta_goal_s / ex.best_s;
+      (spec.speed_mps == 0.0 ? static_ratios : moving_ratios).push_back(ratio);
+      if (spec.speed_mps == 0.0) {
+        ASSERT_LE(ratio, 1.0 + 1e-9) << "static crowd, seed " << seed << ": " << testkit::describe(scene);
+      }
+    } else if (ex.found) {
+      ASSERT_NE(spec.speed_mps, 0.0) << "A* missed a channel in a static crowd: " << testkit::describe(scene);
+      ++missed;
+    }
+  }
+  ASSERT_FALSE(static_ratios.empty());
+  ASSERT_FALSE(moving_ratios.empty());
+  std::sort(moving_ratios.begin(), moving_ratios.end());
+  const double median = moving_ratios[moving_ratios.size() / 2];
+  std::cout << "moving crowds, A* vs exhaustive: " << moving_ratios.size() << " solved, " << missed
+            << " missed, median ratio " << median << ", worst " << moving_ratios.back() << "\n";
+  EXPECT_LE(median, 1.0 + 1e-9);
+  EXPECT_LE(moving_ratios.back(), 1.5);
+  EXPECT_LE(missed, count / 50);
+}
+
+}  // namespace
+}  // namespace dynchan

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+#include "testkit/testkit.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <sstream>
+
+namespace dynchan::testkit {
+
+std::uint64_t test_seed(std::uint64_t fallback) {
+  const char* s = std::getenv("DYNCHAN_TEST_SEED");
+  return s != nullptr ? std::strtoull(s, nullptr, 10) : fallback;
+}
+
+int test_count(int fallback) {
+  const char* s = std::getenv("DYNCHAN_TEST_COUNT");
+  return s != nullptr ? std::atoi(s) : fallback;
+}
+
+std::string describe(const Scene& s) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  const auto vec = [&](Vec2 v) { out << '[' << v.x << ", " << v.y << ']'; };
+  out << "{\"robot\": {\"position\": ";
+  vec(s.robot.position);
+  out << ", \"heading\": " << s.robot.heading_rad << ", \"speed\": " << s.robot.speed_mps << "}, \"goal\": ";
+  vec(s.goal);
+  if (s.workspace) {
+    out << ", \"workspace\": {\"min\": ";
+    vec(s.workspace->min);
+    out << ", \"max\": ";
+    vec(s.workspace->max);
+    out << '}';
+  }
+  out << ", \"pedestrians\": [";
+  for (std::size_t i = 0; i < s.pedestrians.size(); ++i) {
+    if (i > 0) out << ", ";
+    out << "{\"id\": " << s.pedestrians[i].id.value << ", \"position\": ";
+    vec(s.pedestrians[i].position);
+    out << ", \"velocity\": ";
+    vec(s.pedestrians[i].velocity);
+    out << '}';
+  }
+  out << "]}";
+  return out.str();
+}
+
+}  // namespace dynchan::testkit
