@@ -61,18 +61,34 @@ add_library(dynchan::core ALIAS dynchan_core)
 target_link_libraries(dynchan_core INTERFACE dynchan::planner dynchan::scenes)
 
 # File formats live outside the core.
-dynchan_add_layer(io SOURCES src/io/scene_json.cpp DEPS dynchan::core nlohmann_json::nlohmann_json)
+dynchan_add_layer(io SOURCES src/io/scene_json.cpp src/io/atomic_file.cpp DEPS dynchan::core nlohmann_json::nlohmann_json)
+dynchan_add_layer(render SOURCES src/render/svg.cpp DEPS dynchan::core)
 
 # --- simulation layer: datasets (pedestrian tracks and their readers) ---
 dynchan_add_layer(datasets SOURCES src/datasets/dataset.cpp src/datasets/readers.cpp DEPS dynchan::core)
 
 # --- simulation layer: robot model, controller, synthetic crowd ---
-dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim/synthetic_crowd.cpp DEPS dynchan::core)
+dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim/synthetic_crowd.cpp
+                      src/sim/dc_planner.cpp src/sim/trial.cpp
+                  DEPS dynchan::core dynchan::datasets Threads::Threads)
+
+# Result files (CSV, JSON with provenance) sit on top of the simulator.
+find_package(Git QUIET)
+set(DYNCHAN_GIT_COMMIT "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE DYNCHAN_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT DYNCHAN_GIT_COMMIT)
+    set(DYNCHAN_GIT_COMMIT "unknown")
+  endif()
+endif()
+dynchan_add_layer(results SOURCES src/io/results.cpp DEPS dynchan::sim nlohmann_json::nlohmann_json)
+target_compile_definitions(dynchan_results PRIVATE DYNCHAN_GIT_COMMIT="${DYNCHAN_GIT_COMMIT}")
 
 if(DYNCHAN_BUILD_CLI)
   find_package(CLI11 REQUIRED)
-  add_executable(dynchan src/cli/main.cpp src/cli/plan_command.cpp)
-  target_link_libraries(dynchan PRIVATE dynchan::io CLI11::CLI11)
+  add_executable(dynchan src/cli/main.cpp src/cli/plan_command.cpp src/cli/sim_command.cpp src/cli/render_command.cpp)
+  target_link_libraries(dynchan PRIVATE dynchan::io dynchan::results dynchan::render CLI11::CLI11)
   target_compile_options(dynchan PRIVATE -Wall -Wextra -Wpedantic)
 endif()
 

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared test helpers (random crowds, brute-force references) are written once, here.
-add_library(dynchan_testkit STATIC testkit/testkit.cpp)
+add_library(dynchan_testkit STATIC testkit/testkit.cpp testkit/reference_path.cpp)
 target_include_directories(dynchan_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dynchan_testkit PUBLIC dynchan::core GTest::gtest)
 
@@ -13,12 +13,13 @@ function(dynchan_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE dynchan_testkit GTest::gtest_main ${ARG_DEPS})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
-  set(env "DYNCHAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(props ENVIRONMENT "DYNCHAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   if(ARG_USES_CLI)
     add_dependencies(${name} dynchan)
-    set(env "${env};DYNCHAN_EXE=$<TARGET_FILE:dynchan>")
+    # Not a second ENVIRONMENT list entry: gtest_discover_tests (CMake 3.25) splits it into two properties.
+    list(APPEND props ENVIRONMENT_MODIFICATION "DYNCHAN_EXE=set:$<TARGET_FILE:dynchan>")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${env}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
 dynchan_add_test(test_gates SOURCES gates/test_gates.cpp)
@@ -31,3 +32,5 @@ dynchan_add_test(test_cli SOURCES cli/test_cli.cpp USES_CLI DEPS nlohmann_json::
 dynchan_add_test(test_datasets SOURCES datasets/test_dataset.cpp datasets/test_readers.cpp
                  DEPS dynchan::datasets nlohmann_json::nlohmann_json)
 dynchan_add_test(test_sim_parts SOURCES sim/test_robot.cpp sim/test_pure_pursuit.cpp sim/test_synthetic_crowd.cpp DEPS dynchan::sim)
+dynchan_add_test(test_render SOURCES render/test_svg.cpp DEPS dynchan::render dynchan::io)
+dynchan_add_test(test_trial SOURCES sim/test_trial.cpp DEPS dynchan::sim)

@@ -22,7 +22,8 @@ struct PlannerConfig {
   /// Slowdown for turning: the robot passes a corner of turning angle phi at no more than
   /// v_max * max(turn_speed_floor, cos(phi / 2)) (dimensionless). [Limit: 0 < x <= 1]
   double turn_speed_floor = 0.25;
-  /// Beyond this ETA the gate feasibility check is released, as in the paper (s). [Limit: >= 0]
+  /// Beyond this ETA the gate feasibility check is released, as in the paper: the ETA no longer has
+  /// to fall in the gate's feasible set, but a gate that is never wide enough stays closed (s). [Limit: >= 0]
   double horizon_s = 8.0;
   /// Clearance gain k: a channel vertex's circle has radius r_base + k * |v'|, where v' is the
   /// pedestrian's velocity projected on its gate, towards the channel (s). [Limit: >= 0]

@@ -23,6 +23,19 @@ struct SearchVertex {
   double clearance_m;  ///< Clearance the robot keeps from it: r_obs + S_safe for pedestrians, 0 for anchors.
 };
 
+/// Velocity-dependent clearance around a gate end (the paper's "threatening" and "enlarging"
+/// pedestrians): shared by the search's node placement and the funnel's circles.
+struct ClearanceModel {
+  double r_min = 1.0;        ///< Never below this for a pedestrian (m): r_obs.
+  double k_threat_s = 0.4;   ///< Gain for motion into the channel (s).
+  double k_enlarge_s = 0.2;  ///< Reduction for motion away from the channel (s).
+};
+
+/// Radius kept around gate end `self` of the gate (self, other): its clearance_m plus k_threat_s
+/// times its velocity component towards `other` (into the channel), or minus k_enlarge_s times
+/// the component away from it, never below r_min; 0 for static anchors (clearance_m == 0).
+double clearance_radius(const SearchVertex& self, const SearchVertex& other, const ClearanceModel& model);
+
 /// Everything the search needs. Spans must outlive the call.
 struct SearchProblem {
   const Triangulation* triangulation = nullptr;  ///< The crowd's triangulation.
@@ -32,6 +45,7 @@ struct SearchProblem {
   Vec2 heading;                                  ///< Robot heading as a unit vector (zero: none).
   double speed_mps = 0.0;                        ///< Robot speed now (m/s).
   SpeedProfile profile;                          ///< Time model for ETAs.
+  ClearanceModel clearance;                      ///< Clearance kept from gate ends when placing nodes.
   double horizon_s = 8.0;                        ///< ETAs beyond this release the feasibility check.
   std::size_t max_expansions = 0;                ///< 0: unlimited.
 };
@@ -79,11 +93,11 @@ struct GateStep {
   Waypoint at;           ///< State at the crossing point.
   FeasibleSet feasible;  ///< Feasible set of the gate.
   bool checked = true;   ///< False when beyond the horizon.
-  bool allowed = true;   ///< Unchecked, or the ETA lies in the feasible set.
+  bool allowed = true;   ///< The ETA lies in the feasible set; beyond the horizon: the set is not empty.
 };
 
-/// One step of the search: target-attractive crossing point with the gate's ends where they will be
-/// at the ETA (one fixed-point refinement), ETA from the speed profile, and the feasibility check.
+/// One step of the search: target-attractive crossing point, kept clearance_radius() from both ends,
+/// with the gate's ends where they will be at the ETA (one fixed-point refinement), ETA from the speed profile, and the feasibility check.
 GateStep cross_gate(const SearchProblem& problem, const Waypoint& from, int left, int right);
 
 /// Time to drive from `from` straight to the goal (the last leg of a channel).

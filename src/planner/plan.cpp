@@ -104,17 +104,6 @@ VertexSet build_vertices(const Scene& scene, const PlannerConfig& config) {
   return set;
 }
 
-/// Clearance radius of a gate end: larger when its pedestrian moves into the channel (towards the
-/// other end of the gate: "threatening"), smaller when it moves away ("enlarging").
-double clearance_radius(const SearchVertex& self, const SearchVertex& other, const PlannerConfig& c) {
-  if (self.clearance_m <= 0.0) return 0.0;  // static anchor
-  const Vec2 e = other.position - self.position;
-  const double len = norm(e);
-  const double v_proj = len > 0.0 ? dot(self.velocity, e) / len : 0.0;
-  if (v_proj >= 0.0) return self.clearance_m + c.k_threat_s * v_proj;
-  return std::max(c.r_obs, self.clearance_m + c.k_enlarge_s * v_proj);
-}
-
 }  // namespace
 
 void validate(const Scene& scene) {
@@ -166,6 +155,7 @@ PlanResult plan(const Scene& scene, const PlannerConfig& config) {
                         : Vec2{};
   problem.speed_mps = scene.robot.speed_mps;
   problem.profile = SpeedProfile{config.v_max, config.a_max, config.turn_speed_floor};
+  problem.clearance = ClearanceModel{config.r_obs, config.k_threat_s, config.k_enlarge_s};
   problem.horizon_s = config.horizon_s;
   problem.max_expansions = static_cast<std::size_t>(config.max_expansions);
   SearchResult found = timed_astar(problem);
@@ -195,8 +185,8 @@ PlanResult plan(const Scene& scene, const PlannerConfig& config) {
     const SearchVertex& r = vs.search[static_cast<std::size_t>(g.right)];
     Circle& cl = result.circles[static_cast<std::size_t>(g.left)];
     Circle& cr = result.circles[static_cast<std::size_t>(g.right)];
-    cl = {l.position, std::max(cl.radius, clearance_radius(l, r, config))};
-    cr = {r.position, std::max(cr.radius, clearance_radius(r, l, config))};
+    cl = {l.position, std::max(cl.radius, clearance_radius(l, r, problem.clearance))};
+    cr = {r.position, std::max(cr.radius, clearance_radius(r, l, problem.clearance))};
     portals.push_back({g.left, g.right});
     result.gates.push_back({result.vertices[static_cast<std::size_t>(g.left)].id,
                             result.vertices[static_cast<std::size_t>(g.right)].id, g.point, g.eta_s,

@@ -85,15 +85,26 @@ Vec2 at(const SearchVertex& v, double t) { return v.position + v.velocity * t; }
 
 }  // namespace
 
+double clearance_radius(const SearchVertex& self, const SearchVertex& other, const ClearanceModel& m) {
+  if (self.clearance_m <= 0.0) return 0.0;  // static anchor
+  const Vec2 e = other.position - self.position;
+  const double len = norm(e);
+  const double v_proj = len > 0.0 ? dot(self.velocity, e) / len : 0.0;
+  if (v_proj >= 0.0) return self.clearance_m + m.k_threat_s * v_proj;
+  return std::max(m.r_min, self.clearance_m + m.k_enlarge_s * v_proj);
+}
+
 GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int right) {
   const SearchVertex& vl = pb.vertices[static_cast<std::size_t>(left)];
   const SearchVertex& vr = pb.vertices[static_cast<std::size_t>(right)];
   // Place the node with the gate as it is at the arrival time at `from`, estimate the ETA, then
   // place it again with the gate as it will be at that ETA and re-estimate (one fixed-point step).
   GateStep step;
+  const double clear_l = clearance_radius(vl, vr, pb.clearance);
+  const double clear_r = clearance_radius(vr, vl, pb.clearance);
   double t_gate = from.eta_s;
   for (int pass = 0; pass < 2; ++pass) {
-    const auto seg = usable_gate(at(vl, t_gate), at(vr, t_gate), vl.clearance_m, vr.clearance_m);
+    const auto seg = usable_gate(at(vl, t_gate), at(vr, t_gate), clear_l, clear_r);
     step.at.point = best_crossing_point(seg[0], seg[1], from.point, pb.goal);
     const StretchTime st = leg(pb, from, step.at.point, &step.at.dir);
     t_gate = from.eta_s + st.time_s;
@@ -103,7 +114,11 @@ GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int
   step.feasible = gate_feasible_set(vr.position - vl.position, vr.velocity - vl.velocity,
                                     vl.clearance_m + vr.clearance_m);
   step.checked = t_gate <= pb.horizon_s;
-  step.allowed = !step.checked || step.feasible.contains(t_gate);
+  // Beyond the horizon the paper releases the check because the ETA is too uncertain there: the
+  // question "when" is dropped, not "whether" — a gate that is narrow at every future time (a
+  // standing pair, or a group walking side by side) stays closed. Without this, the search would
+  // buy its way through a closed gate by detouring until the gate's ETA passes the horizon.
+  step.allowed = step.checked ? step.feasible.contains(t_gate) : !step.feasible.empty();
   return step;
 }
 

@@ -38,6 +38,7 @@ struct Fixture {
     problem.heading = {};
     problem.speed_mps = 0.0;
     problem.profile = {config.v_max, config.a_max, config.turn_speed_floor};
+    problem.clearance = {config.r_obs, config.k_threat_s, config.k_enlarge_s};
     problem.horizon_s = config.horizon_s;
   }
 };

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+// The one interface every planner implements, so that the simulator and the benchmark drive the
+// Dynamic Channel planner and every baseline the same way.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "dynchan/plan.hpp"
+#include "dynchan/scene.hpp"
+#include "dynchan/sim/robot.hpp"
+
+namespace dynchan::sim {
+
+/// What a planner sees each control cycle.
+struct Observation {
+  double time_s = 0.0;                      ///< Time since the trial started (s).
+  CarState robot;                           ///< The robot's full state.
+  RobotLimits limits;                       ///< The robot's limits.
+  Vec2 goal;                                ///< Goal position (m).
+  std::span<const Pedestrian> pedestrians;  ///< Pedestrians within sensor range.
+  Workspace workspace;                      ///< The trial's workspace.
+};
+
+/// What a planner answers: a time-stamped path for the pure-pursuit controller, or a command.
+struct Decision {
+  enum class Kind { path, command };
+  Kind kind = Kind::command;
+  TimedPath path;          ///< Kind::path: tracked by pure pursuit.
+  Command command;         ///< Kind::command: applied directly (desired speed and steering).
+  bool ok = true;          ///< False when the planner found no solution this cycle (it still answers).
+  std::string status;      ///< Planner-specific status word, e.g. "ok", "no_path", "wait".
+};
+
+/// A named numeric parameter, for reports.
+using NamedParam = std::pair<std::string, double>;
+
+/// A crowd-navigation planner. One instance serves one trial at a time; reset() starts a trial.
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  /// Short name used on the command line, e.g. "dc".
+  [[nodiscard]] virtual std::string_view name() const = 0;
+  /// Every parameter in use, by name.
+  [[nodiscard]] virtual std::vector<NamedParam> params() const = 0;
+  /// Starts a new trial; randomised planners seed themselves from `seed`.
+  virtual void reset(std::uint64_t seed) = 0;
+  /// One control cycle. Throws only on misuse; "no solution" is a Decision with ok = false.
+  virtual Decision decide(const Observation& observation) = 0;
+};
+
+/// The Dynamic Channel planner behind the Planner interface. When plan() reports no_path the robot
+/// brakes to a stop and holds, steering unchanged: it stands inside its local free circle (the
+/// circumcircle of the Delaunay face it occupies, which no pedestrian centre enters) and replans
+/// next cycle.
+class DynamicChannelPlanner final : public Planner {
+ public:
+  explicit DynamicChannelPlanner(PlannerConfig config = {});
+  [[nodiscard]] std::string_view name() const override { return "dc"; }
+  [[nodiscard]] std::vector<NamedParam> params() const override;
+  void reset(std::uint64_t seed) override;
+  Decision decide(const Observation& observation) override;
+  /// The scene and result of the last cycle (for rendering and replays).
+  [[nodiscard]] const Scene& last_scene() const { return last_scene_; }
+  [[nodiscard]] const PlanResult& last_result() const { return last_result_; }
+  [[nodiscard]] const PlannerConfig& config() const { return config_; }
+
+ private:
+  PlannerConfig config_;
+  Scene last_scene_;
+  PlanResult last_result_;
+};
+
+/// Every config value of PlannerConfig by name (plus d_thresh).
+std::vector<NamedParam> planner_config_params(const PlannerConfig& config);
+
+/// Names accepted by make_planner().
+std::vector<std::string_view> planner_names();
+
+/// A fresh planner by name, with its default config overridden by `overrides` (name, value).
+/// Throws std::invalid_argument for an unknown planner or parameter, or a value out of range.
+std::unique_ptr<Planner> make_planner(std::string_view name, std::span<const NamedParam> overrides = {});
+
+}  // namespace dynchan::sim

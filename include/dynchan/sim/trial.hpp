@@ -1,0 +1,178 @@
+// SPDX-License-Identifier: MIT
+// Trials as in the paper: the robot drives through a replayed crowd, replanning every control
+// cycle, until it reaches the goal, collides, or runs out of time; every trial is scored.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dynchan/datasets.hpp"
+#include "dynchan/sim/planner.hpp"
+#include "dynchan/sim/pure_pursuit.hpp"
+#include "dynchan/sim/robot.hpp"
+#include "dynchan/sim/synthetic_crowd.hpp"
+
+namespace dynchan::sim {
+
+/// A crowd the robot drives through: a replayed data set or a synthetic crowd.
+class CrowdSource {
+ public:
+  virtual ~CrowdSource() = default;
+  /// Name for reports, e.g. "eth_univ" or "synthetic".
+  [[nodiscard]] virtual std::string name() const = 0;
+  /// The workspace: the bounding rectangle of all pedestrian positions.
+  [[nodiscard]] virtual Workspace workspace() const = 0;
+  /// First and last time of the crowd's own clock (s).
+  [[nodiscard]] virtual double t_first_s() const = 0;
+  [[nodiscard]] virtual double t_last_s() const = 0;
+  /// Pedestrians present at time t of the crowd's clock (s); `out` is overwritten.
+  virtual void observe(double t_s, std::vector<Pedestrian>& out) const = 0;
+};
+
+/// A recorded data set replayed on a cyclic timeline (the first frame follows the last).
+class DatasetCrowd final : public CrowdSource {
+ public:
+  explicit DatasetCrowd(Dataset dataset);
+  [[nodiscard]] std::string name() const override { return dataset_.name(); }
+  [[nodiscard]] Workspace workspace() const override { return dataset_.bbox(); }
+  [[nodiscard]] double t_first_s() const override { return dataset_.t_first_s(); }
+  [[nodiscard]] double t_last_s() const override { return dataset_.t_last_s(); }
+  void observe(double t_s, std::vector<Pedestrian>& out) const override;
+  [[nodiscard]] const Dataset& dataset() const { return dataset_; }
+
+ private:
+  Dataset dataset_;
+};
+
+/// The synthetic crowd of the observability experiment, valid on [0, config.duration_s].
+class SyntheticCrowdSource final : public CrowdSource {
+ public:
+  SyntheticCrowdSource(const SyntheticCrowdConfig& config, std::uint64_t seed);
+  [[nodiscard]] std::string name() const override { return "synthetic"; }
+  [[nodiscard]] Workspace workspace() const override { return crowd_.workspace(); }
+  [[nodiscard]] double t_first_s() const override { return 0.0; }
+  [[nodiscard]] double t_last_s() const override { return crowd_.config().duration_s; }
+  void observe(double t_s, std::vector<Pedestrian>& out) const override;
+  [[nodiscard]] const SyntheticCrowd& crowd() const { return crowd_; }
+
+ private:
+  SyntheticCrowd crowd_;
+};
+
+/// One navigation task.
+struct TrialSpec {
+  int index = 0;              ///< Position in the schedule.
+  double start_time_s = 0.0;  ///< Crowd time at which the robot starts (s).
+  Vec2 start;                 ///< Start position (m).
+  Vec2 goal;                  ///< Goal position (m).
+  double heading_rad = 0.0;   ///< Initial heading (rad): towards the goal.
+  double time_limit_s = 0.0;  ///< The trial times out after this long (s).
+  std::uint64_t seed = 0;     ///< Seed for randomised planners (and the synthetic crowd).
+};
+
+/// The paper's schedule: start times every interval_s over the crowd's timeline, and at each four
+/// trials, from the four midpoints of the workspace boundary to the antipodal midpoint. The time
+/// limit is one whole cycle of the timeline.
+std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_s = 3.0, std::uint64_t seed = 1);
+
+/// Simulation parameters, shared by every planner.
+struct SimConfig {
+  double control_hz = 10.0;           ///< Replanning and control rate (Hz). [Limit: > 0, <= 1000]
+  double goal_tolerance_m = 0.5;      ///< Success when the robot is this close to the goal (m). [Limit: > 0]
+  double collision_distance_m = 1.0;  ///< Collision when a pedestrian centre is closer (m), as in the paper. [Limit: > 0]
+  double personal_space_m = 1.2;      ///< Time spent closer than this to someone is reported (m). [Limit: > 0]
+  double sensor_range_m = std::numeric_limits<double>::infinity();  ///< Pedestrians beyond are not given to the planner (m). [Limit: > 0]
+  RobotLimits robot;                  ///< The car-like robot.
+  PurePursuitConfig pursuit;          ///< Its path tracker.
+};
+
+/// Throws std::invalid_argument naming the first field out of range.
+void validate(const SimConfig& config);
+
+/// How a trial ended.
+enum class Outcome { success, collision, timeout, error };
+/// "success", "collision", "timeout" or "error".
+std::string_view to_string(Outcome outcome);
+
+/// Scores of one trial.
+struct TrialResult {
+  TrialSpec spec;
+  Outcome outcome = Outcome::timeout;
+  std::string reason;               ///< For collision and error: what happened.
+  double travel_time_s = 0.0;       ///< Time until the trial ended (s).
+  double path_length_m = 0.0;       ///< Distance driven (m).
+  double spl = 0.0;                 ///< Success weighted by straight-line / driven length.
+  double min_distance_m = std::numeric_limits<double>::infinity();  ///< Closest pedestrian centre (m).
+  double personal_space_s = 0.0;    ///< Time within personal_space_m of someone (s).
+  double plan_time_mean_us = 0.0;   ///< Planner time per cycle, mean (us).
+  double plan_time_max_us = 0.0;    ///< Planner time per cycle, max (us).
+  double peds_mean = 0.0;           ///< Pedestrians given to the planner per cycle, mean.
+  int cycles = 0;                   ///< Control cycles run.
+  int no_solution_cycles = 0;       ///< Cycles where the planner found no solution.
+  std::vector<double> plan_times_us;  ///< Every cycle's planner time (for percentiles).
+  std::vector<int> peds_per_cycle;    ///< Pedestrians given to the planner, every cycle.
+};
+
+/// One control cycle as it happened, for replays and renders.
+struct StepRecord {
+  double time_s;                            ///< Since the trial start (s).
+  const CarState* robot;                    ///< Robot state at the cycle's start.
+  std::span<const Pedestrian> pedestrians;  ///< Every pedestrian present.
+  std::span<const Pedestrian> sensed;       ///< Those given to the planner.
+  const Decision* decision;                 ///< The planner's answer.
+  const Planner* planner;                   ///< The planner (for planner-specific detail).
+};
+using StepObserver = std::function<void(const StepRecord&)>;
+
+/// Runs one trial. The planner is reset with spec.seed first. A planner that throws ends the trial
+/// with Outcome::error and the exception's message as reason.
+TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
+                      const StepObserver& observer = {});
+
+/// Makes a fresh planner for each trial.
+using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
+/// Makes the crowd for a trial (one shared crowd for data sets; one per trial for synthetic crowds).
+using CrowdFactory = std::function<std::shared_ptr<const CrowdSource>(const TrialSpec&)>;
+
+/// Runs trials over `jobs` threads; results are in spec order and identical to a serial run.
+/// `progress(done, total)` is called from worker threads, serialised.
+std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const CrowdFactory& crowds,
+                                    const PlannerFactory& planners, const SimConfig& config, int jobs,
+                                    const std::function<void(int, int)>& progress = {});
+
+/// Aggregate scores over trials.
+struct Summary {
+  int trials = 0;
+  double success_rate = 0.0;
+  double collision_rate = 0.0;
+  double timeout_rate = 0.0;
+  double error_rate = 0.0;
+  double travel_time_mean_s = 0.0;  ///< Over successful trials.
+  double travel_time_std_s = 0.0;   ///< Over successful trials (population std).
+  double spl_mean = 0.0;
+  double min_distance_mean_m = 0.0;
+  double personal_space_mean_s = 0.0;
+  double plan_time_mean_us = 0.0;   ///< Over all cycles of all trials.
+  double plan_time_std_us = 0.0;
+  double plan_time_p99_us = 0.0;
+  double peds_per_frame_mean = 0.0; ///< Over all cycles.
+  double peds_per_frame_std = 0.0;
+};
+
+/// Summarises trial results.
+Summary summarize(const std::vector<TrialResult>& results);
+
+/// Synthetic-crowd trials for the observability experiment: `count` seeded trials alternating the
+/// two diagonals, each in its own crowd (seed + index), starting after `warmup_s` so the scene is
+/// populated, with time limit `time_limit_s`.
+std::vector<TrialSpec> synthetic_schedule(const SyntheticCrowdConfig& config, int count, std::uint64_t seed,
+                                          double warmup_s = 30.0, double time_limit_s = 120.0);
+
+}  // namespace dynchan::sim

@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: MIT
+// Entry point of the dynchan tool: registers the subcommands, parses the command line and turns
+// every error into one line on stderr and an exit code. To add a subcommand, write
+// src/cli/<name>_command.cpp with an add_<name>_command(CLI::App&) and list it in main() below.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <new>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "commands.hpp"
+#include "dynchan/io/atomic_file.hpp"
+#include "dynchan/version.hpp"
+
+namespace dynchan::cli {
+
+std::string read_input(const std::string& path) {
+  const bool use_stdin = path == "-";
+  std::FILE* file = use_stdin ? stdin : std::fopen(path.c_str(), "rb");
+  const std::string name = use_stdin ? std::string("standard input") : "'" + path + "'";
+  if (file == nullptr) throw UsageError("cannot open " + name + ": " + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, file)) > 0) text.append(buf, n);
+  const int err = errno;
+  const bool failed = std::ferror(file) != 0;
+  if (!use_stdin) std::fclose(file);
+  if (failed) throw UsageError("cannot read " + name + ": " + std::strerror(err));
+  return text;
+}
+
+namespace {
+
+/// Writes all of text to fd; false on failure (errno set).
+bool write_all(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+void write_output(const std::string& path, const std::string& text) {
+  if (path.empty() || path == "-") {
+    std::fflush(stdout);
+    if (!write_all(STDOUT_FILENO, text))
+      throw UsageError(std::string("cannot write standard output: ") + std::strerror(errno));
+    return;
+  }
+  try {
+    io::write_file_atomically(path, text);
+  } catch (const std::runtime_error& e) {  // names the path and the system's reason
+    throw UsageError(e.what());
+  }
+}
+
+namespace {
+
+/// Prints "dynchan: <kind>: message" as exactly one line (control characters become spaces).
+void report(const char* kind, const std::string& message) {
+  std::string line = message;
+  for (char& c : line)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  std::fprintf(stderr, "dynchan: %s: %s\n", kind, line.c_str());
+  std::fflush(stderr);
+}
+
+}  // namespace
+}  // namespace dynchan::cli
+
+int main(int argc, char** argv) {
+  using namespace dynchan::cli;
+  CLI::App app{"dynchan: Dynamic Channel crowd-navigation planner", "dynchan"};
+  app.set_version_flag("--version", std::string("dynchan ") + dynchan::kVersion);
+  app.require_subcommand(1);
+  app.footer("Exit codes: 0 success, 1 internal error, 2 bad arguments or input.");
+
+  std::vector<Command> commands;
+  commands.push_back(add_plan_command(app));
+  commands.push_back(add_sim_command(app));
+  commands.push_back(add_render_command(app));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    report("error", std::string(e.what()) + " (run with --help for usage)");
+    return kExitUsage;
+  }
+
+  try {
+    for (const Command& command : commands)
+      if (command.app->parsed()) return command.run();
+    report("error", "no subcommand given (run with --help for usage)");
+    return kExitUsage;
+  } catch (const UsageError& e) {
+    report("error", e.what());
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {  // dynchan::io::InputError, plan() on bad input
+    report("error", e.what());
+    return kExitUsage;
+  } catch (const std::bad_alloc&) {
+    report("error", "out of memory");
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    report("internal error", e.what());
+    return kExitFailure;
+  }
+}

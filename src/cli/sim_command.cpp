@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: MIT
+// `dynchan sim`: the paper's trials on a replayed data set (or the synthetic crowd), scored into
+// trials.csv and summary.json.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <unistd.h>
+
+#include "commands.hpp"
+#include "dynchan/io/atomic_file.hpp"
+#include "dynchan/io/results.hpp"
+#include "dynchan/sim/trial.hpp"
+
+namespace dynchan::cli {
+
+namespace fs = std::filesystem;
+
+std::string default_data_dir() {
+  const char* env = std::getenv("DYNCHAN_DATA");
+  return env != nullptr ? env : "";
+}
+
+fs::path resolve_dataset(const std::string& data, const std::string& data_dir) {
+  if (fs::exists(data)) return data;
+  if (!data_dir.empty() && fs::exists(fs::path(data_dir) / data)) return fs::path(data_dir) / data;
+  throw UsageError("no data set '" + data + "'" +
+                   (data_dir.empty() ? std::string(" (set --data-dir or DYNCHAN_DATA to look it up by name)")
+                                     : " here or under '" + data_dir + "'"));
+}
+
+DatasetFormat parse_format(const std::string& name) {
+  if (name == "auto") return DatasetFormat::auto_detect;
+  if (name == "biwi") return DatasetFormat::biwi;
+  if (name == "ucy") return DatasetFormat::ucy;
+  if (name == "txt") return DatasetFormat::txt;
+  throw UsageError("--format must be auto, biwi, ucy or txt, got '" + name + "'");
+}
+
+std::vector<sim::NamedParam> parse_params(const std::vector<std::string>& items) {
+  std::vector<sim::NamedParam> out;
+  for (const std::string& item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) throw UsageError("--param expects NAME=VALUE, got '" + item + "'");
+    const std::string value = item.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(v)) {
+      throw UsageError("--param " + item.substr(0, eq) + ": expected a finite number, got '" + value + "'");
+    }
+    out.emplace_back(item.substr(0, eq), v);
+  }
+  return out;
+}
+
+ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), enabled_(::isatty(STDERR_FILENO) != 0) {}
+
+void ProgressBar::update(int done, int total) {
+  if (!enabled_ || total <= 0) return;
+  const double frac = static_cast<double>(done) / total;
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+  const int width = 30;
+  const int fill = static_cast<int>(frac * width);
+  std::fprintf(stderr, "\r%s [%.*s%*s] %d/%d  eta %.0fs ", label_.c_str(), fill,
+               "##############################", width - fill, "", done, total, eta);
+  if (done == total) std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+namespace {
+
+struct SimOptions {
+  std::string data;
+  std::string data_dir = default_data_dir();
+  std::string format = "auto";
+  std::string homography;
+  std::string planner = "dc";
+  std::vector<std::string> params;
+  std::string trials = "paper";
+  double start_interval_s = 3.0;
+  double sensor_range_m = 0.0;  // 0: unlimited
+  double control_hz = 10.0;
+  bool synthetic = false;
+  std::uint64_t seed = 1;
+  int jobs = 1;
+  std::string out;
+  std::string summary;
+};
+
+int parse_trial_count(const std::string& text) {
+  char* end = nullptr;
+  const long n = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || n < 1 || n > 10000000) {
+    throw UsageError("--trials must be 'paper' or a whole number >= 1, got '" + text + "'");
+  }
+  return static_cast<int>(n);
+}
+
+int run_sim(const SimOptions& o) {
+  if (!o.synthetic && o.data.empty()) throw UsageError("give --data PATH (or --synthetic)");
+  if (o.jobs < 1 || o.jobs > 256) throw UsageError("--jobs must be between 1 and 256");
+  if (!(o.sensor_range_m >= 0.0) || !std::isfinite(o.sensor_range_m)) throw UsageError("--sensor-range-m must be >= 0");
+  const std::vector<sim::NamedParam> params = parse_params(o.params);
+  sim::SimConfig config;
+  config.control_hz = o.control_hz;
+  if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
+  sim::validate(config);
+  const auto probe = sim::make_planner(o.planner, params);  // validates name and parameters
+
+  std::vector<sim::TrialSpec> specs;
+  sim::CrowdFactory crowds;
+  std::string name;
+  if (o.synthetic) {
+    if (o.trials == "paper") throw UsageError("--synthetic needs --trials N");
+    const int n = parse_trial_count(o.trials);
+    sim::SyntheticCrowdConfig cc;
+    const double warmup_s = 30.0, limit_s = 120.0;
+    cc.duration_s = warmup_s + limit_s + 1.0;
+    specs = sim::synthetic_schedule(cc, n, o.seed, warmup_s, limit_s);
+    crowds = [cc](const sim::TrialSpec& s) { return std::make_shared<sim::SyntheticCrowdSource>(cc, s.seed); };
+    name = "synthetic";
+  } else {
+    LoadOptions load;
+    load.format = parse_format(o.format);
+    if (!o.homography.empty()) load.homography = o.homography;
+    auto crowd = std::make_shared<sim::DatasetCrowd>(load_dataset(resolve_dataset(o.data, o.data_dir), load));
+    specs = sim::paper_schedule(*crowd, o.start_interval_s, o.seed);
+    if (o.trials != "paper") {
+      const auto n = static_cast<std::size_t>(parse_trial_count(o.trials));
+      if (n < specs.size()) specs.resize(n);
+    }
+    crowds = [crowd](const sim::TrialSpec&) { return crowd; };
+    name = crowd->name();
+  }
+
+  ProgressBar bar("sim " + name + " " + o.planner);
+  const std::string planner_name = o.planner;
+  const auto results = sim::run_trials(
+      specs, crowds, [&] { return sim::make_planner(planner_name, params); }, config, o.jobs,
+      [&bar](int done, int total) { bar.update(done, total); });
+
+  const nlohmann::json summary = io::summary_json(name, *probe, config, results, o.seed);
+  if (!o.out.empty()) io::write_file_atomically(o.out, io::trials_csv(results));
+  const std::string summary_text = summary.dump(2) + "\n";
+  if (!o.summary.empty()) io::write_file_atomically(o.summary, summary_text);
+  if (o.summary.empty() || o.summary == "-") std::fputs(summary_text.c_str(), stdout);
+  const sim::Summary s = sim::summarize(results);
+  std::fprintf(stderr, "dynchan sim: %s, %s: %d trials, success %.1f%%, collision %.1f%%, timeout %.1f%%, "
+               "travel %.1f +- %.1f s, plan %.0f us/cycle\n",
+               name.c_str(), o.planner.c_str(), s.trials, 100 * s.success_rate, 100 * s.collision_rate,
+               100 * s.timeout_rate, s.travel_time_mean_s, s.travel_time_std_s, s.plan_time_mean_us);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_sim_command(CLI::App& app) {
+  auto o = std::make_shared<SimOptions>();
+  CLI::App* sub = app.add_subcommand("sim", "Run the paper's navigation trials through a replayed or synthetic crowd");
+  sub->add_option("--data", o->data, "Data set: a folder, a file, or a name under --data-dir");
+  sub->add_option("--data-dir", o->data_dir, "Folder holding the data sets (default: $DYNCHAN_DATA)");
+  sub->add_option("--format", o->format, "auto, biwi, ucy or txt")->capture_default_str();
+  sub->add_option("--homography", o->homography, "UCY homography file (default: H.txt beside the .vsp)");
+  sub->add_option("--planner", o->planner, "Planner name")->capture_default_str();
+  sub->add_option("--param", o->params, "Planner parameter override NAME=VALUE (repeatable)");
+  sub->add_option("--trials", o->trials, "'paper' (the whole schedule) or N (the first N trials)")->capture_default_str();
+  sub->add_option("--start-interval-s", o->start_interval_s, "Seconds between trial start times")->capture_default_str();
+  sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")->capture_default_str();
+  sub->add_option("--control-hz", o->control_hz, "Control and replanning rate")->capture_default_str();
+  sub->add_flag("--synthetic", o->synthetic, "Use the synthetic crowd of the observability experiment");
+  sub->add_option("--seed", o->seed, "Seed")->capture_default_str();
+  sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")->capture_default_str();
+  sub->add_option("--out", o->out, "Write the per-trial CSV here");
+  sub->add_option("--summary", o->summary, "Write the summary JSON here (default: standard output)");
+  return {sub, [o] { return run_sim(*o); }};
+}
+
+}  // namespace dynchan::cli

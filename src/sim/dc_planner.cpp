@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "dynchan/sim/planner.hpp"
+
+namespace dynchan::sim {
+
+DynamicChannelPlanner::DynamicChannelPlanner(PlannerConfig config) : config_(config) { validate(config_); }
+
+std::vector<NamedParam> planner_config_params(const PlannerConfig& config) {
+  std::vector<NamedParam> out;
+  for (const ParamInfo& p : planner_params()) out.emplace_back(std::string(p.name), config.*(p.member));
+  out.emplace_back("d_thresh", config.d_thresh());
+  return out;
+}
+
+std::vector<NamedParam> DynamicChannelPlanner::params() const { return planner_config_params(config_); }
+
+void DynamicChannelPlanner::reset(std::uint64_t /*seed*/) {
+  last_scene_ = {};
+  last_result_ = {};
+}
+
+Decision DynamicChannelPlanner::decide(const Observation& obs) {
+  Scene& scene = last_scene_;
+  scene.robot = to_robot_state(obs.robot);
+  scene.goal = obs.goal;
+  scene.pedestrians.assign(obs.pedestrians.begin(), obs.pedestrians.end());
+  scene.workspace = obs.workspace;
+  // The planner's speed model is the robot's: its limit may not exceed the robot's.
+  PlannerConfig config = config_;
+  config.v_max = std::min(config.v_max, obs.limits.max_speed_mps);
+  Decision d;
+  if (scene.robot.position == scene.goal) {
+    d.kind = Decision::Kind::command;
+    d.command = {0.0, obs.robot.steering_rad};
+    d.status = "at_goal";
+    return d;
+  }
+  last_result_ = plan(scene, config);
+  d.status = std::string(to_string(last_result_.status));
+  if (last_result_.status == PlanStatus::ok) {
+    d.kind = Decision::Kind::path;
+    d.path = last_result_.path;
+  } else {
+    d.kind = Decision::Kind::command;
+    d.ok = false;
+    d.command = {0.0, obs.robot.steering_rad};  // brake and hold inside the local free circle
+  }
+  return d;
+}
+
+std::vector<std::string_view> planner_names() { return {"dc"}; }
+
+std::unique_ptr<Planner> make_planner(std::string_view name, std::span<const NamedParam> overrides) {
+  if (name == "dc") {
+    PlannerConfig config;
+    for (const auto& [key, value] : overrides) {
+      bool known = false;
+      for (const ParamInfo& p : planner_params()) {
+        if (p.name == key) {
+          config.*(p.member) = value;
+          known = true;
+        }
+      }
+      if (!known) throw std::invalid_argument("planner dc has no parameter '" + key + "'");
+    }
+    return std::make_unique<DynamicChannelPlanner>(config);
+  }
+  std::string known;
+  for (auto n : planner_names()) known += (known.empty() ? "" : ", ") + std::string(n);
+  throw std::invalid_argument("unknown planner '" + std::string(name) + "' (known: " + known + ")");
+}
+
+}  // namespace dynchan::sim

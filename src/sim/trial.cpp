@@ -1,0 +1,337 @@
+// SPDX-License-Identifier: MIT
+#include "dynchan/sim/trial.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace dynchan::sim {
+
+DatasetCrowd::DatasetCrowd(Dataset dataset) : dataset_(std::move(dataset)) {}
+
+void DatasetCrowd::observe(double t_s, std::vector<Pedestrian>& out) const {
+  dataset_.observe(wrap_time(dataset_, t_s), out);
+}
+
+SyntheticCrowdSource::SyntheticCrowdSource(const SyntheticCrowdConfig& config, std::uint64_t seed)
+    : crowd_(config, seed) {}
+
+void SyntheticCrowdSource::observe(double t_s, std::vector<Pedestrian>& out) const {
+  out = crowd_.observe(std::clamp(t_s, 0.0, crowd_.config().duration_s));
+}
+
+std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_s, std::uint64_t seed) {
+  if (!(interval_s > 0.0) || !std::isfinite(interval_s)) {
+    throw std::invalid_argument("start interval must be a finite number > 0");
+  }
+  const Workspace w = crowd.workspace();
+  const Vec2 mid = (w.min + w.max) * 0.5;
+  // The four boundary midpoints, each to its antipode: left->right, bottom->top, right->left, top->bottom.
+  const std::array<std::pair<Vec2, Vec2>, 4> tasks{{{{w.min.x, mid.y}, {w.max.x, mid.y}},
+                                                    {{mid.x, w.min.y}, {mid.x, w.max.y}},
+                                                    {{w.max.x, mid.y}, {w.min.x, mid.y}},
+                                                    {{mid.x, w.max.y}, {mid.x, w.min.y}}}};
+  const double span = crowd.t_last_s() - crowd.t_first_s();
+  std::vector<TrialSpec> specs;
+  for (int k = 0;; ++k) {
+    const double t = crowd.t_first_s() + k * interval_s;
+    if (t >= crowd.t_last_s() && k > 0) break;
+    for (const auto& [start, goal] : tasks) {
+      TrialSpec s;
+      s.index = static_cast<int>(specs.size());
+      s.start_time_s = t;
+      s.start = start;
+      s.goal = goal;
+      s.heading_rad = std::atan2(goal.y - start.y, goal.x - start.x);
+      s.time_limit_s = span;
+      s.seed = seed + static_cast<std::uint64_t>(s.index);
+      specs.push_back(s);
+    }
+    if (span <= 0.0) break;
+  }
+  return specs;
+}
+
+std::vector<TrialSpec> synthetic_schedule(const SyntheticCrowdConfig& config, int count, std::uint64_t seed,
+                                          double warmup_s, double time_limit_s) {
+  if (count < 0) throw std::invalid_argument("trial count must be >= 0");
+  std::vector<TrialSpec> specs;
+  for (int i = 0; i < count; ++i) {
+    SyntheticCrowdConfig geometry_only = config;  // the task depends on the geometry alone
+    geometry_only.duration_s = 0.0;
+    const SyntheticCrowd probe(geometry_only, seed);
+    const CrowdTask task = probe.task(i % 2 == 0 ? CrowdTaskDirection::lower_right_to_upper_left
+                                                 : CrowdTaskDirection::upper_left_to_lower_right);
+    TrialSpec s;
+    s.index = i;
+    s.start_time_s = warmup_s;
+    s.start = task.start;
+    s.goal = task.goal;
+    s.heading_rad = task.heading_rad;
+    s.time_limit_s = time_limit_s;
+    s.seed = seed + static_cast<std::uint64_t>(i);
+    specs.push_back(s);
+  }
+  return specs;
+}
+
+void validate(const SimConfig& c) {
+  const auto check = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("simulation parameter ") + what);
+  };
+  check(std::isfinite(c.control_hz) && c.control_hz > 0.0 && c.control_hz <= 1000.0, "control_hz must be in (0, 1000]");
+  check(std::isfinite(c.goal_tolerance_m) && c.goal_tolerance_m > 0.0, "goal_tolerance_m must be > 0");
+  check(std::isfinite(c.collision_distance_m) && c.collision_distance_m > 0.0, "collision_distance_m must be > 0");
+  check(std::isfinite(c.personal_space_m) && c.personal_space_m > 0.0, "personal_space_m must be > 0");
+  check(!std::isnan(c.sensor_range_m) && c.sensor_range_m > 0.0, "sensor_range_m must be > 0");
+  validate(c.robot);
+  validate(c.pursuit);
+}
+
+std::string_view to_string(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::success:
+      return "success";
+    case Outcome::collision:
+      return "collision";
+    case Outcome::timeout:
+      return "timeout";
+    case Outcome::error:
+      return "error";
+  }
+  return "unknown";
+}
+
+namespace {
+
+bool finite_state(const CarState& s) {
+  return is_finite(s.position) && std::isfinite(s.heading_rad) && std::isfinite(s.speed_mps) &&
+         std::isfinite(s.steering_rad);
+}
+
+bool finite_path(const TimedPath& p) {
+  if (p.points.size() != p.times_s.size() && !p.times_s.empty()) return false;
+  return std::all_of(p.points.begin(), p.points.end(), [](Vec2 v) { return is_finite(v); }) &&
+         std::all_of(p.times_s.begin(), p.times_s.end(), [](double t) { return std::isfinite(t); });
+}
+
+}  // namespace
+
+TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
+                      const StepObserver& observer) {
+  validate(config);
+  TrialResult r;
+  r.spec = spec;
+  planner.reset(spec.seed);
+  const double dt = 1.0 / config.control_hz;
+  const int max_cycles = static_cast<int>(std::ceil(spec.time_limit_s / dt));
+  CarState state;
+  state.position = spec.start;
+  state.heading_rad = spec.heading_rad;
+  std::vector<Pedestrian> present;
+  std::vector<Pedestrian> sensed;
+  double peds_sum = 0.0;
+  double plan_sum = 0.0;
+  std::optional<double> progress;
+  const auto finish = [&](Outcome o, int cycle, std::string reason = {}) {
+    r.outcome = o;
+    r.reason = std::move(reason);
+    r.travel_time_s = cycle * dt;
+  };
+  int cycle = 0;
+  for (;; ++cycle) {
+    const double t = cycle * dt;
+    crowd.observe(spec.start_time_s + t, present);
+    // Score this instant: closeness to everyone present (sensed or not).
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Pedestrian& p : present) nearest = std::min(nearest, distance(p.position, state.position));
+    r.min_distance_m = std::min(r.min_distance_m, nearest);
+    if (nearest < config.collision_distance_m) {
+      finish(Outcome::collision, cycle, "pedestrian within " + std::to_string(nearest) + " m");
+      break;
+    }
+    if (distance(state.position, spec.goal) <= config.goal_tolerance_m) {
+      finish(Outcome::success, cycle);
+      break;
+    }
+    if (cycle >= max_cycles) {
+      finish(Outcome::timeout, cycle);
+      break;
+    }
+    if (nearest < config.personal_space_m) r.personal_space_s += dt;
+
+    sensed.clear();
+    for (const Pedestrian& p : present) {
+      if (distance(p.position, state.position) <= config.sensor_range_m) sensed.push_back(p);
+    }
+    Observation obs{t, state, config.robot, spec.goal, sensed, crowd.workspace()};
+    Decision decision;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      decision = planner.decide(obs);
+    } catch (const std::exception& e) {
+      finish(Outcome::error, cycle, std::string("planner failed: ") + e.what());
+      break;
+    }
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    r.plan_times_us.push_back(us);
+    plan_sum += us;
+    r.plan_time_max_us = std::max(r.plan_time_max_us, us);
+    peds_sum += static_cast<double>(sensed.size());
+    r.peds_per_cycle.push_back(static_cast<int>(sensed.size()));
+    ++r.cycles;
+    if (!decision.ok) ++r.no_solution_cycles;
+    if (observer) observer(StepRecord{t, &state, present, sensed, &decision, &planner});
+
+    Command command = decision.command;
+    try {
+      if (decision.kind == Decision::Kind::path) {
+        if (!finite_path(decision.path)) throw std::runtime_error("planner returned a non-finite path");
+        // A new path every cycle: project afresh (the progress hint is only valid on one path).
+        const PursuitResult pr = pure_pursuit(state, decision.path, config.robot, config.pursuit);
+        command = pr.command;
+        progress = pr.progress_m;
+      }
+      if (std::isnan(command.speed_mps) || std::isnan(command.steering_rad)) {
+        throw std::runtime_error("planner returned a NaN command");
+      }
+      const Vec2 before = state.position;
+      state = step(state, command, config.robot, dt);
+      if (!finite_state(state)) throw std::runtime_error("robot state became non-finite");
+      r.path_length_m += distance(before, state.position);
+    } catch (const std::exception& e) {
+      finish(Outcome::error, cycle, e.what());
+      break;
+    }
+  }
+  (void)progress;
+  if (r.cycles > 0) {
+    r.plan_time_mean_us = plan_sum / r.cycles;
+    r.peds_mean = peds_sum / r.cycles;
+  }
+  if (!std::isfinite(r.min_distance_m)) r.min_distance_m = -1.0;  // nobody was ever present
+  if (r.outcome == Outcome::success) {
+    const double straight = distance(spec.start, spec.goal);
+    r.spl = straight / std::max(straight, r.path_length_m);
+  }
+  return r;
+}
+
+std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const CrowdFactory& crowds,
+                                    const PlannerFactory& planners, const SimConfig& config, int jobs,
+                                    const std::function<void(int, int)>& progress) {
+  validate(config);
+  std::vector<TrialResult> results(specs.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  std::mutex error_mutex;
+  std::string first_error;
+  const auto worker = [&]() {
+    for (std::size_t i = next++; i < specs.size(); i = next++) {
+      try {
+        const auto crowd = crowds(specs[i]);
+        const auto planner = planners();
+        results[i] = run_trial(*crowd, *planner, specs[i], config);
+      } catch (const std::exception& e) {
+        // A trial that cannot even start is recorded as an error; the others go on.
+        results[i] = TrialResult{};
+        results[i].spec = specs[i];
+        results[i].outcome = Outcome::error;
+        results[i].reason = e.what();
+        results[i].min_distance_m = -1.0;
+      }
+      const int d = ++done;
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(d, static_cast<int>(specs.size()));
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(specs.size())));
+  std::vector<std::thread> threads;
+  for (int j = 1; j < n; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  return results;
+}
+
+namespace {
+
+struct Moments {
+  double sum = 0.0, sum_sq = 0.0;
+  std::size_t n = 0;
+  void add(double x) {
+    sum += x;
+    sum_sq += x * x;
+    ++n;
+  }
+  [[nodiscard]] double mean() const { return n > 0 ? sum / static_cast<double>(n) : 0.0; }
+  [[nodiscard]] double std() const {
+    if (n == 0) return 0.0;
+    const double m = mean();
+    return std::sqrt(std::max(0.0, sum_sq / static_cast<double>(n) - m * m));
+  }
+};
+
+}  // namespace
+
+Summary summarize(const std::vector<TrialResult>& results) {
+  Summary s;
+  s.trials = static_cast<int>(results.size());
+  if (results.empty()) return s;
+  Moments travel, spl, min_d, personal, plan, peds;
+  std::vector<double> all_plan;
+  int success = 0, collision = 0, timeout = 0, error = 0;
+  for (const TrialResult& r : results) {
+    switch (r.outcome) {
+      case Outcome::success:
+        ++success;
+        travel.add(r.travel_time_s);
+        break;
+      case Outcome::collision:
+        ++collision;
+        break;
+      case Outcome::timeout:
+        ++timeout;
+        break;
+      case Outcome::error:
+        ++error;
+        break;
+    }
+    spl.add(r.spl);
+    if (r.min_distance_m >= 0.0) min_d.add(r.min_distance_m);
+    personal.add(r.personal_space_s);
+    for (double us : r.plan_times_us) {
+      plan.add(us);
+      all_plan.push_back(us);
+    }
+    for (int k : r.peds_per_cycle) peds.add(k);
+  }
+  const double n = static_cast<double>(results.size());
+  s.success_rate = success / n;
+  s.collision_rate = collision / n;
+  s.timeout_rate = timeout / n;
+  s.error_rate = error / n;
+  s.travel_time_mean_s = travel.mean();
+  s.travel_time_std_s = travel.std();
+  s.spl_mean = spl.mean();
+  s.min_distance_mean_m = min_d.mean();
+  s.personal_space_mean_s = personal.mean();
+  s.plan_time_mean_us = plan.mean();
+  s.plan_time_std_us = plan.std();
+  if (!all_plan.empty()) {
+    const std::size_t k = std::min(all_plan.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(all_plan.size())));
+    std::nth_element(all_plan.begin(), all_plan.begin() + static_cast<std::ptrdiff_t>(k), all_plan.end());
+    s.plan_time_p99_us = all_plan[k];
+  }
+  s.peds_per_frame_mean = peds.mean();
+  s.peds_per_frame_std = peds.std();
+  return s;
+}
+
+}  // namespace dynchan::sim

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+// Seeded property tests of plan() on random crowds (DYNCHAN_TEST_SEED, DYNCHAN_TEST_COUNT), each
+// failure printing the scene as `dynchan plan` JSON.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "dynchan/plan.hpp"
+#include "testkit/reference_path.hpp"
+#include "testkit/testkit.hpp"
+
+namespace dynchan {
+namespace {
+
+const Vec2& vertex_position(const PlanResult& r, PedId id) {
+  for (const ChannelVertex& v : r.vertices) {
+    if (v.id == id) return v.position;
+  }
+  throw std::logic_error("no vertex with that id");
+}
+
+// Index along the path (fractional, over sample_path points) where the segment [a, b] is crossed
+// first, or -1.
+double first_crossing(const std::vector<Vec2>& pts, Vec2 a, Vec2 b) {
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const Vec2 p = pts[i - 1], q = pts[i];
+    const double d1 = cross(b - a, p - a), d2 = cross(b - a, q - a);
+    const double d3 = cross(q - p, a - p), d4 = cross(q - p, b - p);
+    if (((d1 <= 0 && d2 >= 0) || (d1 >= 0 && d2 <= 0)) && ((d3 <= 0 && d4 >= 0) || (d3 >= 0 && d4 <= 0)) &&
+        !(d1 == 0 && d2 == 0)) {
+      const double s = d1 / (d1 - d2);
+      return static_cast<double>(i - 1) + (std::isfinite(s) ? s : 0.0);
+    }
+  }
+  return -1.0;
+}
+
+TEST(PlanProperties, PathsRunStartToGoalThroughTheGatesInOrderAndKeepTheirCircles) {
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = testkit::test_count(400);
+  int planned = 0;
+  for (int k = 0; k < count; ++k) {
+    CrowdSpec spec;
+    spec.pedestrians = 3 + k % 80;
+    spec.density_per_m2 = 0.03 + 0.02 * (k % 6);
+    spec.speed_mps = k % 3 == 0 ? 0.0 : 1.3;
+    spec.workspace = k % 4 != 0;
+    const Scene scene = random_crowd(spec, seed + 104729u * static_cast<std::uint64_t>(k));
+    const PlanResult r = plan(scene);
+    SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(k) + ": " + testkit::describe(scene));
+    if (r.status != PlanStatus::ok) {
+      EXPECT_FALSE(r.reason.empty());
+      EXPECT_TRUE(r.local_free_circle.has_value());
+      continue;
+    }
+    ++planned;
+    const auto& pts = r.path.points;
+    ASSERT_GE(pts.size(), 2u);
+    EXPECT_LE(distance(pts.front(), scene.robot.position), 1e-9);
+    EXPECT_LE(distance(pts.back(), scene.goal), 1e-9);
+    ASSERT_EQ(pts.size(), r.path.times_s.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      ASSERT_TRUE(is_finite(pts[i]) && std::isfinite(r.path.times_s[i]));
+      if (i > 0) {
+        ASSERT_GE(r.path.times_s[i], r.path.times_s[i - 1]);
+        ASSERT_LE(distance(pts[i], pts[i - 1]), PlannerConfig{}.sample_step_m + 1e-9);
+      }
+    }
+    // Every gate is crossed, in order.
+    ASSERT_EQ(r.gates.size() + 1, r.channel.size());
+    double last = -1.0;
+    for (const GateCrossing& g : r.gates) {
+      const double at = first_crossing(pts, vertex_position(r, g.a), vertex_position(r, g.b));
+      ASSERT_GE(at, 0.0) << "gate " << g.a.value << "-" << g.b.value << " is not crossed";
+      ASSERT_GE(at, last - 1e-9) << "gate " << g.a.value << "-" << g.b.value << " crossed out of order";
+      last = at;
+      if (g.checked) EXPECT_TRUE(g.feasible.contains(g.eta_s));
+    }
+    // Every gate end's circle is kept.
+    for (std::size_t v = 0; v < r.circles.size(); ++v) {
+      const Circle& c = r.circles[v];
+      if (c.radius <= 0.0) continue;
+      for (const Vec2& p : pts) {
+        ASSERT_GE(distance(p, c.center), c.radius - 1e-6) << "circle of vertex " << r.vertices[v].id.value;
+      }
+    }
+    EXPECT_NEAR(r.path.length_m, r.funnel.length_m, 1e-9);
+    EXPECT_GE(r.path.length_m, distance(scene.robot.position, scene.goal) - 1e-9);
+  }
+  EXPECT_GT(planned, count / 3) << "most random crowds of this density have a channel";
+}
+
+TEST(PlanProperties, IsDeterministic) {
+  CrowdSpec spec;
+  spec.pedestrians = 60;
+  const Scene scene = random_crowd(spec, testkit::test_seed());
+  const PlanResult a = plan(scene);
+  const PlanResult b = plan(scene);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.channel, b.channel);
+  EXPECT_EQ(a.path.points, b.path.points);
+  EXPECT_EQ(a.path.times_s, b.path.times_s);
+}
+
+// Static crowds, every gate checked: the channel's path is compared with the globally shortest
+// path among the pedestrians' circles (a gate narrower than D_thresh is a wall, which the circles of
+// radius D_thresh / 2 already close).
+TEST(PlanProperties, StaticCrowdPathsAreNearTheBruteForceShortestPath) {
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = testkit::test_count(1000);
+  PlannerConfig config;
+  config.horizon_s = kInfinity;
+  std::vector<double> ratios;
+  int skipped = 0;
+  for (int k = 0; ratios.size() < static_cast<std::size_t>(count) && k < 20 * count; ++k) {
+    CrowdSpec spec;
+    spec.pedestrians = 4 + k % 22;
+    spec.density_per_m2 = 0.02 + 0.01 * (k % 5);
+    spec.speed_mps = 0.0;
+    const Scene scene = random_crowd(spec, seed + 15485863u * static_cast<std::uint64_t>(k));
+    std::vector<Circle> disks;
+    for (const Pedestrian& p : scene.pedestrians) disks.push_back({p.position, config.r_base()});
+    const bool ends_free = std::all_of(disks.begin(), disks.end(), [&](const Circle& c) {
+      return distance(c.center, scene.robot.position) > c.radius && distance(c.center, scene.goal) > c.radius;
+    });
+    if (!ends_free) {
+      ++skipped;
+      continue;
+    }
+    const double reference = testkit::reference_shortest_path(scene.robot.position, scene.goal, disks);
+    const PlanResult r = plan(scene, config);
+    SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(k) + ": " + testkit::describe(scene));
+    ASSERT_EQ(r.status == PlanStatus::ok, std::isfinite(reference))
+        << "planner: " << to_string(r.status) << " " << r.reason << "; reference " << reference;
+    if (r.status != PlanStatus::ok) continue;
+    ASSERT_GE(r.path.length_m, reference - 1e-6) << "shorter than the shortest path: it cuts a circle";
+    ratios.push_back(r.path.length_m / reference);
+  }
+  ASSERT_EQ(ratios.size(), static_cast<std::size_t>(count));
+  std::sort(ratios.begin(), ratios.end());
+  const double median = ratios[ratios.size() / 2];
+  std::cout << "static crowds: " << ratios.size() << " compared (" << skipped
+            << " skipped with start or goal inside a circle), median ratio " << median << ", worst "
+            << ratios.back() << "\n";
+  EXPECT_LE(median, 1.01);
+  EXPECT_LE(ratios.back(), 1.10);
+}
+
+}  // namespace
+}  // namespace dynchan

@@ -1,0 +1,249 @@
+// SPDX-License-Identifier: MIT
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "dynchan/sim/trial.hpp"
+#include "testkit/testkit.hpp"
+
+namespace dynchan::sim {
+namespace {
+
+// Pedestrians moving linearly forever, in a given workspace.
+class LinearCrowd final : public CrowdSource {
+ public:
+  LinearCrowd(std::vector<Pedestrian> peds, Workspace w) : peds_(std::move(peds)), w_(w) {}
+  [[nodiscard]] std::string name() const override { return "linear"; }
+  [[nodiscard]] Workspace workspace() const override { return w_; }
+  [[nodiscard]] double t_first_s() const override { return 0.0; }
+  [[nodiscard]] double t_last_s() const override { return 100.0; }
+  void observe(double t, std::vector<Pedestrian>& out) const override {
+    out.clear();
+    for (Pedestrian p : peds_) {
+      p.position += p.velocity * t;
+      out.push_back(p);
+    }
+  }
+
+ private:
+  std::vector<Pedestrian> peds_;
+  Workspace w_;
+};
+
+// Always stands still.
+class StopPlanner final : public Planner {
+ public:
+  [[nodiscard]] std::string_view name() const override { return "stop"; }
+  [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
+  void reset(std::uint64_t) override {}
+  Decision decide(const Observation&) override { return Decision{}; }
+};
+
+// Throws on the third cycle.
+class ThrowingPlanner final : public Planner {
+ public:
+  [[nodiscard]] std::string_view name() const override { return "throws"; }
+  [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
+  void reset(std::uint64_t) override { calls_ = 0; }
+  Decision decide(const Observation&) override {
+    if (++calls_ == 3) throw std::runtime_error("boom");
+    return Decision{};
+  }
+
+ private:
+  int calls_ = 0;
+};
+
+TrialSpec task(Vec2 start, Vec2 goal, double limit_s) {
+  TrialSpec s;
+  s.start = start;
+  s.goal = goal;
+  s.heading_rad = std::atan2(goal.y - start.y, goal.x - start.x);
+  s.time_limit_s = limit_s;
+  return s;
+}
+
+TEST(Trial, RobotDrivesThroughAStaticCorridorOfPedestriansToTheGoal) {
+  std::vector<Pedestrian> peds;
+  int id = 0;
+  for (double x = 2.0; x <= 18.0; x += 1.0) {
+    peds.push_back({PedId{id++}, {x, 7.0}, {}});
+    peds.push_back({PedId{id++}, {x, 13.0}, {}});
+  }
+  const LinearCrowd crowd(peds, {{0, 0}, {20, 20}});
+  DynamicChannelPlanner planner;
+  const TrialResult r = run_trial(crowd, planner, task({0, 10}, {20, 10}, 60), SimConfig{});
+  EXPECT_EQ(r.outcome, Outcome::success) << r.reason;
+  EXPECT_GT(r.min_distance_m, 2.0);
+  EXPECT_NEAR(r.path_length_m, 20.0, 1.0);
+  EXPECT_GT(r.spl, 0.9);
+  EXPECT_GT(r.travel_time_s, 20.0 / 1.2);
+  EXPECT_LT(r.travel_time_s, 30.0);
+  EXPECT_EQ(r.no_solution_cycles, 0);
+  EXPECT_GT(r.peds_mean, 30.0);
+}
+
+TEST(Trial, RobotFacingAClosedWallOfPedestriansStopsWithoutColliding) {
+  // A closed ring of static pedestrians 1 m apart around the goal: no channel once the gates are checked.
+  std::vector<Pedestrian> peds;
+  for (int i = 0; i < 25; ++i) {
+    const double a = 2 * M_PI * i / 25;
+    peds.push_back({PedId{i}, {15 + 4 * std::cos(a), 10 + 4 * std::sin(a)}, {}});
+  }
+  const LinearCrowd crowd(peds, {{0, 0}, {20, 20}});
+  DynamicChannelPlanner planner;
+  const TrialResult r = run_trial(crowd, planner, task({0, 10}, {15, 10}, 40), SimConfig{});
+  EXPECT_EQ(r.outcome, Outcome::timeout) << r.reason;
+  EXPECT_GE(r.min_distance_m, 1.0);
+  EXPECT_GT(r.no_solution_cycles, 0);
+}
+
+TEST(Trial, APedestrianWalkingIntoTheRobotIsACollision) {
+  const LinearCrowd crowd({{PedId{1}, {10, 5}, {-1.0, 0}}}, {{0, 0}, {20, 10}});
+  StopPlanner planner;
+  const TrialResult r = run_trial(crowd, planner, task({3, 5}, {18, 5}, 30), SimConfig{});
+  EXPECT_EQ(r.outcome, Outcome::collision);
+  // Centres 1 m apart after 6 s of walking: detected at the first cycle after.
+  EXPECT_NEAR(r.travel_time_s, 6.0, 0.11);
+  EXPECT_LT(r.min_distance_m, 1.0);
+}
+
+TEST(Trial, AStandingRobotTimesOutAfterTheTimeLimit) {
+  const LinearCrowd crowd({}, {{0, 0}, {20, 10}});
+  StopPlanner planner;
+  const TrialResult r = run_trial(crowd, planner, task({3, 5}, {18, 5}, 7.5), SimConfig{});
+  EXPECT_EQ(r.outcome, Outcome::timeout);
+  EXPECT_NEAR(r.travel_time_s, 7.5, 1e-9);
+  EXPECT_EQ(r.path_length_m, 0.0);
+  EXPECT_EQ(r.spl, 0.0);
+  EXPECT_EQ(r.min_distance_m, -1.0) << "nobody was ever present";
+}
+
+TEST(Trial, APlannerThatThrowsEndsItsTrialAsAnError) {
+  const LinearCrowd crowd({}, {{0, 0}, {20, 10}});
+  ThrowingPlanner planner;
+  const TrialResult r = run_trial(crowd, planner, task({3, 5}, {18, 5}, 10), SimConfig{});
+  EXPECT_EQ(r.outcome, Outcome::error);
+  EXPECT_NE(r.reason.find("boom"), std::string::npos);
+}
+
+TEST(Trial, SensorRangeLimitsWhatThePlannerSees) {
+  std::vector<Pedestrian> peds{{PedId{1}, {5, 5}, {}}, {PedId{2}, {15, 5}, {}}};
+  const LinearCrowd crowd(peds, {{0, 0}, {20, 10}});
+  SimConfig config;
+  config.sensor_range_m = 4.0;
+  StopPlanner planner;
+  const TrialResult r = run_trial(crowd, planner, task({2, 5}, {18, 5}, 1), config);
+  EXPECT_DOUBLE_EQ(r.peds_mean, 1.0);
+}
+
+TEST(Schedule, PaperScheduleHasFourTrialsEveryIntervalFromBoundaryMidpoints) {
+  const LinearCrowd crowd({}, {{0, 0}, {20, 10}});  // timeline 0..100 s
+  const auto specs = paper_schedule(crowd, 3.0);
+  ASSERT_EQ(specs.size(), 4u * 34u);  // t = 0, 3, ..., 99
+  EXPECT_EQ(specs[0].start, (Vec2{0, 5}));
+  EXPECT_EQ(specs[0].goal, (Vec2{20, 5}));
+  EXPECT_EQ(specs[1].start, (Vec2{10, 0}));
+  EXPECT_EQ(specs[2].start, (Vec2{20, 5}));
+  EXPECT_EQ(specs[3].goal, (Vec2{10, 0}));
+  EXPECT_EQ(specs[4].start_time_s, 3.0);
+  EXPECT_DOUBLE_EQ(specs[0].time_limit_s, 100.0);
+  EXPECT_THROW(paper_schedule(crowd, 0.0), std::invalid_argument);
+}
+
+std::filesystem::path data_dir() {
+  if (const char* d = std::getenv("DYNCHAN_DATA")) return d;
+  const char* src = std::getenv("DYNCHAN_SOURCE_DIR");
+  return std::filesystem::path(src != nullptr ? src : ".") / ".." / "shared" / "datasets";
+}
+
+TEST(Schedule, PaperScheduleCountsOnTheFiveDatasets) {
+  // Four trials every 3 s over each set's span (the paper's own counts are not recoverable from
+  // its text, see the datasets README). UCY spans run from the first to the last control point:
+  // ucy_univ 216.16 s, ucy_zara01 360.56 s, ucy_zara02 420.48 s.
+  const std::vector<std::pair<std::string, std::size_t>> expected{
+      {"eth_univ", 1032}, {"eth_hotel", 964}, {"ucy_univ", 292}, {"ucy_zara01", 484}, {"ucy_zara02", 564}};
+  for (const auto& [name, count] : expected) {
+    const DatasetCrowd crowd(load_dataset(data_dir() / name));
+    EXPECT_EQ(paper_schedule(crowd).size(), count) << name;
+  }
+}
+
+TEST(Trials, ParallelRunGivesTheSameResultsAsASerialRun) {
+  const auto crowd = std::make_shared<DatasetCrowd>(load_dataset(data_dir() / "ucy_zara01"));
+  auto specs = paper_schedule(*crowd);
+  specs.resize(8);
+  for (auto& s : specs) s.time_limit_s = 40.0;
+  const CrowdFactory crowds = [&](const TrialSpec&) { return crowd; };
+  const PlannerFactory planners = [] { return make_planner("dc"); };
+  const auto serial = run_trials(specs, crowds, planners, SimConfig{}, 1);
+  const auto parallel = run_trials(specs, crowds, planners, SimConfig{}, 2);
+  const auto again = run_trials(specs, crowds, planners, SimConfig{}, 1);
+  ASSERT_EQ(serial.size(), parallel.size());
+  for (std::size_t i = 0; i < serial.size(); ++i) {
+    for (const auto* other : {&parallel[i], &again[i]}) {
+      EXPECT_EQ(serial[i].outcome, other->outcome) << "trial " << i;
+      EXPECT_EQ(serial[i].travel_time_s, other->travel_time_s) << "trial " << i;
+      EXPECT_EQ(serial[i].path_length_m, other->path_length_m) << "trial " << i;
+      EXPECT_EQ(serial[i].min_distance_m, other->min_distance_m) << "trial " << i;
+      EXPECT_EQ(serial[i].peds_per_cycle, other->peds_per_cycle) << "trial " << i;
+    }
+  }
+}
+
+TEST(Trials, SyntheticTrialsAreSeededAndDeterministic) {
+  SyntheticCrowdConfig cc;
+  cc.duration_s = 30.0 + 60.0 + 1.0;
+  const auto specs = synthetic_schedule(cc, 4, 42, 30.0, 60.0);
+  ASSERT_EQ(specs.size(), 4u);
+  EXPECT_NE(specs[0].start, specs[1].start) << "the two diagonals alternate";
+  const CrowdFactory crowds = [&](const TrialSpec& s) { return std::make_shared<SyntheticCrowdSource>(cc, s.seed); };
+  const PlannerFactory planners = [] { return make_planner("dc"); };
+  const auto a = run_trials(specs, crowds, planners, SimConfig{}, 2);
+  const auto b = run_trials(specs, crowds, planners, SimConfig{}, 1);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].outcome, b[i].outcome);
+    EXPECT_EQ(a[i].path_length_m, b[i].path_length_m);
+  }
+}
+
+TEST(Summary, RatesAndMeansOverTrials) {
+  std::vector<TrialResult> rs(4);
+  rs[0].outcome = Outcome::success;
+  rs[0].travel_time_s = 10;
+  rs[0].spl = 0.9;
+  rs[1].outcome = Outcome::success;
+  rs[1].travel_time_s = 20;
+  rs[1].spl = 0.7;
+  rs[2].outcome = Outcome::collision;
+  rs[3].outcome = Outcome::timeout;
+  rs[0].plan_times_us = {1, 2, 3};
+  rs[0].peds_per_cycle = {4, 6, 8};
+  const Summary s = summarize(rs);
+  EXPECT_EQ(s.trials, 4);
+  EXPECT_DOUBLE_EQ(s.success_rate, 0.5);
+  EXPECT_DOUBLE_EQ(s.collision_rate, 0.25);
+  EXPECT_DOUBLE_EQ(s.timeout_rate, 0.25);
+  EXPECT_DOUBLE_EQ(s.travel_time_mean_s, 15.0);
+  EXPECT_DOUBLE_EQ(s.travel_time_std_s, 5.0);
+  EXPECT_DOUBLE_EQ(s.spl_mean, 0.4);
+  EXPECT_DOUBLE_EQ(s.plan_time_mean_us, 2.0);
+  EXPECT_DOUBLE_EQ(s.peds_per_frame_mean, 6.0);
+}
+
+TEST(MakePlanner, RejectsUnknownNamesAndParameters) {
+  EXPECT_THROW(make_planner("nope"), std::invalid_argument);
+  const std::vector<NamedParam> bad{{"no_such_param", 1.0}};
+  EXPECT_THROW(make_planner("dc", bad), std::invalid_argument);
+  const std::vector<NamedParam> out_of_range{{"v_max", -1.0}};
+  EXPECT_THROW(make_planner("dc", out_of_range), std::invalid_argument);
+  const std::vector<NamedParam> ok{{"horizon_s", 5.0}};
+  const auto p = make_planner("dc", ok);
+  bool found = false;
+  for (const auto& [k, v] : p->params()) found = found || (k == "horizon_s" && v == 5.0);
+  EXPECT_TRUE(found);
+}
+
+}  // namespace
+}  // namespace dynchan::sim
