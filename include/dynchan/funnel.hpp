@@ -41,18 +41,22 @@ struct FunnelPath {
 };
 
 /// Shrinks circles (never grows them) so that a funnel path exists and has no NaN: start and goal
-/// lie outside every circle, the two circles of every portal do not overlap, and no circle swallows
-/// a neighbour on the same side. Radii stay >= 0.
+/// lie outside every circle, the two circles of every portal do not overlap, no circle swallows
+/// a neighbour on the same side, and in each triangle of the strip (two consecutive portals) the
+/// third circle keeps out of the stretch of the opposite portal between its two circles. Radii
+/// stay >= 0. Throws std::invalid_argument for non-finite input or a portal index out of range.
 void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
                              std::span<const Portal> portals);
 
 /// Shortest path from start to goal that crosses the portals in order, passing each portal's left
 /// circle on its left and its right circle on its right. Requires consistent circles (see above).
-/// With no portals the path is the straight segment.
+/// With no portals the path is the straight segment. Throws std::invalid_argument for non-finite
+/// input, negative radii or a portal index out of range.
 FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
                        std::span<const Portal> portals);
 
 /// Points along the path at most step_m apart, including both ends and every piece's ends.
+/// Throws std::invalid_argument unless step_m > 0 (and the samples would number at most 5e7).
 std::vector<Vec2> sample_path(const FunnelPath& path, double step_m);
 
 }  // namespace dynchan

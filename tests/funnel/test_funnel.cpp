@@ -1,0 +1,813 @@
+// SPDX-License-Identifier: MIT
+// The funnel over circles: hand-computed cases, properties on random channels, and agreement with
+// the brute-force tangent graph on closed random corridors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dynchan/funnel.hpp"
+#include "testkit/reference_path.hpp"
+#include "testkit/testkit.hpp"
+
+namespace dynchan {
+namespace {
+
+using testkit::reference_shortest_path;
+constexpr double kPi = std::numbers::pi;
+
+// ---------------------------------------------------------------------------------------------
+// Random channels.
+
+/// A channel for the funnel, plus the extra obstacles (end caps) that close it for the reference.
+struct Channel {
+  Vec2 start;
+  Vec2 goal;
+  std::vector<Circle> circles;  ///< Funnel circles: the left wall, then the right wall.
+  std::vector<Portal> portals;
+  std::vector<Circle> caps;  ///< Obstacles for the reference only.
+};
+
+std::string describe(const Channel& ch) {
+  std::ostringstream out;
+  out.precision(17);
+  const auto vec = [&](Vec2 v) { out << '{' << v.x << ", " << v.y << '}'; };
+  const auto circles = [&](const std::vector<Circle>& cs) {
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      out << "  [" << i << "] ";
+      vec(cs[i].center);
+      out << " r=" << cs[i].radius << '\n';
+    }
+  };
+  out << "start ";
+  vec(ch.start);
+  out << "\ngoal ";
+  vec(ch.goal);
+  out << "\ncircles:\n";
+  circles(ch.circles);
+  out << "portals (left,right):";
+  for (const Portal& p : ch.portals) out << " (" << p.left << ',' << p.right << ')';
+  out << "\ncaps:\n";
+  circles(ch.caps);
+  return out.str();
+}
+
+std::string describe(const FunnelPath& path) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "path length " << path.length_m << ", " << path.pieces.size() << " pieces:\n";
+  for (const PathPiece& p : path.pieces) {
+    out << (p.kind == PathPiece::Kind::segment ? "  segment " : "  arc ") << '{' << p.from.x << ", "
+        << p.from.y << "} -> {" << p.to.x << ", " << p.to.y << '}';
+    if (p.kind == PathPiece::Kind::arc) {
+      out << " circle " << p.circle << " r=" << p.radius << " sweep=" << p.sweep_rad;
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+struct CorridorSpec {
+  int min_steps = 8;                   ///< Stations are 1 + [min_steps, max_steps] along the centre line.
+  int max_steps = 30;
+  bool closed = true;                  ///< Solid walls and caps at both ends (for the reference).
+  double zero_radius_probability = 0;  ///< Chance that a circle has radius 0 (open walls).
+  double oversize_probability = 0;     ///< Chance of a radius that make_circles_consistent must shrink.
+  double max_turn_rad = 2.4;           ///< Bound on the heading, relative to the first station's.
+};
+
+/// A random bent corridor: a centre line of stations h apart whose heading drifts, a circle on
+/// each side of every station at half-width w, portals zipping the two walls into a triangle
+/// strip, start just before the first portal and goal just after the last. With `closed`, the
+/// radii make each wall solid (neighbours overlap) and caps of overlapping circles close both
+/// ends, so the only way from start to goal runs through the corridor. The circles are already
+/// made consistent. Throws when no valid corridor came out of 200 attempts.
+Channel random_corridor(std::uint64_t seed, const CorridorSpec& spec) {
+  for (int attempt = 0;; ++attempt) {
+    testkit::Random rng(seed * 1000003ULL + static_cast<std::uint64_t>(attempt));
+    const double w = rng.uniform(0.8, 1.1);
+    const double h = 0.4;
+    const int steps = rng.integer(spec.min_steps, spec.max_steps);
+    const double kappa_max = h / (1.3 * w);  // Turning radius >= 1.3 w: walls do not fold.
+    const double heading0 = rng.uniform(-kPi, kPi);
+    std::vector<Vec2> centre{{rng.uniform(-5, 5), rng.uniform(-5, 5)}};
+    std::vector<double> seg_heading;  // Heading of the segment into station i (i >= 1).
+    double rel = 0.0;
+    double kappa = 0.0;
+    for (int i = 1; i <= steps; ++i) {
+      // Piecewise-constant bends, so that corridors make S-curves and U-turns.
+      if (i == 1 || rng.uniform(0, 1) < 0.25) kappa = rng.uniform(-kappa_max, kappa_max);
+      if (std::abs(rel + kappa) > spec.max_turn_rad) kappa = -kappa;
+      rel += kappa;
+      seg_heading.push_back(heading0 + rel);
+      centre.push_back(centre.back() + Vec2{std::cos(heading0 + rel), std::sin(heading0 + rel)} * h);
+    }
+    const int stations = steps + 1;
+    std::vector<Vec2> tangent_dir(static_cast<std::size_t>(stations));
+    for (int i = 0; i < stations; ++i) {
+      const double a = seg_heading[static_cast<std::size_t>(std::max(0, i - 1))];
+      const double b = seg_heading[static_cast<std::size_t>(std::min(steps - 1, i))];
+      tangent_dir[static_cast<std::size_t>(i)] = normalized(Vec2{std::cos(a) + std::cos(b), std::sin(a) + std::sin(b)});
+    }
+    Channel ch;
+    const auto radius = [&]() {
+      if (rng.uniform(0, 1) < spec.zero_radius_probability) return 0.0;
+      if (rng.uniform(0, 1) < spec.oversize_probability) return rng.uniform(0.8, 1.6 * w);
+      return rng.uniform(0.3, 0.6);
+    };
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      for (int i = 0; i < stations; ++i) {
+        const Vec2 n = perp(tangent_dir[static_cast<std::size_t>(i)]);
+        Circle c{centre[static_cast<std::size_t>(i)] + n * (sign * w), radius()};
+        if (spec.closed && i > 0) {
+          const Circle& prev = ch.circles.back();
+          c.radius = std::max(c.radius, distance(c.center, prev.center) - prev.radius + 0.05);
+        }
+        ch.circles.push_back(c);
+      }
+    }
+    const auto left = [&](int i) { return i; };
+    const auto right = [&](int i) { return stations + i; };
+    int i = 0;
+    int j = 0;
+    ch.portals.push_back({left(0), right(0)});
+    while (i < steps || j < steps) {
+      const bool advance_left = j == steps || (i < steps && (i < j || (i == j && rng.uniform(0, 1) < 0.5)));
+      (advance_left ? i : j) += 1;
+      ch.portals.push_back({left(i), right(j)});
+    }
+    const Vec2 t0 = tangent_dir.front();
+    const Vec2 tn = tangent_dir.back();
+    const double r0 = std::max(ch.circles[static_cast<std::size_t>(left(0))].radius,
+                               ch.circles[static_cast<std::size_t>(right(0))].radius);
+    const double rn = std::max(ch.circles[static_cast<std::size_t>(left(steps))].radius,
+                               ch.circles[static_cast<std::size_t>(right(steps))].radius);
+    const double u0 = std::max(0.0, std::min(0.3 * w, w - r0 - 0.05));
+    const double un = std::max(0.0, std::min(0.3 * w, w - rn - 0.05));
+    ch.start = centre.front() - t0 * (0.05 * w) + perp(t0) * rng.uniform(-u0, u0);
+    ch.goal = centre.back() + tn * (0.05 * w) + perp(tn) * rng.uniform(-un, un);
+    if (spec.closed) {
+      constexpr int kCap = 6;
+      const double r_cap = 0.65 * 2.0 * w * std::sin(kPi / (2 * kCap));
+      for (int k = 1; k < kCap; ++k) {
+        const double phi = k * kPi / kCap;
+        ch.caps.push_back({centre.front() + (perp(t0) * std::cos(phi) - t0 * std::sin(phi)) * w, r_cap});
+        ch.caps.push_back({centre.back() + (perp(tn) * std::cos(phi) + tn * std::sin(phi)) * w, r_cap});
+      }
+    }
+    make_circles_consistent(ch.start, ch.goal, ch.circles, ch.portals);
+
+    // Reject corridors that fold onto themselves: no left circle may touch a right circle, caps
+    // may only touch the walls near their own end, walls must stay solid, and start and goal
+    // must be clear of the caps.
+    bool ok = true;
+    for (int a = 0; a < stations && ok; ++a) {
+      for (int b = 0; b < stations && ok; ++b) {
+        const Circle& l = ch.circles[static_cast<std::size_t>(left(a))];
+        const Circle& r = ch.circles[static_cast<std::size_t>(right(b))];
+        ok = distance(l.center, r.center) > l.radius + r.radius + 0.05;
+      }
+    }
+    // No circle reaches into a triangle of the strip far from its own station (a fold: the
+    // funnel, rightly, knows only the circles of the portals it crosses).
+    const auto station = [&](int c) { return c < stations ? c : c - stations; };
+    for (std::size_t k = 0; k + 1 < ch.portals.size() && ok; ++k) {
+      const int a = ch.portals[k].left;
+      const int b = ch.portals[k].right;
+      const int c = ch.portals[k + 1].left != a ? ch.portals[k + 1].left : ch.portals[k + 1].right;
+      const Vec2 pa = ch.circles[static_cast<std::size_t>(a)].center;
+      const Vec2 pb = ch.circles[static_cast<std::size_t>(b)].center;
+      const Vec2 pc = ch.circles[static_cast<std::size_t>(c)].center;
+      const double orient = cross(pb - pa, pc - pa);
+      for (int m = 0; m < 2 * stations && ok; ++m) {
+        const int gap = std::min({std::abs(station(m) - station(a)), std::abs(station(m) - station(b)),
+                                  std::abs(station(m) - station(c))});
+        if (gap < 6) continue;
+        const Circle& circle = ch.circles[static_cast<std::size_t>(m)];
+        const Vec2 q = circle.center;
+        const bool inside = cross(pb - pa, q - pa) * orient >= 0 && cross(pc - pb, q - pb) * orient >= 0 &&
+                            cross(pa - pc, q - pc) * orient >= 0;
+        const double d = std::min({distance_to_segment(q, pa, pb), distance_to_segment(q, pb, pc),
+                                   distance_to_segment(q, pc, pa)});
+        ok = !inside && d > circle.radius;
+      }
+    }
+    if (spec.closed) {
+      for (int side = 0; side < 2 && ok; ++side) {
+        for (int a = 1; a < stations && ok; ++a) {
+          const Circle& p = ch.circles[static_cast<std::size_t>(side * stations + a - 1)];
+          const Circle& q = ch.circles[static_cast<std::size_t>(side * stations + a)];
+          ok = distance(p.center, q.center) < p.radius + q.radius - 0.02;
+        }
+      }
+      for (std::size_t k = 0; k < ch.caps.size() && ok; ++k) {
+        const Circle& cap = ch.caps[k];
+        const bool at_start = k % 2 == 0;
+        ok = distance(cap.center, ch.start) > cap.radius + 0.05 && distance(cap.center, ch.goal) > cap.radius + 0.05;
+        for (int a = 0; a < stations && ok; ++a) {
+          const int station_gap = at_start ? a : steps - a;
+          if (station_gap <= 1) continue;
+          for (int side = 0; side < 2 && ok; ++side) {
+            const Circle& c = ch.circles[static_cast<std::size_t>(side * stations + a)];
+            ok = distance(cap.center, c.center) > cap.radius + c.radius + 0.05;
+          }
+        }
+        for (std::size_t m = 0; m < ch.caps.size() && ok; ++m) {
+          if (m % 2 != k % 2) ok = distance(cap.center, ch.caps[m].center) > 2 * cap.radius + 0.05;
+        }
+      }
+    }
+    if (ok) return ch;
+    if (attempt > 200) throw std::runtime_error("random_corridor: no valid corridor for seed " + std::to_string(seed));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checks of a path.
+
+/// The arc length along the path of its first point on the segment [a, b], if any.
+std::optional<double> first_crossing(const FunnelPath& path, Vec2 a, Vec2 b) {
+  constexpr double kEps = 1e-12;
+  double before = 0.0;
+  const Vec2 d = b - a;
+  for (const PathPiece& p : path.pieces) {
+    const double len = p.length();
+    std::optional<double> best;
+    if (p.kind == PathPiece::Kind::segment) {
+      const Vec2 e = p.to - p.from;
+      const double denom = cross(e, d);
+      if (std::abs(denom) > kEps * std::max(1.0, norm(e) * norm(d))) {
+        const double t = cross(a - p.from, d) / denom;
+        const double u = cross(a - p.from, e) / denom;
+        if (t >= -1e-9 && t <= 1 + 1e-9 && u >= -1e-9 && u <= 1 + 1e-9) best = std::clamp(t, 0.0, 1.0) * len;
+      }
+    } else {
+      const Vec2 f = a - p.center;
+      const double qa = dot(d, d);
+      const double qb = 2 * dot(f, d);
+      const double qc = dot(f, f) - p.radius * p.radius;
+      const double disc = qb * qb - 4 * qa * qc;
+      if (qa > 0 && disc >= -1e-9 * std::max(1.0, qb * qb)) {
+        const double root = std::sqrt(std::max(0.0, disc));
+        for (double u : {(-qb - root) / (2 * qa), (-qb + root) / (2 * qa)}) {
+          if (u < -1e-9 || u > 1 + 1e-9) continue;
+          const Vec2 x = a + d * u - p.center;
+          const Vec2 r0 = p.from - p.center;
+          const double sign = p.sweep_rad > 0 ? 1.0 : -1.0;
+          double phi = std::atan2(sign * cross(r0, x), dot(r0, x));
+          if (phi < -1e-9) phi += 2 * kPi;
+          phi = std::max(phi, 0.0);
+          if (phi <= std::abs(p.sweep_rad) + 1e-9) {
+            const double s = std::min(phi * p.radius, len);
+            if (!best || s < *best) best = s;
+          }
+        }
+      }
+    }
+    if (best) return before + *best;
+    before += len;
+  }
+  return std::nullopt;
+}
+
+/// Every property the funnel promises on one channel; returns a description of the first
+/// violation, or an empty string.
+std::string check_path_properties(const Channel& ch, const FunnelPath& path) {
+  std::ostringstream err;
+  err.precision(17);
+  if (path.pieces.empty()) return "no pieces";
+  if (!(path.pieces.front().from == ch.start)) return "does not start at start";
+  if (!(path.pieces.back().to == ch.goal)) return "does not end at goal";
+  double sum = 0.0;
+  for (std::size_t k = 0; k < path.pieces.size(); ++k) {
+    const PathPiece& p = path.pieces[k];
+    if (!is_finite(p.from) || !is_finite(p.to) || !std::isfinite(p.length())) {
+      err << "piece " << k << " is not finite";
+      return err.str();
+    }
+    if (k > 0 && distance(path.pieces[k - 1].to, p.from) > 1e-12) {
+      err << "piece " << k << " does not start where piece " << k - 1 << " ends";
+      return err.str();
+    }
+    if (p.kind == PathPiece::Kind::arc) {
+      if (p.circle < 0 || p.circle >= static_cast<int>(ch.circles.size())) return "arc around an unknown circle";
+      const Circle& c = ch.circles[static_cast<std::size_t>(p.circle)];
+      if (!(c.center == p.center) || c.radius != p.radius) return "arc does not match its circle";
+      if (std::abs(distance(p.from, p.center) - p.radius) > 1e-9 ||
+          std::abs(distance(p.to, p.center) - p.radius) > 1e-9) {
+        err << "arc " << k << " ends are not on its circle";
+        return err.str();
+      }
+      if (distance(p.point_at(p.length()), p.to) > 1e-9) {
+        err << "arc " << k << " sweep does not reach its end point";
+        return err.str();
+      }
+      if (!(std::abs(p.sweep_rad) < 2 * kPi)) return "arc sweep out of range";
+    }
+    sum += p.length();
+  }
+  if (!std::isfinite(path.length_m) || std::abs(sum - path.length_m) > 1e-9 * std::max(1.0, sum)) {
+    return "length_m is not the sum of the pieces";
+  }
+  if (path.length_m < distance(ch.start, ch.goal) - 1e-9) return "shorter than the straight line";
+  const std::vector<Vec2> samples = sample_path(path, 0.01);
+  for (std::size_t k = 1; k < samples.size(); ++k) {
+    if (distance(samples[k - 1], samples[k]) > 0.01 + 1e-9) return "samples further apart than the step";
+  }
+  for (const Vec2& s : samples) {
+    if (!is_finite(s)) return "sample is not finite";
+    for (std::size_t c = 0; c < ch.circles.size(); ++c) {
+      const Circle& circle = ch.circles[c];
+      if (distance(s, circle.center) < circle.radius - 1e-9) {
+        err << "sample {" << s.x << ", " << s.y << "} enters circle " << c << " by "
+            << circle.radius - distance(s, circle.center);
+        return err.str();
+      }
+    }
+  }
+  double last = -1.0;
+  for (std::size_t k = 0; k < ch.portals.size(); ++k) {
+    const Circle& l = ch.circles[static_cast<std::size_t>(ch.portals[k].left)];
+    const Circle& r = ch.circles[static_cast<std::size_t>(ch.portals[k].right)];
+    const std::optional<double> s = first_crossing(path, l.center, r.center);
+    if (!s) {
+      err << "path does not cross portal " << k;
+      return err.str();
+    }
+    if (*s < last - 1e-9) {
+      err << "portal " << k << " is crossed before portal " << k - 1;
+      return err.str();
+    }
+    last = *s;
+    // Where along the path it crossed, find the point and check it lies between the circles.
+    double before = 0.0;
+    Vec2 x = path.pieces.back().to;
+    for (const PathPiece& p : path.pieces) {
+      if (*s <= before + p.length()) {
+        x = p.point_at(*s - before);
+        break;
+      }
+      before += p.length();
+    }
+    if (distance(x, l.center) < l.radius - 1e-7 || distance(x, r.center) < r.radius - 1e-7) {
+      err << "portal " << k << " is crossed inside one of its circles";
+      return err.str();
+    }
+  }
+  return {};
+}
+
+// ---------------------------------------------------------------------------------------------
+// The reference itself, on hand-computed cases.
+
+TEST(ReferenceShortestPath, IsTheStraightLineWithoutObstacles) {
+  EXPECT_DOUBLE_EQ(reference_shortest_path({0, 0}, {3, 4}, {}), 5.0);
+  const std::vector<Circle> aside{{{1, 3}, 1.0}, {{2, -2}, 0.5}};
+  EXPECT_DOUBLE_EQ(reference_shortest_path({0, 0}, {4, 0}, aside), 4.0);
+}
+
+TEST(ReferenceShortestPath, WrapsOneDiskBetweenStartAndGoal) {
+  const double d = 4.0;
+  const double r = 1.5;
+  const std::vector<Circle> disk{{{0, 0}, r}};
+  const double expected = 2 * std::sqrt(d * d - r * r) + r * (kPi - 2 * std::acos(r / d));
+  EXPECT_NEAR(reference_shortest_path({-d, 0}, {d, 0}, disk), expected, 1e-12);
+}
+
+TEST(ReferenceShortestPath, PassesBetweenTouchingDisksAndAroundOverlappingOnes) {
+  const std::vector<Circle> touching{{{0, 1}, 1.0}, {{0, -1}, 1.0}};
+  EXPECT_NEAR(reference_shortest_path({-5, 0}, {5, 0}, touching), 10.0, 1e-12);
+  // Overlapping: the way through is closed, so the path goes over the upper disk.
+  const std::vector<Circle> overlapping{{{0, 0.9}, 1.0}, {{0, -0.9}, 1.0}};
+  const double d = std::hypot(5.0, 0.9);
+  const double beta = std::acos(1.0 / d);
+  const double expected = 2 * std::sqrt(d * d - 1) + (kPi + 2 * std::atan(0.9 / 5.0) - 2 * beta);
+  EXPECT_NEAR(reference_shortest_path({-5, 0}, {5, 0}, overlapping), expected, 1e-12);
+}
+
+TEST(ReferenceShortestPath, IsInfiniteWhenTheGoalIsWalledIn) {
+  std::vector<Circle> ring;
+  for (int k = 0; k < 12; ++k) ring.push_back({{2 * std::cos(k * kPi / 6), 2 * std::sin(k * kPi / 6)}, 0.6});
+  EXPECT_TRUE(std::isinf(reference_shortest_path({0, 0}, {5, 0}, ring)));
+  EXPECT_TRUE(std::isinf(reference_shortest_path({5, 0}, {0, 0}, ring)));
+  EXPECT_TRUE(std::isinf(reference_shortest_path({2, 0}, {5, 0}, ring)));  // Start inside a disk.
+}
+
+TEST(ReferenceShortestPath, IsSymmetricAndNoShorterThanTheLineOnRandomCrowds) {
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = std::max(1, testkit::test_count(20) / 10);
+  for (int k = 0; k < count; ++k) {
+    testkit::Random rng(seed + static_cast<std::uint64_t>(k));
+    std::vector<Circle> disks;
+    for (int i = 0; i < 30; ++i) disks.push_back({{rng.uniform(0, 10), rng.uniform(0, 10)}, rng.uniform(0.1, 0.6)});
+    const Vec2 a{-1, rng.uniform(0, 10)};
+    const Vec2 b{11, rng.uniform(0, 10)};
+    const double ab = reference_shortest_path(a, b, disks);
+    const double ba = reference_shortest_path(b, a, disks);
+    ASSERT_TRUE(std::isfinite(ab)) << "seed " << seed + static_cast<std::uint64_t>(k);
+    EXPECT_NEAR(ab, ba, 1e-9 * ab) << "seed " << seed + static_cast<std::uint64_t>(k);
+    EXPECT_GE(ab, distance(a, b) - 1e-12);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hand cases for the funnel.
+
+TEST(FunnelPath, IsTheStraightSegmentWithNoPortals) {
+  const FunnelPath path = funnel_path({1, 2}, {4, 6}, {}, {});
+  ASSERT_EQ(path.pieces.size(), 1u);
+  EXPECT_EQ(path.pieces[0].kind, PathPiece::Kind::segment);
+  EXPECT_EQ(path.pieces[0].from, Vec2(1, 2));
+  EXPECT_EQ(path.pieces[0].to, Vec2(4, 6));
+  EXPECT_DOUBLE_EQ(path.length_m, 5.0);
+}
+
+TEST(FunnelPath, IsAZeroLengthSegmentWhenStartEqualsGoal) {
+  const FunnelPath path = funnel_path({1, 2}, {1, 2}, {}, {});
+  ASSERT_EQ(path.pieces.size(), 1u);
+  EXPECT_EQ(path.length_m, 0.0);
+  const std::vector<Vec2> samples = sample_path(path, 0.1);
+  ASSERT_FALSE(samples.empty());
+  for (const Vec2& s : samples) EXPECT_EQ(s, Vec2(1, 2));
+}
+
+TEST(FunnelPath, IsStraightWhenNothingIsInTheWay) {
+  // A straight corridor whose circles keep clear of the line y = 0.
+  std::vector<Circle> circles;
+  std::vector<Portal> portals;
+  for (int i = 0; i < 5; ++i) {
+    circles.push_back({{double(i), 1.5}, 0.4});
+    circles.push_back({{double(i) + 0.5, -1.5}, 0.7});
+  }
+  for (int i = 0; i < 5; ++i) {
+    portals.push_back({2 * i, 2 * i + 1});
+    if (i + 1 < 5) portals.push_back({2 * i + 2, 2 * i + 1});
+  }
+  make_circles_consistent({-1, 0}, {6, 0}, circles, portals);
+  const FunnelPath path = funnel_path({-1, 0}, {6, 0}, circles, portals);
+  ASSERT_EQ(path.pieces.size(), 1u) << describe(path);
+  EXPECT_DOUBLE_EQ(path.length_m, 7.0);
+}
+
+TEST(FunnelPath, WrapsOneCircleWithTheExactLength) {
+  // The left end of the only portal sits on the straight line: the path dips under it.
+  const double d = 4.0;
+  const double r = 1.5;
+  const std::vector<Circle> circles{{{0, 0}, r}, {{0, -5}, 0.5}};
+  const std::vector<Portal> portals{{0, 1}};
+  const FunnelPath path = funnel_path({-d, 0}, {d, 0}, circles, portals);
+  const double expected = 2 * std::sqrt(d * d - r * r) + r * (kPi - 2 * std::acos(r / d));
+  EXPECT_NEAR(path.length_m, expected, 1e-12) << describe(path);
+  ASSERT_EQ(path.pieces.size(), 3u) << describe(path);
+  EXPECT_EQ(path.pieces[1].kind, PathPiece::Kind::arc);
+  EXPECT_EQ(path.pieces[1].circle, 0);
+  EXPECT_GT(path.pieces[1].sweep_rad, 0.0);  // A left circle is wrapped counter-clockwise.
+  EXPECT_LT(path.pieces[1].to.y + path.pieces[1].from.y, 0.0);  // Under it.
+  // The same path mirrored, with the circle as the right end: clockwise, over it.
+  const std::vector<Circle> mirrored{{{0, 5}, 0.5}, {{0, 0}, r}};
+  const FunnelPath over = funnel_path({-d, 0}, {d, 0}, mirrored, portals);
+  EXPECT_NEAR(over.length_m, expected, 1e-12) << describe(over);
+  ASSERT_EQ(over.pieces.size(), 3u) << describe(over);
+  EXPECT_LT(over.pieces[1].sweep_rad, 0.0);
+}
+
+TEST(FunnelPath, TakesTheInnerTangentBetweenALeftAndARightCircleOfUnequalRadii) {
+  // Under A (a left circle), up between A and B, over B (a right circle): an S.
+  const Circle a{{0, 0}, 1.0};
+  const Circle b{{5, 0}, 0.5};
+  const std::vector<Circle> circles{a, b, {{0, -4}, 0.3}, {{5, 4}, 0.3}};
+  const std::vector<Portal> portals{{0, 2}, {0, 1}, {3, 1}};
+  const Vec2 start{-5, 0};
+  const Vec2 goal{10, 0};
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  ASSERT_EQ(path.pieces.size(), 5u) << describe(path);
+  // The tangent from the formula: w = cB - cA, delta = sB rB - sA rA with sA = +1, sB = -1.
+  const Vec2 w = b.center - a.center;
+  const double len = norm(w);
+  const double delta = -b.radius - a.radius;
+  const Vec2 u = w / len;
+  const Vec2 n = u * (delta / len) + perp(u) * std::sqrt(1 - (delta / len) * (delta / len));
+  const Vec2 p = a.center - n * a.radius;
+  const Vec2 q = b.center + n * b.radius;
+  const PathPiece& t = path.pieces[2];
+  EXPECT_EQ(t.kind, PathPiece::Kind::segment);
+  EXPECT_NEAR(distance(t.from, p), 0.0, 1e-12) << describe(path);
+  EXPECT_NEAR(distance(t.to, q), 0.0, 1e-12) << describe(path);
+  EXPECT_NEAR(t.length(), std::sqrt(len * len - (a.radius + b.radius) * (a.radius + b.radius)), 1e-12);
+  // It is a tangent of both: perpendicular to both radii, travelling upwards (between them).
+  EXPECT_NEAR(dot(t.to - t.from, t.from - a.center), 0.0, 1e-12);
+  EXPECT_NEAR(dot(t.to - t.from, t.to - b.center), 0.0, 1e-12);
+  EXPECT_GT(t.to.y, t.from.y);
+  EXPECT_GT(path.pieces[1].sweep_rad, 0.0);
+  EXPECT_LT(path.pieces[3].sweep_rad, 0.0);
+  // Total length from explicit point-circle tangents and arc angles.
+  const auto point_tangent = [](Vec2 from, const Circle& c, double side) {
+    // The tangent point on c seen from `from`, with c on the `side` of the direction of travel.
+    const double dd = distance(from, c.center);
+    const double base = std::atan2(from.y - c.center.y, from.x - c.center.x);
+    const double ang = base + side * std::acos(c.radius / dd);
+    return c.center + Vec2{std::cos(ang), std::sin(ang)} * c.radius;
+  };
+  const Vec2 t1 = point_tangent(start, a, 1.0);
+  const Vec2 t2 = point_tangent(goal, b, 1.0);  // Seen backwards from the goal, B is on the left.
+  const auto ccw_angle = [](Vec2 from, Vec2 to) {
+    double ang = std::atan2(cross(from, to), dot(from, to));
+    return ang < 0 ? ang + 2 * kPi : ang;
+  };
+  const double arc_a = ccw_angle(t1 - a.center, p - a.center) * a.radius;
+  const double arc_b = ccw_angle(t2 - b.center, q - b.center) * b.radius;  // Clockwise from q to t2.
+  const double expected = distance(start, t1) + arc_a + distance(p, q) + arc_b + distance(t2, goal);
+  EXPECT_NEAR(path.length_m, expected, 1e-12) << describe(path);
+  EXPECT_NEAR(distance(path.pieces[0].to, t1), 0.0, 1e-12);
+  EXPECT_NEAR(distance(path.pieces[4].from, t2), 0.0, 1e-12);
+}
+
+TEST(FunnelPath, PassesThroughTheTouchingPointOfShrunkOverlappingPortalCircles) {
+  std::vector<Circle> circles{{{0, 1}, 1.0}, {{0, -1}, 1.5}};
+  const std::vector<Portal> portals{{0, 1}};
+  const Vec2 start{-5, 2};
+  const Vec2 goal{5, -2};
+  make_circles_consistent(start, goal, circles, portals);
+  EXPECT_NEAR(circles[0].radius, 0.8, 1e-15);
+  EXPECT_NEAR(circles[1].radius, 1.2, 1e-15);
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  const Vec2 touching{0, 0.2};
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const PathPiece& p : path.pieces) nearest = std::min({nearest, distance(p.from, touching), distance(p.to, touching)});
+  EXPECT_LT(nearest, 1e-9) << describe(path);
+  const Channel ch{start, goal, circles, portals, {}};
+  EXPECT_EQ(check_path_properties(ch, path), "") << describe(ch) << describe(path);
+}
+
+TEST(FunnelPath, ShrinksACircleThatContainsTheStart) {
+  std::vector<Circle> circles{{{0, 0.5}, 2.0}, {{0, -3}, 0.5}};
+  const std::vector<Portal> portals{{0, 1}};
+  const Vec2 start{0, 0};
+  const Vec2 goal{3, 0};
+  make_circles_consistent(start, goal, circles, portals);
+  EXPECT_DOUBLE_EQ(circles[0].radius, 0.5);
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  const Channel ch{start, goal, circles, portals, {}};
+  EXPECT_EQ(check_path_properties(ch, path), "") << describe(path);
+  // A start on a circle's centre shrinks it to a point.
+  std::vector<Circle> on_centre{{{0, 0}, 1.0}, {{0, -3}, 0.5}};
+  make_circles_consistent(start, goal, on_centre, portals);
+  EXPECT_EQ(on_centre[0].radius, 0.0);
+  const FunnelPath path2 = funnel_path(start, goal, on_centre, portals);
+  EXPECT_EQ(check_path_properties({start, goal, on_centre, portals, {}}, path2), "") << describe(path2);
+  EXPECT_NEAR(path2.length_m, 3.0, 1e-12);
+}
+
+TEST(FunnelPath, PassesBetweenRadiusZeroAnchors) {
+  // The portal between (0, -1) and (0, -2): the path bends at the anchor (0, -1).
+  const std::vector<Circle> circles{{{0, -1}, 0.0}, {{0, -2}, 0.0}};
+  const std::vector<Portal> portals{{0, 1}};
+  const FunnelPath path = funnel_path({-1, 0}, {1, 0}, circles, portals);
+  EXPECT_NEAR(path.length_m, 2 * std::sqrt(2.0), 1e-12) << describe(path);
+  for (const PathPiece& p : path.pieces) EXPECT_EQ(p.kind, PathPiece::Kind::segment);
+}
+
+TEST(FunnelPath, WrapsAFanCircleByMoreThanHalfATurn) {
+  // A U-turn around A: A is the left end of every portal, the right ends sweep around it.
+  const double r = 0.5;
+  std::vector<Circle> circles{{{0, 0}, r}};
+  std::vector<Portal> portals;
+  for (int k = 0; k <= 8; ++k) {
+    const double ang = (-100.0 + 25.0 * k) * kPi / 180.0;
+    circles.push_back({{3 * std::cos(ang), 3 * std::sin(ang)}, 0.3});
+    portals.push_back({0, k + 1});
+  }
+  const Vec2 start{-3, -0.3};
+  const Vec2 goal{-3, 0.3};
+  make_circles_consistent(start, goal, circles, portals);
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  const double d = norm(start);
+  const double arrive = std::atan2(start.y, start.x) + std::acos(r / d);
+  const double expected = 2 * std::sqrt(d * d - r * r) + r * (-2 * arrive);
+  EXPECT_GT(-2 * arrive, kPi);
+  EXPECT_NEAR(path.length_m, expected, 1e-12) << describe(path);
+  ASSERT_EQ(path.pieces.size(), 3u) << describe(path);
+  EXPECT_NEAR(path.pieces[1].sweep_rad, -2 * arrive, 1e-12);
+  EXPECT_EQ(check_path_properties({start, goal, circles, portals, {}}, path), "") << describe(path);
+  // The reference agrees once a thin wall behind A closes the short way.
+  std::vector<Circle> obstacles = circles;
+  // (Thin next to the start; further out thicker, and long enough that going round its far end
+  // is longer than the U-turn.)
+  for (double x = -0.5; x > -3.3; x -= 0.08) obstacles.push_back({{x, 0}, 0.05});
+  for (double x = -3.3; x > -8.5; x -= 0.3) obstacles.push_back({{x, 0}, 0.2});
+  EXPECT_NEAR(reference_shortest_path(start, goal, obstacles), expected, 1e-9);
+}
+
+TEST(FunnelPath, GrazesCollinearCirclesWithoutWrappingThem) {
+  // Equal circles in a row, all tangent to the straight line y = 0.2 from above.
+  std::vector<Circle> circles;
+  std::vector<Portal> portals;
+  for (int i = 0; i < 6; ++i) {
+    circles.push_back({{double(i), 0.5}, 0.3});
+    circles.push_back({{double(i), -1.5}, 0.0});
+    portals.push_back({2 * i, 2 * i + 1});
+    if (i + 1 < 6) portals.push_back({2 * i + 2, 2 * i + 1});
+  }
+  const Vec2 start{-1, 0.2};
+  const Vec2 goal{7, 0.2};
+  make_circles_consistent(start, goal, circles, portals);
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  EXPECT_NEAR(path.length_m, 8.0, 1e-12) << describe(path);
+  EXPECT_EQ(check_path_properties({start, goal, circles, portals, {}}, path), "") << describe(path);
+}
+
+TEST(FunnelPath, HandlesAThousandPortals) {
+  // A long zigzag strip along y = 0 whose circles vary in size but keep clear of the line.
+  std::vector<Circle> circles;
+  std::vector<Portal> portals;
+  const int n = 500;
+  for (int i = 0; i < n; ++i) {
+    circles.push_back({{0.5 * i, 1.0}, i % 2 == 0 ? 0.2 : 0.4});
+    circles.push_back({{0.5 * i + 0.25, -1.0}, i % 3 == 0 ? 0.1 : 0.3});
+  }
+  for (int i = 0; i < n; ++i) {
+    portals.push_back({2 * i, 2 * i + 1});
+    if (i + 1 < n) portals.push_back({2 * i + 2, 2 * i + 1});
+  }
+  ASSERT_GE(portals.size(), 999u);
+  const Vec2 start{-0.5, 0};
+  const Vec2 goal{0.5 * n + 0.5, 0};
+  make_circles_consistent(start, goal, circles, portals);
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  EXPECT_NEAR(path.length_m, distance(start, goal), 1e-9);
+  EXPECT_EQ(check_path_properties({start, goal, circles, portals, {}}, path), "");
+  // And a long bent corridor (about a thousand portals) whose path wraps many circles.
+  CorridorSpec spec;
+  spec.closed = false;
+  spec.min_steps = 480;
+  spec.max_steps = 500;
+  spec.max_turn_rad = 1.2;  // A long corridor that wanders more would fold onto itself.
+  for (std::uint64_t s = 0; s < 3; ++s) {
+    const Channel ch = random_corridor(testkit::test_seed() + s, spec);
+    ASSERT_GT(ch.portals.size(), 950u);
+    const FunnelPath long_path = funnel_path(ch.start, ch.goal, ch.circles, ch.portals);
+    EXPECT_EQ(check_path_properties(ch, long_path), "") << describe(ch);
+  }
+}
+
+TEST(FunnelPath, GivesTheSameLengthAroundOneMillionMetres) {
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = std::max(1, testkit::test_count(1000) / 10);
+  for (int k = 0; k < count; ++k) {
+    Channel ch = random_corridor(seed + static_cast<std::uint64_t>(k), {});
+    const FunnelPath near_origin = funnel_path(ch.start, ch.goal, ch.circles, ch.portals);
+    const Vec2 shift{1e6, -1e6};
+    Channel far = ch;
+    far.start += shift;
+    far.goal += shift;
+    for (Circle& c : far.circles) c.center += shift;
+    make_circles_consistent(far.start, far.goal, far.circles, far.portals);
+    const FunnelPath path = funnel_path(far.start, far.goal, far.circles, far.portals);
+    ASSERT_NEAR(path.length_m, near_origin.length_m, 1e-7 * near_origin.length_m)
+        << "seed " << seed + static_cast<std::uint64_t>(k) << "\n" << describe(ch);
+    ASSERT_EQ(check_path_properties(far, path), "") << describe(far) << describe(path);
+  }
+}
+
+TEST(FunnelPath, RejectsBadInput) {
+  const std::vector<Circle> circles{{{0, 1}, 0.5}, {{0, -1}, 0.5}};
+  const std::vector<Portal> bad_index{{0, 2}};
+  EXPECT_THROW(funnel_path({-1, 0}, {1, 0}, circles, bad_index), std::invalid_argument);
+  const std::vector<Portal> portals{{0, 1}};
+  EXPECT_THROW(funnel_path({std::nan(""), 0}, {1, 0}, circles, portals), std::invalid_argument);
+  const std::vector<Circle> negative{{{0, 1}, -0.5}, {{0, -1}, 0.5}};
+  EXPECT_THROW(funnel_path({-1, 0}, {1, 0}, negative, portals), std::invalid_argument);
+  std::vector<Circle> nan_radius{{{0, 1}, std::nan("")}, {{0, -1}, 0.5}};
+  EXPECT_THROW(make_circles_consistent({-1, 0}, {1, 0}, nan_radius, portals), std::invalid_argument);
+  const FunnelPath path = funnel_path({-1, 0}, {1, 0}, circles, portals);
+  EXPECT_THROW(sample_path(path, 0.0), std::invalid_argument);
+  EXPECT_THROW(sample_path(path, -1.0), std::invalid_argument);
+  EXPECT_THROW(sample_path(path, 1e-12), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// make_circles_consistent.
+
+TEST(MakeCirclesConsistent, OnlyShrinksAndMakesEveryConditionHold) {
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = testkit::test_count(1000);
+  for (int k = 0; k < count; ++k) {
+    testkit::Random rng(seed + static_cast<std::uint64_t>(k));
+    std::vector<Circle> circles;
+    const int n = rng.integer(2, 12);
+    for (int i = 0; i < n; ++i) {
+      circles.push_back({{rng.uniform(-3, 3), rng.uniform(-3, 3)}, rng.uniform(0, 1) < 0.1 ? -1.0 : rng.uniform(0, 3)});
+    }
+    std::vector<Portal> portals;
+    for (int i = rng.integer(0, 15); i > 0; --i) portals.push_back({rng.integer(0, n - 1), rng.integer(0, n - 1)});
+    const Vec2 start{rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    const Vec2 goal{rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    std::vector<Circle> fixed = circles;
+    make_circles_consistent(start, goal, fixed, portals);
+    const auto fail = [&] { return "seed " + std::to_string(seed + static_cast<std::uint64_t>(k)); };
+    for (int i = 0; i < n; ++i) {
+      const Circle& c = fixed[static_cast<std::size_t>(i)];
+      ASSERT_GE(c.radius, 0.0) << fail();
+      ASSERT_LE(c.radius, std::max(0.0, circles[static_cast<std::size_t>(i)].radius)) << fail();
+      ASSERT_LE(c.radius, distance(c.center, start) * (1 + 1e-12)) << fail();
+      ASSERT_LE(c.radius, distance(c.center, goal) * (1 + 1e-12)) << fail();
+    }
+    int last_left = -1;
+    int last_right = -1;
+    for (const Portal& p : portals) {
+      const Circle& l = fixed[static_cast<std::size_t>(p.left)];
+      const Circle& r = fixed[static_cast<std::size_t>(p.right)];
+      if (p.left != p.right) {
+        ASSERT_LE(l.radius + r.radius, distance(l.center, r.center) * (1 + 1e-9) + 1e-15) << fail();
+      }
+      for (auto [last, now] : {std::pair{last_left, p.left}, std::pair{last_right, p.right}}) {
+        if (last >= 0 && last != now) {
+          const Circle& a = fixed[static_cast<std::size_t>(last)];
+          const Circle& b = fixed[static_cast<std::size_t>(now)];
+          ASSERT_LE(std::abs(a.radius - b.radius), distance(a.center, b.center) * (1 + 1e-9) + 1e-15) << fail();
+        }
+      }
+      last_left = p.left;
+      last_right = p.right;
+    }
+    // Whatever it left behind, the funnel gives a finite path from start to goal.
+    const FunnelPath path = funnel_path(start, goal, fixed, portals);
+    ASSERT_TRUE(std::isfinite(path.length_m)) << fail();
+    ASSERT_EQ(path.pieces.front().from, start) << fail();
+    ASSERT_EQ(path.pieces.back().to, goal) << fail();
+    for (const Vec2& s : sample_path(path, 0.05)) ASSERT_TRUE(is_finite(s)) << fail();
+  }
+}
+
+TEST(MakeCirclesConsistent, LeavesConsistentCirclesAlone) {
+  std::vector<Circle> circles{{{0, 1}, 0.5}, {{0, -1}, 0.5}, {{1, 1}, 0.7}};
+  const std::vector<Circle> before = circles;
+  make_circles_consistent({-1, 0}, {2, 0}, circles, std::vector<Portal>{{0, 1}, {2, 1}});
+  for (std::size_t i = 0; i < circles.size(); ++i) EXPECT_EQ(circles[i].radius, before[i].radius);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Random channels.
+
+TEST(FunnelPath, KeepsEveryPropertyOnRandomChannels) {
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = testkit::test_count(1000);
+  CorridorSpec spec;
+  spec.closed = false;
+  spec.zero_radius_probability = 0.15;
+  spec.oversize_probability = 0.15;
+  spec.max_steps = 20;
+  for (int k = 0; k < count; ++k) {
+    const std::uint64_t s = seed + static_cast<std::uint64_t>(k);
+    const Channel ch = random_corridor(s, spec);
+    const FunnelPath path = funnel_path(ch.start, ch.goal, ch.circles, ch.portals);
+    const std::string problem = check_path_properties(ch, path);
+    ASSERT_EQ(problem, "") << "seed " << s << "\n" << describe(ch) << describe(path);
+  }
+}
+
+TEST(FunnelPath, EqualsTheBruteForceShortestPathInClosedRandomCorridors) {
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = testkit::test_count(1000);
+  int wrapped = 0;
+  int switches = 0;
+  for (int k = 0; k < count; ++k) {
+    const std::uint64_t s = seed + static_cast<std::uint64_t>(k);
+    const Channel ch = random_corridor(s, {});
+    const FunnelPath path = funnel_path(ch.start, ch.goal, ch.circles, ch.portals);
+    std::vector<Circle> obstacles = ch.circles;
+    obstacles.insert(obstacles.end(), ch.caps.begin(), ch.caps.end());
+    const double reference = reference_shortest_path(ch.start, ch.goal, obstacles);
+    ASSERT_TRUE(std::isfinite(reference)) << "seed " << s << "\n" << describe(ch);
+    ASSERT_NEAR(path.length_m, reference, 1e-6 * reference)
+        << "seed " << s << "\n" << describe(ch) << describe(path);
+    int arcs = 0;
+    for (std::size_t i = 0; i < path.pieces.size(); ++i) {
+      if (path.pieces[i].kind != PathPiece::Kind::arc) continue;
+      ++arcs;
+      // An inner tangent: the next arc turns the other way.
+      if (i + 2 < path.pieces.size() && path.pieces[i + 2].kind == PathPiece::Kind::arc &&
+          path.pieces[i].sweep_rad * path.pieces[i + 2].sweep_rad < 0) {
+        ++switches;
+      }
+    }
+    wrapped += arcs > 0 ? 1 : 0;
+  }
+  // The corridors bend enough that most paths really wrap circles, many on both sides.
+  std::printf("%d of %d paths wrap circles; %d switch sides\n", wrapped, count, switches);
+  EXPECT_GT(wrapped, count / 2);
+  EXPECT_GT(switches, count / 10);
+}
+
+}  // namespace
+}  // namespace dynchan
