@@ -11,6 +11,7 @@
 
 #include "dynchan/plan.hpp"
 #include "dynchan/random_scene.hpp"
+#include "dynchan/triangulation.hpp"
 
 namespace {
 
@@ -44,6 +45,21 @@ void BM_BareTriangulation(benchmark::State& state) {
   }
 }
 
+// The project's triangulation layer (CGAL plus the copy into its own face arrays).
+void BM_Triangulation(benchmark::State& state) {
+  const auto scenes = scenes_of(static_cast<int>(state.range(0)));
+  std::vector<std::vector<dynchan::Vec2>> points(scenes.size());
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    for (const auto& p : scenes[s].pedestrians) points[s].push_back(p.position);
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const dynchan::Triangulation t(points[i % points.size()]);
+    benchmark::DoNotOptimize(t.faces().size());
+    ++i;
+  }
+}
+
 void BM_Plan(benchmark::State& state) {
   const auto scenes = scenes_of(static_cast<int>(state.range(0)));
   const dynchan::PlannerConfig config;
@@ -70,5 +86,6 @@ void BM_Plan(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_BareTriangulation)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Triangulation)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Plan)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -33,8 +33,9 @@ constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 /// Squared Euclidean norm.
 constexpr double norm_sq(Vec2 a) { return dot(a, a); }
-/// Euclidean norm.
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+/// Euclidean norm. (Plain sqrt, not hypot: coordinates are bounded far below overflow, and this is
+/// on the planner's hot path.)
+inline double norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 /// Distance between two points.
 inline double distance(Vec2 a, Vec2 b) { return norm(a - b); }
 /// The vector turned a quarter turn counter-clockwise.

@@ -16,8 +16,13 @@ struct SpeedProfile {
   double a_max = 1.0;             ///< Acceleration (m/s^2).
   double turn_speed_floor = 0.25; ///< Lowest fraction of v_max kept through a sharp corner.
 
-  /// Speed allowed through a corner of turning angle phi_rad in [0, pi].
+  /// Speed allowed through a corner of turning angle phi_rad in [0, pi]:
+  /// v_max * max(turn_speed_floor, cos(phi / 2)).
   [[nodiscard]] double corner_speed(double phi_rad) const;
+  /// The same from cos(phi), without trigonometry: cos(phi / 2) = sqrt((1 + cos(phi)) / 2).
+  [[nodiscard]] double corner_speed_from_cos(double cos_phi) const;
+  /// The corner between unit directions a and b (a zero vector: no corner).
+  [[nodiscard]] double corner_speed_between(Vec2 a, Vec2 b) const;
 };
 
 /// Time and exit speed for driving a straight stretch of length_m entered at speed v_in.

@@ -112,6 +112,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {  // dynchan::io::InputError, plan() on bad input
     report("error", e.what());
     return kExitUsage;
+  } catch (const dynchan::DatasetError& e) {  // bad trajectory data: names file and line
+    report("error", e.what());
+    return kExitUsage;
   } catch (const std::bad_alloc&) {
     report("error", "out of memory");
     return kExitFailure;

@@ -8,7 +8,6 @@
 #include <string>
 
 #include "commands.hpp"
-#include "dynchan/io/atomic_file.hpp"
 #include "dynchan/io/scene_json.hpp"
 #include "dynchan/render/svg.hpp"
 #include "dynchan/sim/trial.hpp"
@@ -34,7 +33,7 @@ int render_scene_file(const RenderOptions& o) {
   render::SvgOptions svg;
   svg.title = o.scene;
   svg.config = request.config;
-  io::write_file_atomically(o.out, render::render_svg(request.scene, result, svg));
+  write_output(o.out, render::render_svg(request.scene, result, svg));
   std::fprintf(stderr, "dynchan render: wrote %s (%s)\n", o.out.c_str(), std::string(to_string(result.status)).c_str());
   return kExitOk;
 }
@@ -82,7 +81,7 @@ int render_trial_moment(const RenderOptions& o) {
   svg.config = pc;
   svg.trail = trail;
   if (o.sensor_range_m > 0.0) svg.sensor_range_m = o.sensor_range_m;
-  io::write_file_atomically(o.out, render::render_svg(*scene, *result, svg));
+  write_output(o.out, render::render_svg(*scene, *result, svg));
   std::fprintf(stderr, "dynchan render: wrote %s (trial %d at t = %.1f s)\n", o.out.c_str(), o.trial, shown_t);
   return kExitOk;
 }

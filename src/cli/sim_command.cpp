@@ -11,7 +11,6 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "dynchan/io/atomic_file.hpp"
 #include "dynchan/io/results.hpp"
 #include "dynchan/sim/trial.hpp"
 
@@ -144,10 +143,10 @@ int run_sim(const SimOptions& o) {
       [&bar](int done, int total) { bar.update(done, total); });
 
   const nlohmann::json summary = io::summary_json(name, *probe, config, results, o.seed);
-  if (!o.out.empty()) io::write_file_atomically(o.out, io::trials_csv(results));
+  if (!o.out.empty()) write_output(o.out, io::trials_csv(results));
   const std::string summary_text = summary.dump(2) + "\n";
-  if (!o.summary.empty()) io::write_file_atomically(o.summary, summary_text);
-  if (o.summary.empty() || o.summary == "-") std::fputs(summary_text.c_str(), stdout);
+  if (!o.summary.empty()) write_output(o.summary, summary_text);
+  if (o.summary.empty()) write_output("-", summary_text);
   const sim::Summary s = sim::summarize(results);
   std::fprintf(stderr, "dynchan sim: %s, %s: %d trials, success %.1f%%, collision %.1f%%, timeout %.1f%%, "
                "travel %.1f +- %.1f s, plan %.0f us/cycle\n",

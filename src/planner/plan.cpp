@@ -8,7 +8,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <unordered_set>
 
 #include "dynchan/speed_profile.hpp"
 #include "dynchan/timed_astar.hpp"
@@ -121,17 +120,17 @@ void validate(const Scene& scene) {
       throw std::invalid_argument("workspace.min must be below and left of workspace.max");
     }
   }
-  std::unordered_set<std::int64_t> ids;
-  ids.reserve(scene.pedestrians.size() * 2);
   for (std::size_t i = 0; i < scene.pedestrians.size(); ++i) {
     const Pedestrian& p = scene.pedestrians[i];
-    const std::string where = "pedestrians[" + std::to_string(i) + "]";
-    require_finite(p.position, where + ".position");
-    require_finite(p.velocity, where + ".velocity");
-    if (!ids.insert(p.id.value).second) {
-      throw std::invalid_argument(where + ".id " + std::to_string(p.id.value) + " is a duplicate");
-    }
+    if (!is_finite(p.position)) throw std::invalid_argument("pedestrians[" + std::to_string(i) + "].position must be finite");
+    if (!is_finite(p.velocity)) throw std::invalid_argument("pedestrians[" + std::to_string(i) + "].velocity must be finite");
   }
+  // Duplicate ids: sort a copy (cheaper than hashing at these sizes).
+  std::vector<std::int64_t> ids(scene.pedestrians.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = scene.pedestrians[i].id.value;
+  std::sort(ids.begin(), ids.end());
+  const auto dup = std::adjacent_find(ids.begin(), ids.end());
+  if (dup != ids.end()) throw std::invalid_argument("pedestrian id " + std::to_string(*dup) + " is a duplicate");
 }
 
 PlanResult plan(const Scene& scene, const PlannerConfig& config) {

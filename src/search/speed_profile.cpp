@@ -11,6 +11,16 @@ double SpeedProfile::corner_speed(double phi_rad) const {
   return v_max * std::max(turn_speed_floor, std::cos(0.5 * phi));
 }
 
+double SpeedProfile::corner_speed_from_cos(double cos_phi) const {
+  const double c = std::clamp(cos_phi, -1.0, 1.0);
+  return v_max * std::max(turn_speed_floor, std::sqrt(0.5 * (1.0 + c)));
+}
+
+double SpeedProfile::corner_speed_between(Vec2 a, Vec2 b) const {
+  if (norm_sq(a) == 0.0 || norm_sq(b) == 0.0) return v_max;
+  return corner_speed_from_cos(dot(a, b) / std::sqrt(norm_sq(a) * norm_sq(b)));
+}
+
 StretchTime drive_stretch(const SpeedProfile& profile, double length_m, double v_in) {
   const double v_max = profile.v_max;
   const double a = profile.a_max;
@@ -37,7 +47,7 @@ std::vector<double> time_stamps(const SpeedProfile& profile, std::span<const Vec
     if (len > 0.0) {
       const Vec2 dir = step / len;
       // Slow down for the corner at points[i-1] (braking is taken as immediate).
-      v = std::min(v, profile.corner_speed(angle_between(prev_dir, dir)));
+      v = std::min(v, profile.corner_speed_between(prev_dir, dir));
       const StretchTime st = drive_stretch(profile, len, v);
       t += st.time_s;
       v = st.v_out;

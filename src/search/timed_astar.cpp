@@ -76,7 +76,7 @@ StretchTime leg(const SearchProblem& pb, const Waypoint& from, Vec2 q, Vec2* dir
   const double len = norm(step);
   const Vec2 dir = len > 0.0 ? step / len : from.dir;
   double v = from.speed;
-  if (len > 0.0) v = std::min(v, pb.profile.corner_speed(angle_between(from.dir, dir)));
+  if (len > 0.0) v = std::min(v, pb.profile.corner_speed_between(from.dir, dir));
   if (dir_out != nullptr) *dir_out = dir;
   return drive_stretch(pb.profile, len, v);
 }
@@ -100,6 +100,12 @@ GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int
   // Place the node with the gate as it is at the arrival time at `from`, estimate the ETA, then
   // place it again with the gate as it will be at that ETA and re-estimate (one fixed-point step).
   GateStep step;
+  step.feasible = gate_feasible_set(vr.position - vl.position, vr.velocity - vl.velocity,
+                                    vl.clearance_m + vr.clearance_m);
+  if (step.feasible.empty()) {  // never wide enough: closed whatever the ETA (see below)
+    step.allowed = false;
+    return step;
+  }
   const double clear_l = clearance_radius(vl, vr, pb.clearance);
   const double clear_r = clearance_radius(vr, vl, pb.clearance);
   double t_gate = from.eta_s;
@@ -111,8 +117,6 @@ GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int
     step.at.speed = st.v_out;
   }
   step.at.eta_s = t_gate;
-  step.feasible = gate_feasible_set(vr.position - vl.position, vr.velocity - vl.velocity,
-                                    vl.clearance_m + vr.clearance_m);
   step.checked = t_gate <= pb.horizon_s;
   // Beyond the horizon the paper releases the check because the ETA is too uncertain there: the
   // question "when" is dropped, not "whether" — a gate that is narrow at every future time (a
@@ -142,7 +146,7 @@ SearchResult timed_astar(const SearchProblem& pb) {
   }
 
   std::vector<Node> nodes;
-  nodes.reserve(64);
+  nodes.reserve(256);
   // A search state is a face together with the edge it was entered through: the crossing point,
   // and so the time, depend on it. Four slots per face: three edges and the start.
   std::vector<char> closed(faces.size() * 4, 0);

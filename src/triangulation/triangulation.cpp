@@ -7,6 +7,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 
 #include <stdexcept>
 #include <utility>
@@ -32,26 +35,25 @@ Triangulation::Triangulation(std::span<const Vec2> points)
   for (const Vec2& p : points_) {
     if (!is_finite(p)) throw std::invalid_argument("triangulation: non-finite point");
   }
+  // Sort the points along a Hilbert curve, carrying their indices with them (no indirection), then
+  // insert each with the previous vertex as the location hint: CGAL's fast path for range insertion.
   std::vector<std::pair<Point, int>> input;
   input.reserve(points_.size());
   for (std::size_t i = 0; i < points_.size(); ++i) {
     input.emplace_back(Point(points_[i].x, points_[i].y), static_cast<int>(i));
   }
-  // Range insertion sorts spatially (Hilbert order) first: the fast path.
+  using PointOf = CGAL::First_of_pair_property_map<std::pair<Point, int>>;
+  CGAL::spatial_sort(input.begin(), input.end(), CGAL::Spatial_sort_traits_adapter_2<Kernel, PointOf>());
   Delaunay& dt = impl_->dt;
-  dt.insert(input.begin(), input.end());
-
-  // Duplicates: range insertion keeps one vertex per distinct point, with some input's info.
   duplicate_of_.assign(points_.size(), -1);
-  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
-    duplicate_of_[static_cast<std::size_t>(v->info())] = v->info();
-  }
-  if (dt.number_of_vertices() < points_.size()) {
-    for (std::size_t i = 0; i < points_.size(); ++i) {
-      if (duplicate_of_[i] >= 0) continue;
-      const auto vh = dt.nearest_vertex(input[i].first);
-      duplicate_of_[i] = vh->info();
-    }
+  Delaunay::Vertex_handle hint;
+  for (const auto& [point, index] : input) {
+    const std::size_t before = dt.number_of_vertices();
+    const Delaunay::Face_handle near = hint == Delaunay::Vertex_handle() ? Delaunay::Face_handle() : hint->face();
+    const Delaunay::Vertex_handle v = dt.insert(point, near);
+    if (dt.number_of_vertices() > before) v->info() = index;  // a new vertex
+    duplicate_of_[static_cast<std::size_t>(index)] = v->info();
+    hint = v;
   }
 
   if (dt.dimension() < 2) return;

@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+// `dynchan sim` and `dynchan render` from the outside: the output files' contract and bad input.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <set>
+
+#include "cli/cli_fixture.hpp"
+
+namespace dynchan {
+namespace {
+
+using namespace dynchan::testkit;
+using nlohmann::json;
+
+std::string data_dir() {
+  const std::string env = env_or_empty("DYNCHAN_DATA");
+  if (!env.empty()) return env;
+  return (fs::path(env_or_empty("DYNCHAN_SOURCE_DIR")) / ".." / "shared" / "datasets").string();
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out(1);
+  for (char c : line) {
+    if (c == sep) {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+TEST_F(CliTest, SimWritesTheTrialsCsvAndSummaryJsonContract) {
+  const fs::path csv = dir_ / "trials.csv";
+  const fs::path summary = dir_ / "summary.json";
+  const RunResult r = run("sim --data ucy_zara01 --data-dir " + shell_quote(data_dir()) +
+                          " --trials 6 --jobs 2 --out " + shell_quote(csv.string()) + " --summary " +
+                          shell_quote(summary.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(read_file(csv));
+  std::string header;
+  std::getline(lines, header);
+  const auto cols = split(header, ',');
+  for (const char* c : {"trial", "start_time_s", "start_x", "start_y", "goal_x", "goal_y", "outcome", "travel_time_s",
+                        "path_length_m", "spl", "min_distance_m", "personal_space_s", "plan_time_mean_us",
+                        "plan_time_max_us", "peds_mean"}) {
+    EXPECT_NE(std::find(cols.begin(), cols.end(), c), cols.end()) << c;
+  }
+  int rows = 0;
+  for (std::string line; std::getline(lines, line);) {
+    ++rows;
+    const auto fields = split(line, ',');
+    ASSERT_GE(fields.size(), 15u) << line;
+    const std::set<std::string> outcomes{"success", "collision", "timeout", "error"};
+    EXPECT_EQ(outcomes.count(fields[6]), 1u) << line;
+    EXPECT_EQ(line.find("nan"), std::string::npos);
+  }
+  EXPECT_EQ(rows, 6);
+  const json s = json::parse(read_file(summary));
+  for (const char* k : {"dataset", "planner", "params", "trials", "success_rate", "collision_rate", "timeout_rate",
+                        "travel_time_mean_s", "travel_time_std_s", "spl_mean", "min_distance_mean_m", "plan_time_mean_us",
+                        "plan_time_p99_us", "peds_per_frame_mean", "provenance"}) {
+    EXPECT_TRUE(s.contains(k)) << k;
+  }
+  EXPECT_EQ(s["dataset"], "ucy_zara01");
+  EXPECT_EQ(s["planner"], "dc");
+  EXPECT_EQ(s["trials"], 6);
+  EXPECT_TRUE(s["params"]["planner"].contains("d_thresh"));
+  EXPECT_TRUE(s["params"]["sim"].contains("control_hz"));
+  const double rates = s["success_rate"].get<double>() + s["collision_rate"].get<double>() +
+                       s["timeout_rate"].get<double>() + s["error_rate"].get<double>();
+  EXPECT_NEAR(rates, 1.0, 1e-12);
+}
+
+TEST_F(CliTest, SimOnTheSyntheticCrowdIsSeeded) {
+  const RunResult a = run("sim --synthetic --trials 2 --seed 5 --out " + shell_quote((dir_ / "a.csv").string()));
+  const RunResult b = run("sim --synthetic --trials 2 --seed 5 --jobs 2 --out " + shell_quote((dir_ / "b.csv").string()));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  // Same outcomes, times and lengths (columns 0..11); planning times differ from run to run.
+  std::istringstream la(read_file(dir_ / "a.csv")), lb(read_file(dir_ / "b.csv"));
+  for (std::string x, y; std::getline(la, x) && std::getline(lb, y);) {
+    const auto fa = split(x, ','), fb = split(y, ',');
+    for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(fa[i], fb[i]) << "column " << i;
+  }
+}
+
+TEST_F(CliTest, SimRejectsBadArgumentsWithOneLine) {
+  for (const std::string args :
+       {std::string("sim"), std::string("sim --data /no/such/place"), std::string("sim --data ucy_zara01 --data-dir ") +
+                                                                           shell_quote(data_dir()) + " --trials zero",
+        std::string("sim --data ucy_zara01 --data-dir ") + shell_quote(data_dir()) + " --format xml",
+        std::string("sim --data ucy_zara01 --data-dir ") + shell_quote(data_dir()) + " --planner nope",
+        std::string("sim --data ucy_zara01 --data-dir ") + shell_quote(data_dir()) + " --param v_max=-1",
+        std::string("sim --data ucy_zara01 --data-dir ") + shell_quote(data_dir()) + " --param v_max",
+        std::string("sim --data ucy_zara01 --data-dir ") + shell_quote(data_dir()) + " --jobs 0",
+        std::string("sim --synthetic --trials paper")}) {
+    const RunResult r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("dynchan: error:"), std::string::npos) << r.err;
+  }
+}
+
+TEST_F(CliTest, SimReportsBadDataNamingTheFileAndLine) {
+  write_file(dir_ / "bad.txt", "0.0 1 0 0\n0.4 1 0.5 nan\n");
+  const RunResult r = run("sim --data " + shell_quote((dir_ / "bad.txt").string()) + " --format txt --trials 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.txt:2"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, RenderDrawsASceneFileAndATrialMoment) {
+  const fs::path svg = dir_ / "scene.svg";
+  const RunResult a = run("render " + shell_quote(example("crossing.json").string()) + " -o " + shell_quote(svg.string()));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const std::string text = read_file(svg);
+  EXPECT_EQ(text.rfind("<svg", 0) == 0 || text.rfind("<?xml", 0) == 0, true);
+  EXPECT_NE(text.find("</svg>"), std::string::npos);
+  const fs::path moment = dir_ / "moment.svg";
+  const RunResult b = run("render --data ucy_zara01 --data-dir " + shell_quote(data_dir()) +
+                          " --trial 2 --time 4 -o " + shell_quote(moment.string()));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_NE(read_file(moment).find("</svg>"), std::string::npos);
+  const RunResult c = run("render --data ucy_zara01 --data-dir " + shell_quote(data_dir()) + " --trial 99999");
+  EXPECT_EQ(c.exit_code, 2);
+  const RunResult d = run("render");
+  EXPECT_EQ(d.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace dynchan
