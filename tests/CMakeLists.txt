@@ -4,7 +4,7 @@ include(GoogleTest)
 # Shared test helpers (random crowds, brute-force references) are written once, here.
 add_library(dynchan_testkit STATIC testkit/testkit.cpp testkit/reference_path.cpp)
 target_include_directories(dynchan_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dynchan_testkit PUBLIC dynchan::core GTest::gtest)
+target_link_libraries(dynchan_testkit PUBLIC dynchan::core dynchan::sim GTest::gtest)
 
 # dynchan_add_test(name SOURCES ... [DEPS ...] [USES_CLI]): USES_CLI tests run the dynchan executable,
 # whose path they get in DYNCHAN_EXE; every test gets DYNCHAN_SOURCE_DIR.

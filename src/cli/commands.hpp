@@ -54,6 +54,21 @@ Command add_render_command(CLI::App& app);
 /// $DYNCHAN_DATA, or empty.
 std::string default_data_dir();
 
+/// Where a command's crowd data comes from, and the planner parameter overrides.
+struct DataOptions {
+  std::string data;                          ///< A folder, a file, or a name under data_dir.
+  std::string data_dir = default_data_dir(); ///< Folder holding the data sets.
+  std::string format = "auto";               ///< auto, biwi, ucy or txt.
+  std::string homography;                    ///< UCY homography file (default: H.txt beside the .vsp).
+  std::vector<std::string> params;           ///< NAME=VALUE planner overrides.
+};
+
+/// Declares --data, --data-dir, --format, --homography and --param on a subcommand.
+void add_data_options(CLI::App* sub, DataOptions& options);
+
+/// Loads the data set the options name; throws UsageError or DatasetError.
+Dataset load_data(const DataOptions& options);
+
 /// `data` itself when it exists, else data_dir/data; throws UsageError naming both.
 std::filesystem::path resolve_dataset(const std::string& data, const std::string& data_dir);
 

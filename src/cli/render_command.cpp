@@ -17,10 +17,7 @@ namespace {
 
 struct RenderOptions {
   std::string scene;  // a scene file, or empty
-  std::string data;
-  std::string data_dir = default_data_dir();
-  std::string format = "auto";
-  std::vector<std::string> params;
+  DataOptions source;
   int trial = 0;
   double time_s = 10.0;
   double sensor_range_m = 0.0;
@@ -40,26 +37,14 @@ int render_scene_file(const RenderOptions& o) {
 
 int render_trial_moment(const RenderOptions& o) {
   if (!(o.time_s >= 0.0) || !std::isfinite(o.time_s)) throw UsageError("--time must be a finite number >= 0");
-  LoadOptions load;
-  load.format = parse_format(o.format);
-  const sim::DatasetCrowd crowd(load_dataset(resolve_dataset(o.data, o.data_dir), load));
+  const sim::DatasetCrowd crowd(load_data(o.source));
   const auto specs = sim::paper_schedule(crowd);
   if (o.trial < 0 || static_cast<std::size_t>(o.trial) >= specs.size()) {
     throw UsageError("--trial must be in [0, " + std::to_string(specs.size() - 1) + "] for " + crowd.name());
   }
   sim::SimConfig config;
   if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
-  PlannerConfig pc;
-  for (const auto& [k, v] : parse_params(o.params)) {
-    bool known = false;
-    for (const ParamInfo& p : planner_params()) {
-      if (p.name == k) {
-        pc.*(p.member) = v;
-        known = true;
-      }
-    }
-    if (!known) throw UsageError("unknown planner parameter '" + k + "'");
-  }
+  const PlannerConfig pc = sim::dc_config("dc", parse_params(o.source.params));
   sim::DynamicChannelPlanner planner(pc);
   sim::TrialSpec spec = specs[static_cast<std::size_t>(o.trial)];
   spec.time_limit_s = std::min(spec.time_limit_s, o.time_s + 1e-9);
@@ -92,18 +77,15 @@ Command add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* sub = app.add_subcommand("render", "Draw one planning cycle as an SVG: a scene file, or a moment of a trial");
   sub->add_option("SCENE", o->scene, "Scene file (JSON) to plan and draw");
-  sub->add_option("--data", o->data, "Data set (folder, file or name under --data-dir) of the trial to draw");
-  sub->add_option("--data-dir", o->data_dir, "Folder holding the data sets (default: $DYNCHAN_DATA)");
-  sub->add_option("--format", o->format, "auto, biwi, ucy or txt")->capture_default_str();
-  sub->add_option("--param", o->params, "Planner parameter override NAME=VALUE (repeatable)");
+  add_data_options(sub, o->source);
   sub->add_option("--trial", o->trial, "Trial index in the paper schedule")->capture_default_str();
   sub->add_option("--time", o->time_s, "Seconds into the trial")->capture_default_str();
   sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range (0: unlimited)")->capture_default_str();
   sub->add_option("-o,--output", o->out, "SVG file to write")->capture_default_str();
   return {sub, [o] {
-            if (!o->scene.empty() && !o->data.empty()) throw UsageError("give a SCENE file or --data, not both");
+            if (!o->scene.empty() && !o->source.data.empty()) throw UsageError("give a SCENE file or --data, not both");
             if (!o->scene.empty()) return render_scene_file(*o);
-            if (!o->data.empty()) return render_trial_moment(*o);
+            if (!o->source.data.empty()) return render_trial_moment(*o);
             throw UsageError("give a SCENE file or --data with --trial and --time");
           }};
 }

@@ -55,6 +55,21 @@ std::vector<sim::NamedParam> parse_params(const std::vector<std::string>& items)
   return out;
 }
 
+void add_data_options(CLI::App* sub, DataOptions& o) {
+  sub->add_option("--data", o.data, "Data set: a folder, a file, or a name under --data-dir");
+  sub->add_option("--data-dir", o.data_dir, "Folder holding the data sets (default: $DYNCHAN_DATA)");
+  sub->add_option("--format", o.format, "auto, biwi, ucy or txt")->capture_default_str();
+  sub->add_option("--homography", o.homography, "UCY homography file (default: H.txt beside the .vsp)");
+  sub->add_option("--param", o.params, "Planner parameter override NAME=VALUE (repeatable)");
+}
+
+Dataset load_data(const DataOptions& o) {
+  LoadOptions load;
+  load.format = parse_format(o.format);
+  if (!o.homography.empty()) load.homography = o.homography;
+  return load_dataset(resolve_dataset(o.data, o.data_dir), load);
+}
+
 ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), enabled_(::isatty(STDERR_FILENO) != 0) {}
 
 void ProgressBar::update(int done, int total) {
@@ -73,12 +88,8 @@ void ProgressBar::update(int done, int total) {
 namespace {
 
 struct SimOptions {
-  std::string data;
-  std::string data_dir = default_data_dir();
-  std::string format = "auto";
-  std::string homography;
+  DataOptions source;
   std::string planner = "dc";
-  std::vector<std::string> params;
   std::string trials = "paper";
   double start_interval_s = 3.0;
   double sensor_range_m = 0.0;  // 0: unlimited
@@ -100,10 +111,10 @@ int parse_trial_count(const std::string& text) {
 }
 
 int run_sim(const SimOptions& o) {
-  if (!o.synthetic && o.data.empty()) throw UsageError("give --data PATH (or --synthetic)");
+  if (!o.synthetic && o.source.data.empty()) throw UsageError("give --data PATH (or --synthetic)");
   if (o.jobs < 1 || o.jobs > 256) throw UsageError("--jobs must be between 1 and 256");
   if (!(o.sensor_range_m >= 0.0) || !std::isfinite(o.sensor_range_m)) throw UsageError("--sensor-range-m must be >= 0");
-  const std::vector<sim::NamedParam> params = parse_params(o.params);
+  const std::vector<sim::NamedParam> params = parse_params(o.source.params);
   sim::SimConfig config;
   config.control_hz = o.control_hz;
   if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
@@ -123,10 +134,7 @@ int run_sim(const SimOptions& o) {
     crowds = [cc](const sim::TrialSpec& s) { return std::make_shared<sim::SyntheticCrowdSource>(cc, s.seed); };
     name = "synthetic";
   } else {
-    LoadOptions load;
-    load.format = parse_format(o.format);
-    if (!o.homography.empty()) load.homography = o.homography;
-    auto crowd = std::make_shared<sim::DatasetCrowd>(load_dataset(resolve_dataset(o.data, o.data_dir), load));
+    auto crowd = std::make_shared<sim::DatasetCrowd>(load_data(o.source));
     specs = sim::paper_schedule(*crowd, o.start_interval_s, o.seed);
     if (o.trials != "paper") {
       const auto n = static_cast<std::size_t>(parse_trial_count(o.trials));
@@ -160,12 +168,8 @@ int run_sim(const SimOptions& o) {
 Command add_sim_command(CLI::App& app) {
   auto o = std::make_shared<SimOptions>();
   CLI::App* sub = app.add_subcommand("sim", "Run the paper's navigation trials through a replayed or synthetic crowd");
-  sub->add_option("--data", o->data, "Data set: a folder, a file, or a name under --data-dir");
-  sub->add_option("--data-dir", o->data_dir, "Folder holding the data sets (default: $DYNCHAN_DATA)");
-  sub->add_option("--format", o->format, "auto, biwi, ucy or txt")->capture_default_str();
-  sub->add_option("--homography", o->homography, "UCY homography file (default: H.txt beside the .vsp)");
+  add_data_options(sub, o->source);
   sub->add_option("--planner", o->planner, "Planner name")->capture_default_str();
-  sub->add_option("--param", o->params, "Planner parameter override NAME=VALUE (repeatable)");
   sub->add_option("--trials", o->trials, "'paper' (the whole schedule) or N (the first N trials)")->capture_default_str();
   sub->add_option("--start-interval-s", o->start_interval_s, "Seconds between trial start times")->capture_default_str();
   sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")->capture_default_str();

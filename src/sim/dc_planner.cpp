@@ -52,26 +52,6 @@ Decision DynamicChannelPlanner::decide(const Observation& obs) {
   return d;
 }
 
-std::vector<std::string_view> planner_names() { return {"dc"}; }
-
-std::unique_ptr<Planner> make_planner(std::string_view name, std::span<const NamedParam> overrides) {
-  if (name == "dc") {
-    PlannerConfig config;
-    for (const auto& [key, value] : overrides) {
-      bool known = false;
-      for (const ParamInfo& p : planner_params()) {
-        if (p.name == key) {
-          config.*(p.member) = value;
-          known = true;
-        }
-      }
-      if (!known) throw std::invalid_argument("planner dc has no parameter '" + key + "'");
-    }
-    return std::make_unique<DynamicChannelPlanner>(config);
-  }
-  std::string known;
-  for (auto n : planner_names()) known += (known.empty() ? "" : ", ") + std::string(n);
-  throw std::invalid_argument("unknown planner '" + std::string(name) + "' (known: " + known + ")");
-}
+// make_planner() and planner_names() live in planner_registry.cpp.
 
 }  // namespace dynchan::sim

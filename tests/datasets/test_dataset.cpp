@@ -3,6 +3,8 @@
 // reference, the cyclic timeline and frame-grid resampling.
 #include <gtest/gtest.h>
 
+#include "testkit/testkit.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -20,12 +22,8 @@ namespace {
 /// Interpolated values are compared with this slack (m, m/s): a few ulps of coordinates ~10 m.
 constexpr double interp_tol = 1e-12;
 
-std::uint64_t env_or(const char* name, std::uint64_t fallback) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0' ? std::strtoull(v, nullptr, 10) : fallback;
-}
-std::uint64_t test_seed() { return env_or("DYNCHAN_TEST_SEED", 20190520); }
-std::uint64_t test_count() { return env_or("DYNCHAN_TEST_COUNT", 200); }
+std::uint64_t test_seed() { return testkit::test_seed(); }
+std::uint64_t test_count() { return static_cast<std::uint64_t>(testkit::test_count(200)); }
 
 Track make_track(std::int64_t id, std::vector<TrackSample> samples) { return Track{PedId{id}, std::move(samples)}; }
 

@@ -3,6 +3,8 @@
 // format detection, the plain text format, and a DatasetError naming file and line for bad data.
 #include <gtest/gtest.h>
 
+#include "testkit/testkit.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -478,14 +480,9 @@ TEST_F(DatasetFiles, PlainTextBadRowsNameTheFileAndLine) {
   check("# only a comment\n\n", std::nullopt, "empty data set");
 }
 
-std::uint64_t env_or(const char* name, std::uint64_t fallback) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0' ? std::strtoull(v, nullptr, 10) : fallback;
-}
-
 TEST_F(DatasetFiles, CorruptedFilesLoadOrThrowDatasetErrorButNeverCrashOrGiveNaN) {
-  const std::uint64_t seed = env_or("DYNCHAN_TEST_SEED", 20190520);
-  const std::uint64_t count = env_or("DYNCHAN_TEST_COUNT", 200);
+  const std::uint64_t seed = testkit::test_seed();
+  const auto count = static_cast<std::uint64_t>(testkit::test_count(200));
   std::mt19937_64 rng(seed);
   const std::string alphabet = "0123456789 .-+e,#\r\nnaif";
   write("u/H.txt", ucy_identity_h);

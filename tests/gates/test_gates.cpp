@@ -92,7 +92,9 @@ TEST(Gates, IntervalsAgreeWithDenseSamplingOnRandomPairs) {
     for (std::size_t i = 0; i < set.intervals.size(); ++i) {
       ASSERT_GE(set.intervals[i].lo, 0.0);
       ASSERT_LE(set.intervals[i].lo, set.intervals[i].hi);
-      if (i > 0) ASSERT_LT(set.intervals[i - 1].hi, set.intervals[i].lo);
+      if (i > 0) {
+        ASSERT_LT(set.intervals[i - 1].hi, set.intervals[i].lo);
+      }
     }
     for (int s = 0; s <= samples; ++s) {
       const double t = t_max * s / samples;

@@ -76,7 +76,9 @@ TEST(PlanProperties, PathsRunStartToGoalThroughTheGatesInOrderAndKeepTheirCircle
       ASSERT_GE(at, 0.0) << "gate " << g.a.value << "-" << g.b.value << " is not crossed";
       ASSERT_GE(at, last - 1e-9) << "gate " << g.a.value << "-" << g.b.value << " crossed out of order";
       last = at;
-      if (g.checked) EXPECT_TRUE(g.feasible.contains(g.eta_s));
+      if (g.checked) {
+        EXPECT_TRUE(g.feasible.contains(g.eta_s));
+      }
     }
     // Every gate end's circle is kept.
     for (std::size_t v = 0; v < r.circles.size(); ++v) {

@@ -116,7 +116,9 @@ TEST(TimedAStar, ChannelIsLooplessAndItsGatesJoinConsecutiveFaces) {
       EXPECT_EQ(shared, 1);
       EXPECT_GE(r.gates[g].eta_s, last_eta);
       last_eta = r.gates[g].eta_s;
-      if (r.gates[g].checked) EXPECT_TRUE(r.gates[g].feasible.contains(r.gates[g].eta_s));
+      if (r.gates[g].checked) {
+        EXPECT_TRUE(r.gates[g].feasible.contains(r.gates[g].eta_s));
+      }
       // The left end is on the robot's left of the crossing direction (centroid of a to centroid of b).
       const auto centroid = [&](const Face& f) {
         Vec2 c;

@@ -5,31 +5,13 @@
 #include <filesystem>
 
 #include "dynchan/sim/trial.hpp"
+#include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan::sim {
 namespace {
 
-// Pedestrians moving linearly forever, in a given workspace.
-class LinearCrowd final : public CrowdSource {
- public:
-  LinearCrowd(std::vector<Pedestrian> peds, Workspace w) : peds_(std::move(peds)), w_(w) {}
-  [[nodiscard]] std::string name() const override { return "linear"; }
-  [[nodiscard]] Workspace workspace() const override { return w_; }
-  [[nodiscard]] double t_first_s() const override { return 0.0; }
-  [[nodiscard]] double t_last_s() const override { return 100.0; }
-  void observe(double t, std::vector<Pedestrian>& out) const override {
-    out.clear();
-    for (Pedestrian p : peds_) {
-      p.position += p.velocity * t;
-      out.push_back(p);
-    }
-  }
-
- private:
-  std::vector<Pedestrian> peds_;
-  Workspace w_;
-};
+using testkit::LinearCrowd;
 
 // Always stands still.
 class StopPlanner final : public Planner {
@@ -55,14 +37,7 @@ class ThrowingPlanner final : public Planner {
   int calls_ = 0;
 };
 
-TrialSpec task(Vec2 start, Vec2 goal, double limit_s) {
-  TrialSpec s;
-  s.start = start;
-  s.goal = goal;
-  s.heading_rad = std::atan2(goal.y - start.y, goal.x - start.x);
-  s.time_limit_s = limit_s;
-  return s;
-}
+TrialSpec task(Vec2 start, Vec2 goal, double limit_s) { return testkit::straight_task(start, goal, limit_s, 0); }
 
 TEST(Trial, RobotDrivesThroughAStaticCorridorOfPedestriansToTheGoal) {
   std::vector<Pedestrian> peds;
@@ -139,7 +114,7 @@ TEST(Trial, SensorRangeLimitsWhatThePlannerSees) {
 }
 
 TEST(Schedule, PaperScheduleHasFourTrialsEveryIntervalFromBoundaryMidpoints) {
-  const LinearCrowd crowd({}, {{0, 0}, {20, 10}});  // timeline 0..100 s
+  const LinearCrowd crowd({}, {{0, 0}, {20, 10}}, 100.0);  // timeline 0..100 s
   const auto specs = paper_schedule(crowd, 3.0);
   ASSERT_EQ(specs.size(), 4u * 34u);  // t = 0, 3, ..., 99
   EXPECT_EQ(specs[0].start, (Vec2{0, 5}));

@@ -79,6 +79,10 @@ class DynamicChannelPlanner final : public Planner {
 /// Every config value of PlannerConfig by name (plus d_thresh).
 std::vector<NamedParam> planner_config_params(const PlannerConfig& config);
 
+/// PlannerConfig defaults overridden by name; throws std::invalid_argument naming `planner` for an
+/// unknown name or the derived d_thresh (range checks happen when the planner validates it).
+PlannerConfig dc_config(std::string_view planner, std::span<const NamedParam> overrides);
+
 /// Names accepted by make_planner().
 std::vector<std::string_view> planner_names();
 

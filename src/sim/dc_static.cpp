@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: MIT
+// dc-static: the Dynamic Channel planner with pedestrian motion ignored (the ablation).
+#include "dynchan/sim/baselines.hpp"
+
+namespace dynchan::sim {
+
+StaticChannelPlanner::StaticChannelPlanner(PlannerConfig config) : inner_(config) {}
+
+Decision StaticChannelPlanner::decide(const Observation& observation) {
+  frozen_.assign(observation.pedestrians.begin(), observation.pedestrians.end());
+  for (Pedestrian& p : frozen_) p.velocity = {};  // every gate at the present, every circle at r_base
+  Observation frozen = observation;
+  frozen.pedestrians = frozen_;
+  return inner_.decide(frozen);
+}
+
+}  // namespace dynchan::sim

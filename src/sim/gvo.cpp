@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: MIT
+// Generalized Velocity Obstacles by sampling and rollout, as the paper ran the baseline.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "dynchan/sim/baselines.hpp"
+
+namespace dynchan::sim {
+
+std::span<const ConfigField<GvoConfig>> GvoConfig::fields() {
+  static const std::array<ConfigField<GvoConfig>, 8> f{{
+      {"samples", &GvoConfig::samples, "1", 1, false, 10000, "controls sampled per decision"},
+      {"horizon_s", &GvoConfig::horizon_s, "s", 0, true, 60, "rollout horizon"},
+      {"check_hz", &GvoConfig::check_hz, "Hz", 0, true, 1000, "collision-check rate along the rollout"},
+      {"radius_m", &GvoConfig::radius_m, "m", 0, true, 1e3, "collision radius, centre to centre"},
+      {"margin_m", &GvoConfig::margin_m, "m", 0, false, 1e3, "margin added to radius_m"},
+      {"speed_weight", &GvoConfig::speed_weight, "1", 0, false, 1e6, "weight of the speed term of the cost"},
+      {"include_preferred", &GvoConfig::include_preferred, "1", 0, false, 1,
+       "1: the preferred control is a candidate too"},
+      {"steering_gain", &GvoConfig::steering_gain, "rad/rad", 0, true, 1e3, "gain of the preferred steering"},
+  }};
+  return f;
+}
+
+void validate(const GvoConfig& config) { validate_fields(config, "GvoConfig"); }
+
+GvoPlanner::GvoPlanner(GvoConfig config) : config_(config) { validate(config_); }
+
+void GvoPlanner::reset(std::uint64_t seed) {
+  rng_ = Random(seed);
+  candidates_.clear();
+  preferred_ = {};
+}
+
+Decision GvoPlanner::decide(const Observation& obs) {
+  const RobotLimits& lim = obs.limits;
+  validate(lim);
+  const double radius = config_.radius_m + config_.margin_m;
+  const double dt = 1.0 / config_.check_hz;
+  const int checks = std::max(1, static_cast<int>(std::ceil(config_.horizon_s * config_.check_hz - 1e-9)));
+  const double horizon = checks * dt;
+
+  // Preferred control: full speed, steering straight at the goal as if nobody were there.
+  const Vec2 to_goal = obs.goal - obs.robot.position;
+  const VelocityTrackingConfig steer_cfg{config_.steering_gain, 0.0};
+  preferred_ = {lim.max_speed_mps, track_velocity(obs.robot, to_goal, lim, steer_cfg).steering_rad};
+  if (norm(to_goal) < stand_still_mps) preferred_ = {0.0, obs.robot.steering_rad};
+
+  // Only pedestrians that can come within the radius during the horizon matter.
+  relevant_.clear();
+  for (const Pedestrian& p : obs.pedestrians) {
+    const double reach = radius + (lim.max_speed_mps + norm(p.velocity)) * horizon;
+    if (distance(p.position, obs.robot.position) < reach) relevant_.push_back(p);
+  }
+
+  const auto evaluate = [&](Command u) {
+    GvoCandidate c{u, std::numeric_limits<double>::infinity(), 0.0};
+    const double dv = (u.speed_mps - preferred_.speed_mps) / lim.max_speed_mps;
+    const double ds = (u.steering_rad - preferred_.steering_rad) / lim.max_steering_rad;
+    c.cost = config_.speed_weight * dv * dv + ds * ds;
+    if (relevant_.empty()) return c;
+    CarState s = obs.robot;
+    for (int k = 1; k <= checks && std::isinf(c.first_collision_s); ++k) {
+      s = step(s, u, lim, dt);
+      const double t = k * dt;
+      for (const Pedestrian& p : relevant_) {
+        if (distance(s.position, p.position + p.velocity * t) < radius) {
+          c.first_collision_s = t;
+          break;
+        }
+      }
+    }
+    return c;
+  };
+
+  candidates_.clear();
+  for (int i = 0; i < config_.samples; ++i) {
+    const double v = rng_.uniform(0.0, lim.max_speed_mps);
+    const double delta = rng_.uniform(-lim.max_steering_rad, lim.max_steering_rad);
+    candidates_.push_back(evaluate({v, delta}));
+  }
+  if (config_.include_preferred == 1) candidates_.push_back(evaluate(preferred_));
+
+  // Collision-free and nearest u*, else latest first collision (then nearest u*).
+  const auto better = [](const GvoCandidate& a, const GvoCandidate& b) {
+    if (a.first_collision_s != b.first_collision_s) return a.first_collision_s > b.first_collision_s;
+    return a.cost < b.cost;
+  };
+  const GvoCandidate* best = &candidates_.front();
+  for (const GvoCandidate& c : candidates_) {
+    if (better(c, *best)) best = &c;
+  }
+  Decision d;
+  d.kind = Decision::Kind::command;
+  d.command = best->control;
+  d.ok = std::isinf(best->first_collision_s);
+  d.status = d.ok ? "ok" : "no_free_control";
+  return d;
+}
+
+}  // namespace dynchan::sim

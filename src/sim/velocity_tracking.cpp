@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+// Following a desired velocity with the car, and the velocity-obstacle time to collision.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "dynchan/sim/baselines.hpp"
+
+namespace dynchan::sim {
+
+void validate(const VelocityTrackingConfig& c) {
+  if (!(std::isfinite(c.steering_gain) && c.steering_gain > 0.0)) {
+    throw std::invalid_argument("VelocityTrackingConfig.steering_gain must be finite and > 0");
+  }
+  if (!(std::isfinite(c.creep_speed_mps) && c.creep_speed_mps >= 0.0)) {
+    throw std::invalid_argument("VelocityTrackingConfig.creep_speed_mps must be finite and >= 0");
+  }
+}
+
+Vec2 car_velocity(const CarState& state) {
+  return Vec2{std::cos(state.heading_rad), std::sin(state.heading_rad)} * state.speed_mps;
+}
+
+Command track_velocity(const CarState& state, Vec2 desired, const RobotLimits& limits,
+                       const VelocityTrackingConfig& config) {
+  validate(limits);
+  validate(config);
+  if (!is_finite(desired)) throw std::invalid_argument("track_velocity: the desired velocity must be finite");
+  if (!std::isfinite(state.heading_rad) || !std::isfinite(state.steering_rad)) {
+    throw std::invalid_argument("track_velocity: the car state must be finite");
+  }
+  const double speed = std::min(norm(desired), limits.max_speed_mps);
+  if (speed < stand_still_mps) return {0.0, state.steering_rad};
+  const double error =
+      std::remainder(std::atan2(desired.y, desired.x) - state.heading_rad, 2.0 * std::numbers::pi);
+  const double lock = limits.max_steering_rad;
+  if (std::abs(error) > 0.5 * std::numbers::pi) {
+    // Behind the car: full lock towards it, creeping forward.
+    return {std::min(speed, config.creep_speed_mps), error >= 0.0 ? lock : -lock};
+  }
+  return {speed * std::cos(error), std::clamp(config.steering_gain * error, -lock, lock)};
+}
+
+std::optional<double> time_to_collision(Vec2 p, Vec2 v, double radius) {
+  const double c = norm_sq(p) - radius * radius;
+  if (c < 0.0) return 0.0;
+  const double a = norm_sq(v);
+  const double b = dot(p, v);  // |p - v t|^2 = a t^2 - 2 b t + |p|^2
+  if (a <= 0.0 || b <= 0.0) return std::nullopt;  // not closing in
+  const double disc = b * b - a * c;
+  if (disc <= 0.0) return std::nullopt;  // passes at radius or farther
+  // Smaller root, written to avoid cancellation: t = c / (b + sqrt(disc)).
+  return c / (b + std::sqrt(disc));
+}
+
+}  // namespace dynchan::sim
