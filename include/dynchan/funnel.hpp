@@ -40,16 +40,21 @@ struct FunnelPath {
   double length_m = 0.0;          ///< Sum of the pieces' lengths.
 };
 
-/// Shrinks circles (never grows them) so that a funnel path exists and has no NaN: start and goal
-/// lie outside every circle, the two circles of every portal do not overlap, no circle swallows
-/// a neighbour on the same side, and in each triangle of the strip (two consecutive portals) the
-/// third circle keeps out of the stretch of the opposite portal between its two circles. Radii
-/// stay >= 0. Throws std::invalid_argument for non-finite input or a portal index out of range.
+/// Shrinks circles (never grows them) only as far as a funnel path needs: start and goal lie
+/// outside every circle, the two circles of every portal do not overlap (both shrink in
+/// proportion, to touching), and no circle swallows the next distinct one on the same side.
+/// Nothing else is shrunk: a circle reaching across a neighbouring portal keeps its radius (the
+/// funnel wraps it). Radii stay >= 0. Throws std::invalid_argument for non-finite input or a
+/// portal index out of range.
 void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
                              std::span<const Portal> portals);
 
 /// Shortest path from start to goal that crosses the portals in order, passing each portal's left
-/// circle on its left and its right circle on its right. Requires consistent circles (see above).
+/// circle on its left and its right circle on its right, and entering no circle of `circles` at
+/// its full radius (also circles it meets out of strip order: overlapping same-side neighbours,
+/// a circle behind a bigger one, a circle of a channel that folds back). A portal whose circles
+/// touch is passed at the touching point. Requires consistent circles (see above); circles of
+/// opposite sides that overlap without sharing a portal cannot both be kept, and are not.
 /// With no portals the path is the straight segment. Throws std::invalid_argument for non-finite
 /// input, negative radii or a portal index out of range.
 FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,

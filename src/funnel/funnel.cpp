@@ -18,6 +18,8 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "dynchan/tolerances.hpp"
 
@@ -100,6 +102,13 @@ bool reaches(const Tangent& t, const Circle& o, int o_side) {
   return first < distance(t.from, t.to);
 }
 
+/// True when the line of tangent t keeps the disk o on o's side (o_side: +1 left of the direction
+/// of travel), touching allowed.
+bool clears(const Tangent& t, const Circle& o, int o_side) {
+  const double e = o_side * cross(t.dir, o.center - t.from);
+  return e >= std::max(0.0, o.radius);
+}
+
 /// One side of the funnel: the chain of circles from the apex outwards. Items before `begin`
 /// have been consumed by the apex, so advancing the apex costs O(1), not a copy.
 class Chain {
@@ -170,11 +179,18 @@ class Funnel {
         own.pop_back();
         continue;
       }
-      // Keep u when the path turns around it the right way and the direct tangent from its
-      // predecessor to v would really run into it (it may end first: fat circles, near v).
-      if (u.side * cross(in.dir, out.dir) > 0.0 &&
-          reaches(tangent_between(pred, v), circle(u.circle), u.side)) {
-        break;
+      // Keep u when the path turns around it the right way, unless the direct tangent from its
+      // predecessor to v leaves it on its own side (hidden behind v), or ends before it and v
+      // overlaps it (a same-side neighbour that the tightener wraps in whatever order the path
+      // meets them). A tangent that ends before u and leaves it on the wrong side would change
+      // the homotopy: u stays.
+      if (u.side * cross(in.dir, out.dir) > 0.0) {
+        const Tangent direct = tangent_between(pred, v);
+        const Circle cu = circle(u.circle);
+        const Circle cv = circle(v.circle);
+        if (reaches(direct, cu, u.side)) break;
+        const bool overlap = distance(cu.center, cv.center) < cu.radius + cv.radius;
+        if (!clears(direct, cu, u.side) && !overlap) break;
       }
       own.pop_back();
     }
@@ -206,14 +222,14 @@ class Funnel {
   }
 
   /// Walks the apex to the end of the left chain (after the goal was added there) and returns
-  /// the path.
-  FunnelPath finish() {
+  /// the committed circles: start, the wrapped circles in order, goal.
+  std::vector<Node> finish() {
     while (!left_.empty()) {
       advance_apex(left_.front());
       left_.pop_front();
     }
     if (apex_.circle != kGoalIndex) advance_apex({kGoalIndex, 1});
-    return emit();
+    return committed_;
   }
 
  private:
@@ -238,15 +254,225 @@ class Funnel {
     apex_ = next;
   }
 
-  /// The pieces of the committed path: on every circle but the first and last, the arc from
-  /// where the path arrives to where it leaves, and the tangent segments between.
-  FunnelPath emit() {
+  Vec2 start_;
+  Vec2 goal_;
+  std::span<const Circle> circles_;
+  Node apex_{kStartIndex, 1};
+  std::vector<Node> committed_{Node{kStartIndex, 1}};  // The path so far: start, ..., apex.
+  Chain left_;
+  Chain right_;
+};
+
+/// The turn of the path at a circle wrapped on `side`, from the direction it arrives in to the
+/// direction it leaves in, in (-pi, pi]: > 0 the right way. 0 when either tangent is degenerate.
+double raw_turn(const Tangent& in, const Tangent& out, int side) {
+  if (in.degenerate || out.degenerate) return 0.0;
+  return std::atan2(side * cross(in.dir, out.dir), dot(in.dir, out.dir));
+}
+
+/// The branch of a turn (raw in (-pi, pi]) that continues a tracked wrap angle: a circle wrapped
+/// by more than half a turn has a raw turn below zero, and only the history tells the two apart.
+double continue_wrap(double raw, double tracked) {
+  if (raw >= 0.0) return raw;
+  const double big = raw + 2.0 * std::numbers::pi;
+  return std::abs(big - tracked) < std::abs(raw - tracked) ? big : raw;
+}
+
+/// Depth (m) below which a path piece counts as touching a circle, not entering it: well above
+/// the rounding of tangent points at coordinates up to 1e6 m, well below tol::length_m.
+constexpr double kEnterDepthM = 0.25 * tol::length_m;
+
+/// Relative tolerance for "two circles touch" (make_circles_consistent shrinks overlapping
+/// portal ends, and same-side neighbours that swallow one another, to exactly touching).
+constexpr double kPinchRelative = 1e-9;
+
+/// A circle the path wraps, with the angle it turns through there (rad, >= 0 on a valid path).
+struct Wrapped {
+  Node node;
+  double wrap = 0.0;
+};
+
+/// Uniform grid over the circles of positive radius, for "which circles might this piece enter".
+/// About one cell per circle; a circle covering many cells is kept in a short list checked
+/// always, so that one huge circle does not fill the grid.
+class CircleGrid {
+ public:
+  explicit CircleGrid(std::span<const Circle> circles) : stamp_(circles.size(), 0) {
+    std::vector<int> ids;
+    for (std::size_t i = 0; i < circles.size(); ++i) {
+      if (circles[i].radius > kEnterDepthM) ids.push_back(static_cast<int>(i));
+    }
+    if (ids.empty()) return;
+    lo_ = hi_ = circles[static_cast<std::size_t>(ids.front())].center;
+    for (const int i : ids) {
+      const Circle& c = circles[static_cast<std::size_t>(i)];
+      lo_ = {std::min(lo_.x, c.center.x - c.radius), std::min(lo_.y, c.center.y - c.radius)};
+      hi_ = {std::max(hi_.x, c.center.x + c.radius), std::max(hi_.y, c.center.y + c.radius)};
+    }
+    const double w = hi_.x - lo_.x;
+    const double h = hi_.y - lo_.y;
+    constexpr double kMaxCellsPerSide = 1024.0;
+    cell_ = std::max({std::sqrt(w * h / static_cast<double>(ids.size())), std::max(w, h) / kMaxCellsPerSide,
+                      tol::length_m});
+    nx_ = static_cast<int>(std::min(kMaxCellsPerSide, std::floor(w / cell_) + 1.0));
+    ny_ = static_cast<int>(std::min(kMaxCellsPerSide, std::floor(h / cell_) + 1.0));
+    constexpr int kMaxCellsPerCircle = 64;
+    std::vector<std::size_t> count(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) + 1, 0);
+    std::vector<int> gridded;
+    for (const int i : ids) {
+      const Circle& c = circles[static_cast<std::size_t>(i)];
+      const auto [x0, y0] = cell_of(c.center - Vec2{c.radius, c.radius});
+      const auto [x1, y1] = cell_of(c.center + Vec2{c.radius, c.radius});
+      if ((x1 - x0 + 1) * (y1 - y0 + 1) > kMaxCellsPerCircle) {
+        big_.push_back(i);
+        continue;
+      }
+      gridded.push_back(i);
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) ++count[index(x, y) + 1];
+      }
+    }
+    for (std::size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
+    start_ = count;
+    items_.resize(count.back());
+    for (const int i : gridded) {
+      const Circle& c = circles[static_cast<std::size_t>(i)];
+      const auto [x0, y0] = cell_of(c.center - Vec2{c.radius, c.radius});
+      const auto [x1, y1] = cell_of(c.center + Vec2{c.radius, c.radius});
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) items_[count[index(x, y)]++] = i;
+      }
+    }
+  }
+
+  /// Starts a query: each circle is reported at most once until the next begin().
+  void begin() { ++query_; }
+
+  /// Calls f(index) for every circle, not yet reported in this query, whose bounding box may
+  /// meet the box [lo, hi].
+  template <class F>
+  void visit(Vec2 lo, Vec2 hi, F&& f) {
+    const auto report = [&](int i) {
+      std::size_t& s = stamp_[static_cast<std::size_t>(i)];
+      if (s == query_) return;
+      s = query_;
+      f(i);
+    };
+    for (const int i : big_) report(i);
+    if (items_.empty() || hi.x < lo_.x || hi.y < lo_.y || lo.x > hi_.x || lo.y > hi_.y) return;
+    const auto [x0, y0] = cell_of(lo);
+    const auto [x1, y1] = cell_of(hi);
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        for (std::size_t k = start_[index(x, y)]; k < start_[index(x, y) + 1]; ++k) report(items_[k]);
+      }
+    }
+  }
+
+  /// The same along a segment, cell by cell rather than over its whole bounding box.
+  template <class F>
+  void visit_segment(Vec2 a, Vec2 b, F&& f) {
+    const double len = distance(a, b);
+    const double chunks = std::clamp(std::ceil(len / cell_), 1.0, 2.0 * (nx_ + ny_) + 1.0);
+    const auto n = static_cast<int>(chunks);
+    for (int k = 0; k < n; ++k) {
+      const Vec2 p = lerp(a, b, static_cast<double>(k) / n);
+      const Vec2 q = lerp(a, b, static_cast<double>(k + 1) / n);
+      visit({std::min(p.x, q.x), std::min(p.y, q.y)}, {std::max(p.x, q.x), std::max(p.y, q.y)}, f);
+    }
+  }
+
+ private:
+  [[nodiscard]] std::pair<int, int> cell_of(Vec2 p) const {
+    const auto clamp_cell = [](double v, int n) {
+      return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(n - 1)));
+    };
+    return {clamp_cell((p.x - lo_.x) / cell_, nx_), clamp_cell((p.y - lo_.y) / cell_, ny_)};
+  }
+  [[nodiscard]] std::size_t index(int x, int y) const {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+  }
+
+  Vec2 lo_;
+  Vec2 hi_;
+  double cell_ = 1.0;
+  int nx_ = 1;
+  int ny_ = 1;
+  std::vector<std::size_t> start_;  // Cell k holds items_[start_[k] .. start_[k + 1]).
+  std::vector<int> items_;
+  std::vector<int> big_;
+  std::vector<std::size_t> stamp_;
+  std::size_t query_ = 0;
+};
+
+/// Pulls the funnel's path taut around EVERY circle at full radius. The funnel decides from the
+/// circles of the chains it holds; a circle it popped or has not met yet (a small circle tucked
+/// behind a big neighbour, an overlapping neighbour on the same side, a circle from far along a
+/// channel that folds back) can still reach across a tangent it committed to. This pass repeats,
+/// to a fixed point: (a) drop every circle the path turns around the wrong way (its wrap, tracked
+/// continuously so that a U-turn of more than half a turn is not mistaken for one, fell below
+/// zero; the straight tangent past it is shorter and keeps it on its side); (b) for every piece
+/// (tangent segment or arc) that enters a circle, insert the deepest such circle next to it, on
+/// the side the channel gives it. A path with neither is locally shortest among paths around the
+/// circles in its homotopy class, hence the shortest one. Each pass is linear in the number of
+/// pieces (the grid finds the candidates); typical channels need a few passes.
+class Tightener {
+ public:
+  /// Circles from index `real` on are waypoints (pinches) that the path must pass: never dropped.
+  Tightener(Vec2 start, Vec2 goal, std::span<const Circle> circles, std::span<const Portal> portals, int real)
+      : start_(start), goal_(goal), circles_(circles), real_(real), grid_(circles), side_(circles.size(), 0),
+        best_gap_(circles.size(), 0) {
+    // The side each circle has in the channel: +1 left, -1 right, 0 none, 2 both (a channel
+    // that winds around it so that it is passed on both sides: then its side is read off the path).
+    const auto mark = [&](int i, int s) {
+      int& m = side_[static_cast<std::size_t>(i)];
+      m = m == 0 ? s : (m == s ? s : 2);
+    };
+    for (const Portal& p : portals) {
+      mark(p.left, 1);
+      mark(p.right, -1);
+    }
+  }
+
+  [[nodiscard]] Circle circle(int index) const {
+    if (index == kStartIndex) return {start_, 0.0};
+    if (index == kGoalIndex) return {goal_, 0.0};
+    return circles_[static_cast<std::size_t>(index)];
+  }
+
+  /// Initial wraps of the funnel's nodes: a raw turn below the noise is a U-turn of more than
+  /// half a turn (the funnel has taken back the wrong-way turns; see advance_apex).
+  [[nodiscard]] std::vector<Wrapped> wrap(const std::vector<Node>& nodes) const {
+    std::vector<Wrapped> path;
+    path.reserve(nodes.size());
+    for (const Node& n : nodes) path.push_back({n, 0.0});
+    for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+      const double raw = turn_at(path, i);
+      path[i].wrap = raw < -kSweepNoiseRad ? raw + 2.0 * std::numbers::pi : std::max(raw, 0.0);
+    }
+    return path;
+  }
+
+  void tighten(std::vector<Wrapped>& path) {
+    // Every insertion fixes an entered circle; the bound only stops a cycle that rounding could
+    // cause, leaving a finite path.
+    const std::size_t max_passes = 4 * (circles_.size() + path.size()) + 64;
+    for (std::size_t pass = 0; pass < max_passes; ++pass) {
+      drop_wrong_way(path);
+      if (!insert_entered(path)) return;
+    }
+    drop_wrong_way(path);
+  }
+
+  /// The pieces of the path: on every circle but the first and last, the arc from where the
+  /// path arrives to where it leaves, and the tangent segments between.
+  [[nodiscard]] FunnelPath emit(const std::vector<Wrapped>& nodes) const {
     FunnelPath path;
     Vec2 cursor = start_;
-    for (std::size_t i = 1; i < committed_.size(); ++i) {
-      const Tangent t = tangent_between(committed_[i - 1], committed_[i]);
-      if (i >= 2) emit_arc(path, cursor, committed_[i - 1], t.from);
-      const bool last = i + 1 == committed_.size();
+    for (std::size_t i = 1; i < nodes.size(); ++i) {
+      const Tangent t = tangent_between(nodes[i - 1].node, nodes[i].node);
+      if (i >= 2) emit_arc(path, cursor, nodes[i - 1], t.from);
+      const bool last = i + 1 == nodes.size();
       if (last || distance(cursor, t.to) > tol::length_m) {
         PathPiece seg;
         seg.kind = PathPiece::Kind::segment;
@@ -266,19 +492,223 @@ class Funnel {
     return path;
   }
 
-  void emit_arc(FunnelPath& path, Vec2& cursor, Node node, Vec2 depart) const {
+ private:
+  [[nodiscard]] Tangent tangent_between(Node a, Node b) const {
+    return tangent(circle(a.circle), a.side, circle(b.circle), b.side);
+  }
+
+  [[nodiscard]] double turn_at(const std::vector<Wrapped>& path, std::size_t i) const {
+    return raw_turn(tangent_between(path[i - 1].node, path[i].node), tangent_between(path[i].node, path[i + 1].node),
+                    path[i].node.side);
+  }
+
+  void refresh(std::vector<Wrapped>& path, std::size_t i) const {
+    if (i == 0 || i + 1 >= path.size()) return;
+    path[i].wrap = continue_wrap(turn_at(path, i), path[i].wrap);
+  }
+
+  /// Whether the tangent from a to b exists: same-side circles do not contain one another,
+  /// opposite-side ones do not overlap (with a relative slack for rounding).
+  [[nodiscard]] bool tangent_exists(Node a, Node b) const {
+    const Circle ca = circle(a.circle);
+    const Circle cb = circle(b.circle);
+    const double len = distance(ca.center, cb.center);
+    return std::abs(b.side * cb.radius - a.side * ca.radius) <= len * (1.0 + 1e-12) + kEnterDepthM;
+  }
+
+  /// Whether one of two same-side circles contains the other, or touches it from inside (then
+  /// their tangent is degenerate and the smaller adds nothing).
+  [[nodiscard]] bool nearly_nested(Node a, Node b) const {
+    const Circle ca = circle(a.circle);
+    const Circle cb = circle(b.circle);
+    const double len = distance(ca.center, cb.center);
+    return std::abs(ca.radius - cb.radius) >= len - std::max(kEnterDepthM, kPinchRelative * len);
+  }
+
+  /// Drops the circles the path turns around the wrong way, and a circle that a same-side
+  /// neighbour contains (it adds nothing), until there are none.
+  void drop_wrong_way(std::vector<Wrapped>& path) const {
+    std::size_t i = 1;
+    while (i + 1 < path.size()) {
+      std::size_t drop = 0;  // 0: keep.
+      for (const std::size_t j : {i - 1, i + 1}) {
+        const Node a = path[i].node;
+        const Node b = path[j].node;
+        if (a.side != b.side) continue;
+        // The same circle twice in a row, or concentric same-side circles: one is enough.
+        const bool repeated = a.circle == b.circle || circle(a.circle).center == circle(b.circle).center;
+        if (!repeated && !nearly_nested(a, b)) continue;
+        const bool i_smaller = circle(a.circle).radius <= circle(b.circle).radius;
+        const bool j_free = j > 0 && j + 1 < path.size() && !pinned(path[j]);
+        drop = i_smaller ? (pinned(path[i]) ? 0 : i) : (j_free ? j : 0);
+        if (drop != 0) break;
+      }
+      if (drop == 0 && path[i].wrap < -kSweepNoiseRad && !pinned(path[i])) drop = i;
+      if (drop == 0) {
+        ++i;
+        continue;
+      }
+      path.erase(path.begin() + static_cast<std::ptrdiff_t>(drop));
+      refresh(path, drop - 1);
+      refresh(path, drop);
+      i = std::max<std::size_t>(1, drop - 1);
+    }
+  }
+
+  struct Hit {
+    int circle = -1;
+    int side = 1;
+    double depth = 0.0;
+  };
+
+  /// The side to wrap circle c on, seen from a point `at` of the path moving in direction `dir`.
+  [[nodiscard]] int side_for(int c, Vec2 at, Vec2 dir) const {
+    const int s = side_[static_cast<std::size_t>(c)];
+    if (s == 1 || s == -1) return s;
+    return cross(dir, circle(c).center - at) >= 0.0 ? 1 : -1;
+  }
+
+  /// Considers circle c, which the piece between nodes a and b (the new neighbours of c once it is
+  /// inserted there) enters by `depth`, for the best hit.
+  void consider(Hit& best, int c, int side, double depth, Node a, Node b) const {
+    if (!(depth > kEnterDepthM) || depth <= best.depth) return;
+    const Node n{c, side};
+    if (n.circle == a.circle || n.circle == b.circle) return;
+    // A circle overlapping a neighbour on the other side cannot be kept by any path here.
+    for (const Node m : {a, b}) {
+      if (m.side != side && !tangent_exists(m, n)) return;
+    }
+    best = {c, side, depth};
+  }
+
+  /// Inserts, for every piece that enters a circle, the deepest one. Returns whether it did.
+  bool insert_entered(std::vector<Wrapped>& path) {
+    // hits[k]: the circle to insert before node k (between k - 1 and k).
+    std::vector<Hit> hits(path.size());
+    bool any = false;
+    Vec2 cursor = start_;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Tangent t = tangent_between(path[i - 1].node, path[i].node);
+      if (i >= 2) any |= check_arc(path, i - 1, cursor, t.from, hits);
+      const Vec2 from = i == 1 ? start_ : t.from;
+      const Vec2 to = i + 1 == path.size() ? goal_ : t.to;
+      any |= check_segment(path, i, from, to, hits);
+      cursor = to;
+    }
+    if (!any) return false;
+    // One insertion per circle and pass, where it is entered deepest: a circle entered by two
+    // neighbouring pieces goes next to one of them, and the next pass sees whether the other
+    // still enters it (inserting it on both sides of a node would wrap that node in a loop).
+    for (std::size_t k = 1; k < hits.size(); ++k) {
+      const int c = hits[k].circle;
+      if (c < 0) continue;
+      std::size_t& g = best_gap_[static_cast<std::size_t>(c)];
+      if (g == 0 || hits[k].depth > hits[g].depth) {
+        if (g != 0) hits[g].circle = -1;
+        g = k;
+      } else {
+        hits[k].circle = -1;
+      }
+    }
+    for (std::size_t k = 1; k < hits.size(); ++k) {
+      if (hits[k].circle >= 0) best_gap_[static_cast<std::size_t>(hits[k].circle)] = 0;
+    }
+    for (std::size_t k = path.size(); k-- > 1;) {
+      const Hit& h = hits[k];
+      if (h.circle < 0) continue;
+      path.insert(path.begin() + static_cast<std::ptrdiff_t>(k), Wrapped{{h.circle, h.side}, 0.0});
+    }
+    // New circles start from their raw turn (just entered: a small positive one), the others
+    // continue their tracked wrap.
+    for (std::size_t i = 1; i + 1 < path.size(); ++i) refresh(path, i);
+    return true;
+  }
+
+  /// The segment from `a` to `b` that runs from node k - 1 to node k.
+  bool check_segment(const std::vector<Wrapped>& path, std::size_t k, Vec2 a, Vec2 b, std::vector<Hit>& hits) {
+    Hit best;
+    const Vec2 dir = b - a;
+    grid_.begin();
+    grid_.visit_segment(a, b, [&](int c) {
+      const Circle& o = circles_[static_cast<std::size_t>(c)];
+      const double depth = o.radius - distance_to_segment(o.center, a, b);
+      if (!(depth > kEnterDepthM)) return;
+      consider(best, c, side_for(c, a, dir), depth, path[k - 1].node, path[k].node);
+    });
+    if (best.circle < 0 || best.depth <= hits[k].depth) return false;
+    hits[k] = best;
+    return true;
+  }
+
+  /// The arc around node i from `from` to `to`.
+  bool check_arc(const std::vector<Wrapped>& path, std::size_t i, Vec2 from, Vec2 to, std::vector<Hit>& hits) {
+    const Node node = path[i].node;
+    const Circle own = circle(node.circle);
+    if (!(own.radius > kEnterDepthM)) return false;
+    const Vec2 a = from - own.center;
+    const Vec2 b = to - own.center;
+    double sweep = std::atan2(node.side * cross(a, b), dot(a, b));
+    sweep = std::max(0.0, continue_wrap(sweep, path[i].wrap));
+    if (!(sweep * own.radius > kEnterDepthM)) return false;
+    Hit best_before;
+    Hit best_after;
+    grid_.begin();
+    grid_.visit(own.center - Vec2{own.radius, own.radius}, own.center + Vec2{own.radius, own.radius}, [&](int c) {
+      if (c == node.circle) return;
+      const Circle& o = circles_[static_cast<std::size_t>(c)];
+      // The point of the arc nearest o's centre: the radial projection if the arc covers it,
+      // else the nearer end.
+      const Vec2 rel = o.center - own.center;
+      double phi = std::atan2(node.side * cross(a, rel), dot(a, rel));
+      if (phi < 0.0) phi += 2.0 * std::numbers::pi;
+      double at_angle = 0.0;
+      double gap = 0.0;
+      if (norm_sq(rel) > 0.0 && phi <= sweep) {
+        at_angle = phi;
+        gap = std::abs(norm(rel) - own.radius);
+      } else {
+        const double d_from = distance(o.center, from);
+        const double d_to = distance(o.center, to);
+        at_angle = d_from <= d_to ? 0.0 : sweep;
+        gap = std::min(d_from, d_to);
+      }
+      const double depth = o.radius - gap;
+      if (!(depth > kEnterDepthM)) return;
+      const double c_ang = std::cos(node.side * at_angle);
+      const double s_ang = std::sin(node.side * at_angle);
+      const Vec2 radial = Vec2{c_ang * a.x - s_ang * a.y, s_ang * a.x + c_ang * a.y} / own.radius;
+      const Vec2 at = own.center + radial * own.radius;
+      const Vec2 dir = perp(radial) * static_cast<double>(node.side);
+      const int side = side_for(c, at, dir);
+      // Entered in the second half of the arc: o comes after this circle, else before it.
+      if (2.0 * at_angle >= sweep) {
+        consider(best_after, c, side, depth, node, path[i + 1].node);
+      } else {
+        consider(best_before, c, side, depth, path[i - 1].node, node);
+      }
+    });
+    bool any = false;
+    if (best_before.circle >= 0 && best_before.depth > hits[i].depth) {
+      hits[i] = best_before;
+      any = true;
+    }
+    if (best_after.circle >= 0 && best_after.depth > hits[i + 1].depth) {
+      hits[i + 1] = best_after;
+      any = true;
+    }
+    return any;
+  }
+
+  void emit_arc(FunnelPath& path, Vec2& cursor, const Wrapped& w, Vec2 depart) const {
+    const Node node = w.node;
     const Circle c = circle(node.circle);
     if (!(c.radius > tol::length_m)) return;
     const Vec2 a = cursor - c.center;
     const Vec2 b = depart - c.center;
     if (norm_sq(a) == 0.0 || norm_sq(b) == 0.0) return;
-    // Turn from arrival to departure in the circle's turning direction, in [0, 2 pi).
-    double turn = std::atan2(node.side * cross(a, b), dot(a, b));
-    if (turn < -kSweepNoiseRad) {
-      turn += 2.0 * std::numbers::pi;
-    } else if (turn < 0.0) {
-      turn = 0.0;
-    }
+    // Turn from arrival to departure in the circle's turning direction, on the branch of the
+    // tracked wrap: [0, 2 pi).
+    const double turn = std::max(0.0, continue_wrap(std::atan2(node.side * cross(a, b), dot(a, b)), w.wrap));
     if (!(turn * c.radius > tol::length_m)) return;
     PathPiece arc;
     arc.kind = PathPiece::Kind::arc;
@@ -292,13 +722,15 @@ class Funnel {
     cursor = depart;
   }
 
+  [[nodiscard]] bool pinned(const Wrapped& w) const { return w.node.circle >= real_; }
+
   Vec2 start_;
   Vec2 goal_;
   std::span<const Circle> circles_;
-  Node apex_{kStartIndex, 1};
-  std::vector<Node> committed_{Node{kStartIndex, 1}};  // The path so far: start, ..., apex.
-  Chain left_;
-  Chain right_;
+  int real_ = 0;
+  CircleGrid grid_;
+  std::vector<int> side_;
+  std::vector<std::size_t> best_gap_;  // Scratch for insert_entered(): 0 = none.
 };
 
 void check_finite(Vec2 p, const char* what) {
@@ -347,25 +779,6 @@ bool fix_same_side(Circle& a, Circle& b) {
   return false;
 }
 
-/// Circle v, the third vertex of a triangle of the strip, keeps out of the free part of the
-/// opposite portal (l, r): the stretch between the two end circles that the path must cross.
-bool keep_out_of_portal(Circle& v, const Circle& l, const Circle& r) {
-  const double len = distance(l.center, r.center);
-  if (!(len > 0.0)) return false;
-  const Vec2 u = (r.center - l.center) / len;
-  const double rl = std::max(0.0, l.radius);
-  const double rr = std::max(0.0, r.radius);
-  Vec2 a = l.center + u * rl;
-  Vec2 b = r.center - u * rr;
-  if (rl + rr >= len) a = b = l.center + u * (len * (rl + rr > 0.0 ? rl / (rl + rr) : 0.5));
-  const double limit = distance_to_segment(v.center, a, b);
-  if (v.radius > limit * (1.0 + kConsistencySlack)) {
-    v.radius = limit;
-    return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
@@ -403,28 +816,6 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
         changed = true;
       }
     }
-    // (4) Each triangle of the strip, between portals k and k + 1: the end that k + 1 adds keeps
-    // out of the free part of portal k, and the end that k drops keeps out of portal k + 1.
-    // Otherwise a circle the funnel has not met yet could cover a stretch of the path that it
-    // has already committed to (a small circle recessed behind a big neighbour).
-    for (std::size_t k = 0; k + 1 < portals.size(); ++k) {
-      const Portal& a = portals[k];
-      const Portal& b = portals[k + 1];
-      int added = -1;
-      int dropped = -1;
-      if (b.left != a.left && b.right == a.right) {
-        added = b.left;
-        dropped = a.left;
-      } else if (b.right != a.right && b.left == a.left) {
-        added = b.right;
-        dropped = a.right;
-      } else {
-        continue;  // A repeated portal, or not a strip step: no triangle.
-      }
-      const auto at = [&](int i) -> Circle& { return circles[static_cast<std::size_t>(i)]; };
-      if (added != a.left && added != a.right) changed |= keep_out_of_portal(at(added), at(a.left), at(a.right));
-      if (dropped != b.left && dropped != b.right) changed |= keep_out_of_portal(at(dropped), at(b.left), at(b.right));
-    }
     // (3) Consecutive distinct ends on the same side do not swallow one another: shrink the
     // larger. Forward and backward, so that a shrink propagates along a wall in one pass.
     for (int dir = 0; dir < 2; ++dir) {
@@ -452,10 +843,13 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
   }
 }
 
-FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
-                       std::span<const Portal> portals) {
-  check_inputs(start, goal, circles, portals, /*allow_negative_radius=*/false);
-  Funnel funnel(start, goal, circles);
+namespace {
+
+/// The committed circles of the funnel over portals[first, last) from `from` to `to`, with the
+/// pseudo-indices of its ends replaced by from_index and to_index.
+std::vector<Node> funnel_nodes(Vec2 from, Vec2 to, std::span<const Circle> circles, std::span<const Portal> portals,
+                               int from_index, int to_index) {
+  Funnel funnel(from, to, circles);
   int last_left = -1;
   int last_right = -1;
   for (const Portal& p : portals) {
@@ -472,7 +866,52 @@ FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
   // The goal closes the channel as a last portal of two radius-0 circles; for a point it is
   // enough to add it on one side (the crossing test handles the other).
   funnel.add({kGoalIndex, 1});
-  return funnel.finish();
+  std::vector<Node> nodes = funnel.finish();
+  for (Node& n : nodes) {
+    if (n.circle == kStartIndex) n.circle = from_index;
+    if (n.circle == kGoalIndex) n.circle = to_index;
+  }
+  return nodes;
+}
+
+}  // namespace
+
+FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
+                       std::span<const Portal> portals) {
+  check_inputs(start, goal, circles, portals, /*allow_negative_radius=*/false);
+  // A portal whose two circles touch leaves one way through: the touching point, a pinch. The
+  // path passes every pinch, so the funnel runs from pinch to pinch (each a radius-0 waypoint
+  // appended to the circles, that the tightener keeps). Without this the funnel would have to
+  // tell a pinch from a tangent that ends before it is abreast of the other side's circle.
+  std::vector<Circle> all(circles.begin(), circles.end());
+  const auto real = static_cast<int>(circles.size());
+  std::vector<Node> nodes;
+  Vec2 from = start;
+  int from_index = kStartIndex;
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < portals.size(); ++k) {
+    const Circle& l = circles[static_cast<std::size_t>(portals[k].left)];
+    const Circle& r = circles[static_cast<std::size_t>(portals[k].right)];
+    const double len = distance(l.center, r.center);
+    const double sum = l.radius + r.radius;
+    if (!(len > tol::length_m) || !(sum > 0.0) || sum < len * (1.0 - kPinchRelative)) continue;
+    const Vec2 pinch = l.center + (r.center - l.center) * std::min(1.0, l.radius / sum);
+    if (distance(pinch, from) <= tol::length_m) continue;  // The same pinch again (a repeated portal).
+    const int index = static_cast<int>(all.size());
+    all.push_back({pinch, 0.0});
+    std::vector<Node> part = funnel_nodes(from, pinch, all, portals.subspan(first, k + 1 - first), from_index, index);
+    nodes.insert(nodes.end(), part.begin() + (nodes.empty() ? 0 : 1), part.end());
+    from = pinch;
+    from_index = index;
+    first = k;
+  }
+  std::vector<Node> part = funnel_nodes(from, goal, all, portals.subspan(first), from_index, kGoalIndex);
+  nodes.insert(nodes.end(), part.begin() + (nodes.empty() ? 0 : 1), part.end());
+
+  Tightener tightener(start, goal, all, portals, real);
+  std::vector<Wrapped> path = tightener.wrap(nodes);
+  tightener.tighten(path);
+  return tightener.emit(path);
 }
 
 std::vector<Vec2> sample_path(const FunnelPath& path, double step_m) {

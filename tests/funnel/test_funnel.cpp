@@ -756,6 +756,24 @@ TEST(MakeCirclesConsistent, LeavesConsistentCirclesAlone) {
   for (std::size_t i = 0; i < circles.size(); ++i) EXPECT_EQ(circles[i].radius, before[i].radius);
 }
 
+TEST(MakeCirclesConsistent, KeepsACircleThatReachesAcrossTheNeighbouringPortal) {
+  // Circle 2, the third vertex of the first triangle, reaches within 1.118 m of the gap of portal
+  // (0, 1) with radius 1.2: the circles are consistent (no start/goal inside, no portal overlap,
+  // no swallowing), so none is shrunk, and the funnel must wrap circle 2 at its full radius.
+  std::vector<Circle> circles{{{0, 1}, 0.5}, {{0, -1}, 0.5}, {{1, 1}, 1.2}, {{2, -1}, 0.3}};
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}};
+  const std::vector<Circle> before = circles;
+  const Vec2 start{-2, 0.4};
+  const Vec2 goal{3.5, 0.2};
+  make_circles_consistent(start, goal, circles, portals);
+  for (std::size_t i = 0; i < circles.size(); ++i) EXPECT_EQ(circles[i].radius, before[i].radius) << i;
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  EXPECT_EQ(check_path_properties({start, goal, circles, portals, {}}, path), "") << describe(path);
+  bool wraps_two = false;
+  for (const PathPiece& p : path.pieces) wraps_two |= p.kind == PathPiece::Kind::arc && p.circle == 2;
+  EXPECT_TRUE(wraps_two) << describe(path);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Random channels.
 

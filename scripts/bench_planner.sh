@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Benchmarks plan() against a bare CGAL Delaunay triangulation of the same points, side by side in one
+# run, and prints the markdown table of docs/performance.md (medians of 5 repetitions).
+# Usage: scripts/bench_planner.sh [--realtime-malloc]
+#   --realtime-malloc: run with glibc's heap trimming and mmap off (MALLOC_TRIM_THRESHOLD_=-1,
+#   MALLOC_MMAP_MAX_=0), as real-time robot processes configure their allocator (mallopt).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)" --target bench_plan >/dev/null
+out=$(mktemp)
+if [ "${1:-}" = "--realtime-malloc" ]; then
+  export MALLOC_TRIM_THRESHOLD_=-1 MALLOC_MMAP_MAX_=0
+fi
+build/bench/bench_plan --benchmark_filter='BM_(BareTriangulation|Triangulation|Plan)/' \
+  --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.3 \
+  --benchmark_format=json >"$out"
+/usr/bin/python3 - "$out" <<'PY'
+import json, sys
+runs = [b for b in json.load(open(sys.argv[1]))["benchmarks"] if b.get("aggregate_name") == "median"]
+by = {}
+for b in runs:
+    name, n = b["run_name"].split("/")
+    by.setdefault(int(n), {})[name] = b
+print("| pedestrians | bare triangulation (us) | dynchan triangulation (us) | plan() total (us) | "
+      "triangulation / search / funnel (us) | A* expansions | plan / bare |")
+print("|---|---|---|---|---|---|---|")
+for n in sorted(by):
+    bare, tri, plan = by[n]["BM_BareTriangulation"], by[n]["BM_Triangulation"], by[n]["BM_Plan"]
+    print(f"| {n} | {bare['real_time']:.1f} | {tri['real_time']:.1f} | {plan['real_time']:.1f} | "
+          f"{plan['tri_us']:.1f} / {plan['search_us']:.1f} / {plan['funnel_us']:.1f} | {plan['expansions']:.0f} | "
+          f"{plan['real_time'] / bare['real_time']:.2f} |")
+PY
+rm -f "$out"
