@@ -13,14 +13,17 @@ struct PlannerConfig {
   /// Pedestrian radius expanded by the robot radius (m): the paper's r_obs. The evaluation counts a
   /// collision when centres come within 1 m, so 1 m is the combined radius. [Limit: > 0]
   double r_obs = 1.0;
-  /// Minimum safe distance between robot and pedestrians (m): the paper's S_safe. [Limit: >= 0]
-  double s_safe = 0.1;
-  /// Robot speed limit used for ETAs and timing (m/s). [Limit: > 0]
+  /// Minimum safe distance between robot and pedestrians (m): the paper's S_safe, which it does not
+  /// give. 0.5 m makes the clearance circle r_obs + S_safe = 1.5 m at least the car's minimum turning
+  /// radius (wheelbase / tan(max steering) = 1 / tan(0.6) = 1.46 m), so that the arcs the funnel puts
+  /// around pedestrians can be driven. [Limit: >= 0]
+  double s_safe = 0.5;
+  /// Robot speed limit used for ETAs and timing (m/s). [Limit: >= 0.001: slower makes times overflow]
   double v_max = 1.2;
-  /// Robot acceleration used for ETAs and timing (m/s^2). [Limit: > 0]
+  /// Robot acceleration used for ETAs and timing (m/s^2). [Limit: >= 0.001]
   double a_max = 1.0;
   /// Slowdown for turning: the robot passes a corner of turning angle phi at no more than
-  /// v_max * max(turn_speed_floor, cos(phi / 2)) (dimensionless). [Limit: 0 < x <= 1]
+  /// v_max * max(turn_speed_floor, cos(phi / 2)) (dimensionless). [Limit: 0.001 <= x <= 1]
   double turn_speed_floor = 0.25;
   /// Beyond this ETA the gate feasibility check is released, as in the paper: the ETA no longer has
   /// to fall in the gate's feasible set, but a gate that is never wide enough stays closed (s). [Limit: >= 0]

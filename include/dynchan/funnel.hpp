@@ -53,7 +53,10 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
 /// circle on its left and its right circle on its right, and entering no circle of `circles` at
 /// its full radius (also circles it meets out of strip order: overlapping same-side neighbours,
 /// a circle behind a bigger one, a circle of a channel that folds back). A portal whose circles
-/// touch is passed at the touching point. Requires consistent circles (see above); circles of
+/// touch is passed at the touching point. A radius-0 circle (a static anchor) is a point kept on
+/// its side like any other; where the path touches one (it bends there, or a pinch lies on it)
+/// the path passes through the point exactly, so that gates ending there are crossed. Requires
+/// consistent circles (see above); circles of
 /// opposite sides that overlap without sharing a portal cannot both be kept, and are not.
 /// With no portals the path is the straight segment. Throws std::invalid_argument for non-finite
 /// input, negative radii or a portal index out of range.

@@ -55,6 +55,10 @@ struct Node {
 constexpr int kStartIndex = -1;
 constexpr int kGoalIndex = -2;
 
+/// Depth (m) below which a path piece counts as touching a circle, not entering it: well above
+/// the rounding of tangent points at coordinates up to 1e6 m, well below tol::length_m.
+constexpr double kEnterDepthM = 0.25 * tol::length_m;
+
 struct Tangent {
   Vec2 from;                // Tangent point on the first circle.
   Vec2 to;                  // Tangent point on the second circle.
@@ -99,7 +103,20 @@ bool reaches(const Tangent& t, const Circle& o, int o_side) {
   const double r = std::max(0.0, o.radius);
   if (e >= r) return false;
   const double first = along - std::sqrt(std::max(0.0, (r - e) * (r + e)));
+  // A centre on the wrong side of the line, entered just where the tangent ends (its end lies on
+  // o, as a goal or start that o's radius was clamped to): the path arrives with o on the wrong
+  // side, so o is reached; the tie must not fall to rounding.
+  if (e < 0.0) return first < distance(t.from, t.to) + kEnterDepthM;
   return first < distance(t.from, t.to);
+}
+
+/// True when tangent t, before it ends, passes the centre of o on o's wrong side: no later turn
+/// can bring o back to its side without wrapping it.
+bool passes_on_wrong_side(const Tangent& t, const Circle& o, int o_side) {
+  const Vec2 rel = o.center - t.from;
+  const double r = std::max(0.0, o.radius);
+  if (t.degenerate || dot(rel, t.dir) + r <= 0.0) return false;
+  return o_side * cross(t.dir, rel) < 0.0 && reaches(t, o, o_side);
 }
 
 /// True when the line of tangent t keeps the disk o on o's side (o_side: +1 left of the direction
@@ -184,15 +201,42 @@ class Funnel {
       // overlaps it (a same-side neighbour that the tightener wraps in whatever order the path
       // meets them). A tangent that ends before u and leaves it on the wrong side would change
       // the homotopy: u stays.
-      if (u.side * cross(in.dir, out.dir) > 0.0) {
+      if (u.side * cross(in.dir, out.dir) <= 0.0) {
+        // A turn that looks the wrong way is a wrap of more than half a turn when the direct
+        // tangent would pass u's centre on its wrong side before it ends (a goal on the far side
+        // of a circle its radius was clamped to): u stays.
+        if (passes_on_wrong_side(tangent_between(pred, v), circle(u.circle), u.side)) break;
+      } else {
         const Tangent direct = tangent_between(pred, v);
         const Circle cu = circle(u.circle);
         const Circle cv = circle(v.circle);
+        // From a point predecessor (start or pinch), a u behind it is no turning point: the
+        // chain only seems to turn the right way at u because v's circle reaches back past the
+        // predecessor (a circle clamped to reach the start, or one beside it, with a corner
+        // anchor behind the start first in the chain: the "turn" is a U-turn around the anchor).
+        // The line of the direct tangent says nothing about u then; u goes unless a circle of
+        // the other chain lies inside the loop that dropping u would cut off.
+        if (circle(pred.circle).radius == 0.0 && dot(cu.center - direct.from, direct.dir) < 0.0 &&
+            !other_chain_inside(in.from, in.to, out.to, other)) {
+          own.pop_back();
+          continue;
+        }
         if (reaches(direct, cu, u.side)) break;
         const bool overlap = distance(cu.center, cv.center) < cu.radius + cv.radius;
         if (!clears(direct, cu, u.side) && !overlap) break;
       }
       own.pop_back();
+    }
+
+    // With fat circles the tangent from the kept end of the own chain to v can swing past a
+    // circle of the other chain, passing its centre on the wrong side (a big circle on the right
+    // whose tangent runs outside a radius-0 anchor on the left). The path must wrap that circle
+    // between the two: the own chain is committed up to its end, and v is then seen from there.
+    if (!own.empty() && crosses_other_chain(own.back(), v, other)) {
+      while (!own.empty()) {
+        advance_apex(own.front());
+        own.pop_front();
+      }
     }
 
     if (own.empty()) {
@@ -219,6 +263,36 @@ class Funnel {
       if (v == apex_) return;
     }
     own.push_back(v);
+  }
+
+  /// Whether the centre of a circle of `other` lies inside the triangle a, b, c.
+  [[nodiscard]] bool other_chain_inside(Vec2 a, Vec2 b, Vec2 c, const Chain& other) const {
+    const double orientation = cross(b - a, c - a);
+    if (orientation == 0.0) return false;
+    const double s = orientation > 0.0 ? 1.0 : -1.0;
+    for (std::size_t i = 0; i < other.size(); ++i) {
+      const Vec2 p = circle(other[i].circle).center;
+      if (s * cross(b - a, p - a) > 0.0 && s * cross(c - b, p - b) > 0.0 && s * cross(a - c, p - c) > 0.0) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  /// Whether the tangent from u to v passes the centre of a circle of `other` on that circle's
+  /// wrong side, abreast of the tangent.
+  [[nodiscard]] bool crosses_other_chain(Node u, Node v, const Chain& other) const {
+    const Tangent t = tangent_between(u, v);
+    if (t.degenerate) return false;
+    const double len = distance(t.from, t.to);
+    for (std::size_t i = 0; i < other.size(); ++i) {
+      const Node o = other[i];
+      const Vec2 rel = circle(o.circle).center - t.from;
+      const double along = dot(rel, t.dir);
+      if (along <= 0.0 || along >= len) continue;
+      if (o.side * cross(t.dir, rel) < -kEnterDepthM) return true;
+    }
+    return false;
   }
 
   /// Walks the apex to the end of the left chain (after the goal was added there) and returns
@@ -277,10 +351,6 @@ double continue_wrap(double raw, double tracked) {
   const double big = raw + 2.0 * std::numbers::pi;
   return std::abs(big - tracked) < std::abs(raw - tracked) ? big : raw;
 }
-
-/// Depth (m) below which a path piece counts as touching a circle, not entering it: well above
-/// the rounding of tangent points at coordinates up to 1e6 m, well below tol::length_m.
-constexpr double kEnterDepthM = 0.25 * tol::length_m;
 
 /// Relative tolerance for "two circles touch" (make_circles_consistent shrinks overlapping
 /// portal ends, and same-side neighbours that swallow one another, to exactly touching).
@@ -480,6 +550,12 @@ class Tightener {
         seg.to = last ? goal_ : t.to;
         path.pieces.push_back(seg);
         cursor = seg.to;
+      } else if (!path.pieces.empty() && circle(nodes[i].node.circle).radius == 0.0) {
+        // A point reached at the end of an arc (a pinch at a radius-0 gate end, or an anchor on
+        // the circle before it): the path passes through the point itself, not a rounding away,
+        // so that it crosses the gates that end there rather than missing them by an ulp.
+        path.pieces.back().to = t.to;
+        cursor = t.to;
       }
     }
     if (path.pieces.empty()) {
@@ -543,7 +619,22 @@ class Tightener {
         drop = i_smaller ? (pinned(path[i]) ? 0 : i) : (j_free ? j : 0);
         if (drop != 0) break;
       }
-      if (drop == 0 && path[i].wrap < -kSweepNoiseRad && !pinned(path[i])) drop = i;
+      if (drop == 0 && path[i].wrap < -kSweepNoiseRad && !pinned(path[i])) {
+        drop = i;
+        // Turned the wrong way only because of a smaller same-side neighbour that it overlaps
+        // (a big circle inserted next to the one it was entered beside, which pokes out of it on
+        // the far side): the neighbour goes instead, and comes back where the path still enters
+        // it. Dropping the big one again would only have it entered, and inserted, once more.
+        for (const std::size_t j : {i - 1, i + 1}) {
+          if (j == 0 || j + 1 >= path.size() || pinned(path[j]) || path[j].node.side != path[i].node.side) continue;
+          const Circle ci = circle(path[i].node.circle);
+          const Circle cj = circle(path[j].node.circle);
+          if (cj.radius < ci.radius && distance(ci.center, cj.center) < ci.radius + cj.radius) {
+            drop = j;
+            break;
+          }
+        }
+      }
       if (drop == 0) {
         ++i;
         continue;

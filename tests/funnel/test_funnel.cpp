@@ -775,6 +775,209 @@ TEST(MakeCirclesConsistent, KeepsACircleThatReachesAcrossTheNeighbouringPortal) 
 }
 
 // ---------------------------------------------------------------------------------------------
+// Regressions from planner crowds (tests/planner/test_plan_properties.cpp at
+// DYNCHAN_TEST_COUNT=3000): the circles and portals plan() passed to the funnel, renumbered to the
+// gate ends. Workspace corners and frame corners are radius-0 anchors.
+
+/// The planner property test's check on the sampled path (plan() samples every 0.25 m): every
+/// portal's centre-to-centre segment is crossed, in order, by a segment between two samples
+/// (closed segments, no tolerance, so that an anchor missed by an ulp counts as missed), and no
+/// sample enters a circle by more than 1e-6 m. Returns the first violation, or an empty string.
+std::string check_sampled_like_the_planner(const Channel& ch, const FunnelPath& path) {
+  const std::vector<Vec2> pts = sample_path(path, 0.25);
+  const auto crossing = [&](Vec2 a, Vec2 b) {
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      const Vec2 p = pts[i - 1];
+      const Vec2 q = pts[i];
+      const double d1 = cross(b - a, p - a);
+      const double d2 = cross(b - a, q - a);
+      const double d3 = cross(q - p, a - p);
+      const double d4 = cross(q - p, b - p);
+      if (((d1 <= 0 && d2 >= 0) || (d1 >= 0 && d2 <= 0)) && ((d3 <= 0 && d4 >= 0) || (d3 >= 0 && d4 <= 0)) &&
+          !(d1 == 0 && d2 == 0)) {
+        return static_cast<double>(i - 1) + (d1 != d2 ? d1 / (d1 - d2) : 0.0);
+      }
+    }
+    return -1.0;
+  };
+  double last = -1.0;
+  for (std::size_t k = 0; k < ch.portals.size(); ++k) {
+    const double at = crossing(ch.circles[static_cast<std::size_t>(ch.portals[k].left)].center,
+                               ch.circles[static_cast<std::size_t>(ch.portals[k].right)].center);
+    if (at < 0.0) return "portal " + std::to_string(k) + " is not crossed";
+    if (at < last - 1e-9) return "portal " + std::to_string(k) + " is crossed out of order";
+    last = at;
+  }
+  for (std::size_t c = 0; c < ch.circles.size(); ++c) {
+    for (const Vec2& p : pts) {
+      if (distance(p, ch.circles[c].center) < ch.circles[c].radius - 1e-6) {
+        return "a sample enters circle " + std::to_string(c);
+      }
+    }
+  }
+  return {};
+}
+
+void expect_planner_properties(const Channel& ch, const FunnelPath& path) {
+  EXPECT_EQ(check_sampled_like_the_planner(ch, path), "") << describe(ch) << describe(path);
+  EXPECT_EQ(check_path_properties(ch, path), "") << describe(ch) << describe(path);
+}
+
+TEST(FunnelPath, PassesExactlyThroughAPinchAtARadiusZeroAnchor) {
+  // Seed 1 case 1127: the circle of gate end 4 touches the corner (8.77, 0) after shrinking, so
+  // the gate {4, 3} is a pinch at the anchor itself, reached at the end of an arc around circle
+  // 4. The arc used to end an ulp beside the corner (the segment to it was too short to emit),
+  // and the gates ending at the corner were missed.
+  const Vec2 start{0.0, 4.385290096535146};
+  const Vec2 goal{8.770580193070291, 4.385290096535146};
+  const std::vector<Circle> circles{
+      {{1.1928308763031557, 3.8821301096044856}, 1.2946101621377055},
+      {{0.0, 0.0}, 0.0},
+      {{3.61368107999072, 1.388534508495479}, 1.9266870241045038},
+      {{8.770580193070291, 0.0}, 0.0},
+      {{8.184975275166325, 0.7058270101832695}, 0.9171286104890439},
+      {{7.299968585450053, 3.205110899761747}, 1.2889189548272033},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}, {4, 3}, {5, 3}};
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  const Vec2 corner = circles[3].center;
+  bool through = false;
+  for (const PathPiece& p : path.pieces) through = through || p.to == corner;
+  EXPECT_TRUE(through) << describe(path);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+}
+
+TEST(FunnelPath, KeepsARadiusZeroAnchorThatABigCircleOnTheOtherSideReachesPast) {
+  // Seed 1 case 2345: the corner (0, 14.68) is the left end of the first three gates; the right
+  // ends' circles reach past the workspace edge, so the tangent between two of them runs outside
+  // the corner. The funnel used to pop the corner (seen from the start it looked hidden) and then
+  // walk the right chain, leaving the corner on the wrong side.
+  const Vec2 start{0.0, 7.337993857053428};
+  const Vec2 goal{14.675987714106856, 7.337993857053428};
+  const std::vector<Circle> circles{
+      {{0.0, 14.675987714106856}, 0.0},
+      {{0.4134064113265374, 13.169013111407788}, 1.1837046442987933},
+      {{1.9148138790190055, 14.012716297047564}, 2.0263202669107474},
+      {{10.574355410031048, 14.376682957471418}, 1.7054717900068561},
+      {{14.675987714106856, 14.675987714106856}, 0.0},
+      {{10.521089981697553, 13.843625869928875}, 1.4337702272772834},
+      {{13.503750082587795, 11.829361629481946}, 1.3625538980432927},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {4, 3}, {4, 5}, {4, 6}};
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+}
+
+TEST(FunnelPath, DropsAnAnchorBehindTheStartThatOnlySeemsToBeWrapped) {
+  // Seed 1 case 2113: the start lies on the circle of gate end 2 (its radius was clamped to the
+  // start). The corner (0, 0), behind the start, first in the right chain, seemed wrapped by a
+  // U-turn because the tangent from it to that circle runs just outside the start; kept, it
+  // hid the channel and the path went straight to the goal.
+  const Vec2 start{0.0, 13.416407864998739};
+  const Vec2 goal{26.832815729997478, 13.416407864998739};
+  const std::vector<Circle> circles{
+      {{0.7180315179556782, 18.517390916030813}, 1.9145649188491314},
+      {{0.0, 0.0}, 0.0},
+      {{1.3027898263477362, 13.689735192635299}, 1.3311533193693759},
+      {{6.934615924351765, 18.3821659847699}, 1.4483960009862118},
+      {{1.0866175102648172, 23.24077769398169}, 1.5835112681635999},
+      {{0.0, 26.832815729997478}, 0.0},
+      {{12.418335092252063, 21.874786476434558}, 2.060103201745808},
+      {{14.743532522618379, 23.39050509976147}, 1.7391314883379598},
+      {{22.102219718364314, 26.206191100624174}, 1.686609225921065},
+      {{26.832815729997478, 26.832815729997478}, 0.0},
+      {{22.294749995395716, 24.71291062528236}, 1.331394490328917},
+      {{25.295663096796385, 19.386923991676458}, 1.128342414336852},
+      {{25.62554411710945, 10.529591900958907}, 1.8091046219973563},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {0, 4}, {5, 4}, {5, 6}, {5, 7}, {5, 8}, {9, 8}, {9, 10}, {9, 11}, {9, 12}};
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+}
+
+TEST(FunnelPath, WrapsTheCircleAGoalOnItsFarSideLiesOn) {
+  // Seed 1 case 2962: the goal lies on the circle of the last gate's left end (its radius was
+  // clamped to the goal), on its far side: the path wraps it by more than half a turn. The turn
+  // there looked the wrong way and the circle was popped, leaving it on the wrong side.
+  const Vec2 start{0.0, 3.3709993123162105};
+  const Vec2 goal{6.741998624632421, 3.3709993123162105};
+  const std::vector<Circle> circles{
+      {{1.4149482178216846, 5.412492429125336}, 1.4160198419800867},
+      {{0.0, 0.0}, 0.0},
+      {{2.2030486815982573, 3.9006104181318677}, 1.5555039880573576},
+      {{6.741998624632421, 0.0}, 0.0},
+      {{6.559019513855465, 2.2229396134024957}, 1.1625499676360476},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}, {4, 3}};
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+}
+
+TEST(FunnelPath, ReachesACircleThatTheTangentEntersJustAtTheGoal) {
+  // Seed 1 case 1479: the goal lies on the circles of gate ends 17 and 19; the tangent from the
+  // apex to the goal passes circle 19's centre on the wrong side and meets the circle exactly at
+  // the goal. Whether it "reaches" the circle fell to rounding, and the path skipped it.
+  const Vec2 start{0.0, 10.801234497346433};
+  const Vec2 goal{21.602468994692867, 10.801234497346433};
+  const std::vector<Circle> circles{
+      {{0.6629730257381478, 20.444648572620626}, 1.5},
+      {{0.0, 0.0}, 0.0},
+      {{3.6341915487972725, 6.852820717325497}, 1.5},
+      {{4.124659690465663, 10.641895678094512}, 1.5},
+      {{6.547074870689698, 19.479620427466234}, 1.5},
+      {{8.289346194150268, 14.47277777049985}, 1.5},
+      {{7.242692332228382, 19.313750953845446}, 1.5},
+      {{8.80478038075038, 18.9682960305024}, 1.5},
+      {{10.460642521457586, 12.534742574951256}, 1.5},
+      {{15.407017492495987, 13.914345933045231}, 1.5},
+      {{15.205548725154397, 11.142189809723988}, 1.5},
+      {{10.022541659741675, 10.837931226307159}, 1.5},
+      {{12.110168487971807, 8.479531534322263}, 1.5},
+      {{16.14782803455819, 9.4778140944129}, 1.5},
+      {{13.550938229553637, 6.56485553477425}, 1.5},
+      {{17.122043732671678, 3.8399983227288166}, 1.5},
+      {{19.198071279639723, 8.162400693446466}, 1.5},
+      {{20.631951886081367, 10.661107339220049}, 0.9805809903073799},
+      {{17.358704739908845, 13.565955641527795}, 1.5},
+      {{21.113040366437005, 11.969377218067766}, 1.2665298252037542},
+      {{17.013843255306217, 16.238086359924825}, 1.5},
+      {{21.095845964602386, 19.759239716255866}, 1.5},
+      {{21.602468994692867, 21.602468994692867}, 0.0},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {4, 3}, {4, 5}, {6, 5}, {7, 5}, {7, 8}, {9, 8}, {10, 8}, {10, 11}, {10, 12}, {13, 12}, {13, 14}, {13, 15}, {13, 16}, {13, 17}, {18, 17}, {18, 19}, {20, 19}, {21, 19}, {22, 19}};
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+}
+
+TEST(FunnelPath, WrapsABigCircleInsteadOfTheSmallerOverlappingOneItWasEnteredBeside) {
+  // Default seed case 361: the path wraps circle 8, and circle 7 (same side, bigger, overlapping
+  // it, poking out beyond it where the path runs) is entered next to it. Inserted beside 8, the
+  // path turned the wrong way at 7 (the tangent on to 8 runs round the far side), 7 was dropped,
+  // entered again, and so on until the pass limit, leaving the path 1.2 m inside circle 7. Circle
+  // 8 is the one to drop: the path wraps 7.
+  const Vec2 start{0.0, 14.832396974191326};
+  const Vec2 goal{29.664793948382652, 14.832396974191326};
+  const std::vector<Circle> circles{
+      {{0.0, 29.664793948382652}, 0.0},
+      {{0.6569604191085607, 13.554431425586033}, 1.4327984944040413},
+      {{1.644003745217079, 14.799451264620949}, 1.4061909157452717},
+      {{5.449874248014552, 24.452678312603645}, 1.865295667809209},
+      {{8.800472066999355, 24.303610222915303}, 2.1163339785575075},
+      {{21.15903480054984, 27.284055256785994}, 1.8506011562610118},
+      {{29.664793948382652, 29.664793948382652}, 0.0},
+      {{25.37824279329392, 27.81295467431739}, 1.7827283901343356},
+      {{25.0436899179668, 27.231782962894954}, 1.2386690779853629},
+      {{26.75170606674494, 21.20485104870586}, 1.3741834393005674},
+      {{27.869615926027667, 20.076194910784814}, 1.5952652594212045},
+      {{28.366901227928718, 17.322562621623906}, 1.9575136647960414},
+      {{28.978232870583323, 10.609249018595996}, 1.3416402851585367},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {6, 5}, {6, 7}, {6, 8}, {6, 9}, {6, 10}, {6, 11}, {6, 12}};
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Random channels.
 
 TEST(FunnelPath, KeepsEveryPropertyOnRandomChannels) {

@@ -181,7 +181,7 @@ bool crosses_the_opening(const Fixture& fx, const SearchResult& r, const SearchG
 }
 
 TEST(TimedAStar, CrossesAGateThatIsNarrowNowButOpenAtTheRobotsArrival) {
-  // The two ends part at 0.3 m/s each: 1 m now, 2.2 m after 2 s; the robot needs ~7 s to get there.
+  // The two ends part at 0.3 m/s each: 1 m now, wide enough (d_thresh) after ~3.3 s; the robot needs ~7 s to get there.
   const Scene scene = ring_with_opening_gate(0.3);
   PlannerConfig config;
   config.horizon_s = 60.0;
