@@ -7,6 +7,7 @@ option(DYNCHAN_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(DYNCHAN_BUILD_BENCHMARKS "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
 option(DYNCHAN_BUILD_CLI "Build the dynchan command-line tool" ON)
 option(DYNCHAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DYNCHAN_BUILD_FUZZERS "Build the libFuzzer targets under fuzz/ (clang; instruments every library)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -21,6 +22,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(DYNCHAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(DYNCHAN_BUILD_FUZZERS)
+  include(fuzz/instrument.cmake)
 endif()
 
 find_package(CGAL REQUIRED)
@@ -87,10 +92,16 @@ endif()
 dynchan_add_layer(results SOURCES src/io/results.cpp DEPS dynchan::sim nlohmann_json::nlohmann_json)
 target_compile_definitions(dynchan_results PRIVATE DYNCHAN_GIT_COMMIT="${DYNCHAN_GIT_COMMIT}")
 
+# The paper's experiments (resumable cells, aggregates, report) and the episode viewer.
+dynchan_add_layer(bench SOURCES src/bench/experiments.cpp src/bench/report.cpp src/bench/episode.cpp
+                  DEPS dynchan::results dynchan::io)
+
 if(DYNCHAN_BUILD_CLI)
   find_package(CLI11 REQUIRED)
-  add_executable(dynchan src/cli/main.cpp src/cli/plan_command.cpp src/cli/sim_command.cpp src/cli/render_command.cpp)
-  target_link_libraries(dynchan PRIVATE dynchan::io dynchan::results dynchan::render CLI11::CLI11)
+  add_executable(dynchan src/cli/main.cpp src/cli/plan_command.cpp src/cli/sim_command.cpp src/cli/render_command.cpp
+                         src/cli/bench_command.cpp src/cli/replay_command.cpp)
+  target_link_libraries(dynchan PRIVATE dynchan::io dynchan::results dynchan::render dynchan::bench CLI11::CLI11)
+  target_compile_definitions(dynchan PRIVATE DYNCHAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(dynchan PRIVATE -Wall -Wextra -Wpedantic)
 endif()
 
@@ -101,6 +112,10 @@ endif()
 
 if(DYNCHAN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(DYNCHAN_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 include(GNUInstallDirs)

@@ -35,3 +35,10 @@ dynchan_add_test(test_sim_parts SOURCES sim/test_robot.cpp sim/test_pure_pursuit
 dynchan_add_test(test_render SOURCES render/test_svg.cpp DEPS dynchan::render dynchan::io)
 dynchan_add_test(test_trial SOURCES sim/test_trial.cpp DEPS dynchan::sim)
 dynchan_add_test(test_baselines SOURCES sim/test_baselines.cpp sim/test_planner_conformance.cpp DEPS dynchan::sim)
+dynchan_add_test(test_robustness SOURCES robustness/test_hostile.cpp robustness/test_sim_robustness.cpp
+                 robustness/test_regressions.cpp
+                 DEPS dynchan::sim dynchan::io dynchan::datasets)
+dynchan_add_test(test_cli_edges SOURCES cli/test_cli_edges.cpp USES_CLI)
+dynchan_add_test(test_bench SOURCES bench/test_experiments.cpp bench/test_report.cpp bench/test_episode.cpp DEPS dynchan::bench)
+dynchan_add_test(test_bench_cli SOURCES cli/test_bench_cli.cpp USES_CLI DEPS dynchan::bench nlohmann_json::nlohmann_json)
+dynchan_add_test(test_replay_browser SOURCES replay/test_replay_browser.cpp USES_CLI DEPS nlohmann_json::nlohmann_json)

@@ -73,8 +73,17 @@ struct PlanResult {
   PlanTiming timing;                         ///< Stage timings.
 };
 
+/// Largest magnitude plan() accepts for any coordinate, velocity component, heading or speed of a
+/// scene: beyond it squared distances and the frame of anchors overflow (the scene file reader
+/// applies the same bound, io::kMaxAbsValue). The tolerances assume coordinates up to about 1e6 m.
+inline constexpr double kMaxSceneValue = 1e9;
+
+/// Most points plan() samples along a path (sample_step_m apart); a longer path (e.g. 1e6 m at the
+/// default 0.25 m step) gives no_path with a reason asking for a larger sample_step_m.
+inline constexpr double kMaxPathSamples = 1e6;
+
 /// Plans a path from scene.robot.position to scene.goal through the crowd.
-/// Throws std::invalid_argument for invalid input (non-finite numbers, start equal to goal,
+/// Throws std::invalid_argument for invalid input (non-finite numbers or beyond kMaxSceneValue, start equal to goal,
 /// duplicate ids, a config out of range); otherwise returns ok or no_path with a reason.
 PlanResult plan(const Scene& scene, const PlannerConfig& config = {});
 

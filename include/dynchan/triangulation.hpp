@@ -63,7 +63,8 @@ class Triangulation {
   std::vector<std::array<int, 2>> hull_edges_;
 };
 
-/// Circumcircle of a face of the triangulation.
+/// Circumcircle of a face of the triangulation; a face too thin for its centre to be a finite
+/// double gives radius 0 at its first vertex.
 Circle circumcircle(const Triangulation& tri, int face);
 
 }  // namespace dynchan

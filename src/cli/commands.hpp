@@ -51,6 +51,12 @@ Command add_sim_command(CLI::App& app);
 /// `dynchan render`: an SVG of one planning cycle (a scene file, or a moment of a trial).
 Command add_render_command(CLI::App& app);
 
+/// `dynchan bench`: the paper's experiments, figures and report (bench_command.cpp).
+Command add_bench_command(CLI::App& app);
+
+/// `dynchan replay`: one trial as a self-contained HTML episode viewer (replay_command.cpp).
+Command add_replay_command(CLI::App& app);
+
 /// $DYNCHAN_DATA, or empty.
 std::string default_data_dir();
 

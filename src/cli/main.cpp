@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
   commands.push_back(add_plan_command(app));
   commands.push_back(add_sim_command(app));
   commands.push_back(add_render_command(app));
+  commands.push_back(add_bench_command(app));
+  commands.push_back(add_replay_command(app));
 
   try {
     app.parse(argc, argv);

@@ -68,7 +68,11 @@ Command add_plan_command(CLI::App& app) {
       "        \"workspace\": {\"min\": [x, y], \"max\": [x, y]} (optional),\n"
       "        \"params\": {name: value} (optional PlannerConfig overrides)}\n"
       "Units: metres, seconds, radians. Status no_path still exits 0.");
-  return {sub, [options] { return run_plan(*options); }};
+  return {sub, [options, sub] {
+            if (sub->count("--output") > 0 && options->output_path.empty())
+              throw UsageError("--output must not be empty (use - for standard output)");
+            return run_plan(*options);
+          }};
 }
 
 }  // namespace dynchan::cli

@@ -83,6 +83,9 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range (0: unlimited)")->capture_default_str();
   sub->add_option("-o,--output", o->out, "SVG file to write")->capture_default_str();
   return {sub, [o] {
+            if (o->out.empty()) throw UsageError("--output must not be empty (use - for standard output)");
+            if (!(o->sensor_range_m >= 0.0) || !std::isfinite(o->sensor_range_m))
+              throw UsageError("--sensor-range-m must be a finite number >= 0 (0: unlimited)");
             if (!o->scene.empty() && !o->source.data.empty()) throw UsageError("give a SCENE file or --data, not both");
             if (!o->scene.empty()) return render_scene_file(*o);
             if (!o->source.data.empty()) return render_trial_moment(*o);

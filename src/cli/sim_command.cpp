@@ -175,11 +175,16 @@ Command add_sim_command(CLI::App& app) {
   sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")->capture_default_str();
   sub->add_option("--control-hz", o->control_hz, "Control and replanning rate")->capture_default_str();
   sub->add_flag("--synthetic", o->synthetic, "Use the synthetic crowd of the observability experiment");
-  sub->add_option("--seed", o->seed, "Seed")->capture_default_str();
+  sub->add_option("--seed", o->seed, "Seed")->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")->capture_default_str();
   sub->add_option("--out", o->out, "Write the per-trial CSV here");
   sub->add_option("--summary", o->summary, "Write the summary JSON here (default: standard output)");
-  return {sub, [o] { return run_sim(*o); }};
+  return {sub, [o, sub] {
+            for (const auto& [name, value] : {std::pair{"--out", &o->out}, std::pair{"--summary", &o->summary}}) {
+              if (sub->count(name) > 0 && value->empty()) throw UsageError(std::string(name) + " must not be empty");
+            }
+            return run_sim(*o);
+          }};
 }
 
 }  // namespace dynchan::cli

@@ -13,9 +13,9 @@ std::span<const ParamInfo> planner_params() {
   static const std::array<ParamInfo, 11> params{{
       {"r_obs", &PlannerConfig::r_obs, "m", 0.0, true, 1e6, "pedestrian radius expanded by the robot radius"},
       {"s_safe", &PlannerConfig::s_safe, "m", 0.0, false, 1e6, "minimum safe distance to pedestrians"},
-      {"v_max", &PlannerConfig::v_max, "m/s", 0.0, true, 1e3, "robot speed limit"},
-      {"a_max", &PlannerConfig::a_max, "m/s^2", 0.0, true, 1e3, "robot acceleration"},
-      {"turn_speed_floor", &PlannerConfig::turn_speed_floor, "1", 0.0, true, 1.0,
+      {"v_max", &PlannerConfig::v_max, "m/s", 1e-3, false, 1e3, "robot speed limit"},
+      {"a_max", &PlannerConfig::a_max, "m/s^2", 1e-3, false, 1e3, "robot acceleration"},
+      {"turn_speed_floor", &PlannerConfig::turn_speed_floor, "1", 1e-3, false, 1.0,
        "lowest fraction of v_max kept through a sharp corner"},
       {"horizon_s", &PlannerConfig::horizon_s, "s", 0.0, false, inf,
        "ETAs beyond this release the gate feasibility check"},

@@ -33,8 +33,13 @@ double micros_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
+bool within_bound(double x) { return std::abs(x) <= kMaxSceneValue; }  // false for NaN too
+
 void require_finite(Vec2 v, const std::string& what) {
   if (!is_finite(v)) throw std::invalid_argument(what + " must be finite");
+  if (!within_bound(v.x) || !within_bound(v.y)) {
+    throw std::invalid_argument(what + " must be within +-1e9");
+  }
 }
 
 /// The vertices the triangulation is built on: pedestrians first, then static anchors.
@@ -108,9 +113,11 @@ VertexSet build_vertices(const Scene& scene, const PlannerConfig& config) {
 void validate(const Scene& scene) {
   require_finite(scene.robot.position, "robot.position");
   require_finite(scene.goal, "goal");
-  if (!std::isfinite(scene.robot.heading_rad)) throw std::invalid_argument("robot.heading must be finite");
-  if (!std::isfinite(scene.robot.speed_mps) || scene.robot.speed_mps < 0.0) {
-    throw std::invalid_argument("robot.speed must be a finite number >= 0");
+  if (!std::isfinite(scene.robot.heading_rad) || !within_bound(scene.robot.heading_rad)) {
+    throw std::invalid_argument("robot.heading must be finite and within +-1e9");
+  }
+  if (!std::isfinite(scene.robot.speed_mps) || scene.robot.speed_mps < 0.0 || !within_bound(scene.robot.speed_mps)) {
+    throw std::invalid_argument("robot.speed must be a finite number in [0, 1e9]");
   }
   if (scene.robot.position == scene.goal) throw std::invalid_argument("the goal equals the robot's position");
   if (scene.workspace) {
@@ -122,8 +129,8 @@ void validate(const Scene& scene) {
   }
   for (std::size_t i = 0; i < scene.pedestrians.size(); ++i) {
     const Pedestrian& p = scene.pedestrians[i];
-    if (!is_finite(p.position)) throw std::invalid_argument("pedestrians[" + std::to_string(i) + "].position must be finite");
-    if (!is_finite(p.velocity)) throw std::invalid_argument("pedestrians[" + std::to_string(i) + "].velocity must be finite");
+    require_finite(p.position, "pedestrians[" + std::to_string(i) + "].position");
+    require_finite(p.velocity, "pedestrians[" + std::to_string(i) + "].velocity");
   }
   // Duplicate ids: sort a copy (cheaper than hashing at these sizes).
   std::vector<std::int64_t> ids(scene.pedestrians.size());
@@ -193,6 +200,17 @@ PlanResult plan(const Scene& scene, const PlannerConfig& config) {
   }
   make_circles_consistent(scene.robot.position, scene.goal, result.circles, portals);
   result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals);
+  double samples = 1.0;
+  for (const PathPiece& p : result.funnel.pieces) samples += std::ceil(p.length() / config.sample_step_m) + 1.0;
+  if (!(samples <= kMaxPathSamples)) {  // a path of a million kilometres: too many points to return
+    result.status = PlanStatus::no_path;
+    result.reason = "the path is " + std::to_string(result.funnel.length_m) + " m long: more than 1e6 points at "
+                    "sample_step_m = " + std::to_string(config.sample_step_m) + " m (raise sample_step_m)";
+    result.funnel = {};
+    result.timing.funnel_us = micros_since(t_funnel);
+    result.timing.total_us = micros_since(t_start);
+    return result;
+  }
   result.path.points = sample_path(result.funnel, config.sample_step_m);
   result.path.times_s = time_stamps(problem.profile, result.path.points, scene.robot.speed_mps, problem.heading);
   result.path.length_m = result.funnel.length_m;

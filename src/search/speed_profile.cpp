@@ -29,8 +29,10 @@ StretchTime drive_stretch(const SpeedProfile& profile, double length_m, double v
   // Distance needed to reach v_max from u.
   const double d_accel = (v_max * v_max - u * u) / (2.0 * a);
   if (length <= d_accel) {
-    const double v_end = std::sqrt(u * u + 2.0 * a * length);
-    return {(v_end - u) / a, v_end};
+    const double v_end = std::max(u, std::sqrt(u * u + 2.0 * a * length));  // u * u may underflow
+    // 2 L / (u + v_end) equals (v_end - u) / a but cannot cancel to a negative time when v_end
+    // rounds below u (tiny a or L); u + v_end > 0 here unless L = 0.
+    return {length > 0.0 ? 2.0 * length / (u + v_end) : 0.0, v_end};
   }
   return {(v_max - u) / a + (length - d_accel) / v_max, v_max};
 }

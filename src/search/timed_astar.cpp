@@ -20,7 +20,9 @@ Vec2 best_crossing_point(Vec2 p0, Vec2 p1, Vec2 from, Vec2 to) {
   const double d_from = cross(e, from - p0);
   double d_to = cross(e, to - p0);
   Vec2 target = to;
-  if (d_from * d_to > 0.0) {
+  // Signs, not the product: with sub-nanometre offsets d_from * d_to underflows to 0 and two
+  // points on the same side were taken for opposite sides (a NaN crossing point, found by fuzzing).
+  if ((d_from > 0.0 && d_to > 0.0) || (d_from < 0.0 && d_to < 0.0)) {
     // Same side: reflect the target across the gate line; the straight line to the mirror image
     // crosses the line where |from - q| + |q - to| is least.
     const Vec2 foot = p0 + e * (dot(to - p0, e) / len_sq);

@@ -113,8 +113,8 @@ bool finite_state(const CarState& s) {
          std::isfinite(s.steering_rad);
 }
 
+// Only finiteness: pure_pursuit() itself rejects mismatched or decreasing time stamps, naming them.
 bool finite_path(const TimedPath& p) {
-  if (p.points.size() != p.times_s.size() && !p.times_s.empty()) return false;
   return std::all_of(p.points.begin(), p.points.end(), [](Vec2 v) { return is_finite(v); }) &&
          std::all_of(p.times_s.begin(), p.times_s.end(), [](double t) { return std::isfinite(t); });
 }

@@ -11,6 +11,8 @@
 #include <CGAL/spatial_sort.h>
 #include <CGAL/Spatial_sort_traits_adapter_2.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -114,15 +116,23 @@ Circle circumcircle(const Triangulation& tri, int face) {
   const Vec2 a = tri.points()[static_cast<std::size_t>(f.v[0])];
   const Vec2 b = tri.points()[static_cast<std::size_t>(f.v[1])];
   const Vec2 c = tri.points()[static_cast<std::size_t>(f.v[2])];
-  // Centre relative to a, from the perpendicular bisectors (exact enough for reporting).
-  const Vec2 ab = b - a;
-  const Vec2 ac = c - a;
+  // Centre relative to a, from the perpendicular bisectors (exact enough for reporting), with the
+  // edges scaled to about unit length first so that subnormal or huge offsets neither underflow
+  // nor overflow. A face too thin for doubles (centre beyond range) reports radius 0 at a.
+  const Vec2 ab_raw = b - a;
+  const Vec2 ac_raw = c - a;
+  const double scale = std::max({std::abs(ab_raw.x), std::abs(ab_raw.y), std::abs(ac_raw.x), std::abs(ac_raw.y)});
+  if (!(scale > 0.0) || !std::isfinite(scale)) return {a, 0.0};
+  const Vec2 ab = ab_raw / scale;
+  const Vec2 ac = ac_raw / scale;
   const double d = 2.0 * cross(ab, ac);
   if (d == 0.0) return {a, 0.0};
   const double ab2 = norm_sq(ab);
   const double ac2 = norm_sq(ac);
-  const Vec2 rel{(ac.y * ab2 - ab.y * ac2) / d, (ab.x * ac2 - ac.x * ab2) / d};
-  return {a + rel, norm(rel)};
+  const Vec2 rel{(ac.y * ab2 - ab.y * ac2) / d, (ab.x * ac2 - ac.x * ab2) / d};  // in units of scale
+  const Circle circle{a + rel * scale, norm(rel) * scale};
+  if (!is_finite(circle.center) || !std::isfinite(circle.radius)) return {a, 0.0};
+  return circle;
 }
 
 }  // namespace dynchan

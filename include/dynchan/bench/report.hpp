@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+// The results report (docs/results.md): tables from the aggregate JSON of each experiment, the
+// figures made by scripts/plot_results.py, and the paper's claims held against the numbers.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace dynchan::bench {
+
+/// How one of the paper's claims fares in our measurements.
+enum class Verdict {
+  holds,         ///< The measurements agree.
+  partly,        ///< Some of it holds (e.g. on some data sets, or the direction but not the size).
+  fails,         ///< The measurements contradict it.
+  not_measured,  ///< The experiment it needs was not run (or is incomplete).
+};
+
+/// "holds", "partly", "does not hold" or "not measured".
+std::string to_string(Verdict verdict);
+
+/// One claim, its verdict and the numbers behind it.
+struct Claim {
+  std::string claim;     ///< The paper's statement, shortened.
+  Verdict verdict = Verdict::not_measured;
+  std::string evidence;  ///< The measured numbers, in words.
+};
+
+/// The paper's five claims held against the aggregates (comparison, scaling; either may be null):
+/// highest success on every set; up to 6x GVO's success on the most crowded set; travel time below
+/// wait-and-go; planning cheaper than GVO; 50 Hz with over 50 pedestrians and 100 Hz under 30.
+std::vector<Claim> evaluate_claims(const nlohmann::json& comparison, const nlohmann::json& scaling);
+
+/// What the report is made from.
+struct ReportInput {
+  nlohmann::json manifest;                  ///< manifest.json of the run.
+  std::vector<nlohmann::json> aggregates;   ///< <experiment>.json of each experiment.
+  std::string figures_dir;                  ///< Figures folder relative to the report, e.g. "results".
+  std::vector<std::string> figures;         ///< Figure names present (without extension), e.g. "comparison".
+};
+
+/// The report as Markdown.
+std::string report_markdown(const ReportInput& input);
+
+}  // namespace dynchan::bench

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// `dynchan replay`: one trial as a self-contained HTML episode viewer (src/bench/episode.cpp).
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "dynchan/bench/episode.hpp"
+
+namespace dynchan::cli {
+namespace {
+
+struct ReplayOptions {
+  DataOptions source;
+  bool synthetic = false;
+  std::uint64_t seed = 1;
+  int trial = 0;
+  std::string planner = "dc";
+  double sensor_range_m = 0.0;  // 0: unlimited
+  std::string out = "episode.html";
+  std::string json_out;
+};
+
+int run_replay(const ReplayOptions& o) {
+  if (o.synthetic == !o.source.data.empty()) throw UsageError("give --data NAME or --synthetic (one of them)");
+  if (o.trial < 0) throw UsageError("--trial must be >= 0");
+  if (!(o.sensor_range_m >= 0.0) || !std::isfinite(o.sensor_range_m)) throw UsageError("--sensor-range-m must be >= 0");
+  sim::SimConfig config;
+  if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
+  const auto planner = sim::make_planner(o.planner, parse_params(o.source.params));
+
+  std::shared_ptr<const sim::CrowdSource> crowd;
+  sim::TrialSpec spec;
+  if (o.synthetic) {
+    sim::SyntheticCrowdConfig cc;
+    const double warmup_s = 30.0, limit_s = 120.0;  // as `dynchan sim --synthetic` and the observability experiment
+    cc.duration_s = warmup_s + limit_s + 1.0;
+    const auto specs = sim::synthetic_schedule(cc, o.trial + 1, o.seed, warmup_s, limit_s);
+    spec = specs.back();
+    crowd = std::make_shared<sim::SyntheticCrowdSource>(cc, spec.seed);
+  } else {
+    auto dataset = std::make_shared<sim::DatasetCrowd>(load_data(o.source));
+    const auto specs = sim::paper_schedule(*dataset, 3.0, o.seed);
+    if (static_cast<std::size_t>(o.trial) >= specs.size())
+      throw UsageError("--trial must be in [0, " + std::to_string(specs.size() - 1) + "] for " + dataset->name());
+    spec = specs[static_cast<std::size_t>(o.trial)];
+    crowd = dataset;
+  }
+  const bench::Episode episode = bench::record_episode(*crowd, *planner, spec, config);
+  write_output(o.out, bench::episode_html(episode));
+  if (!o.json_out.empty()) write_output(o.json_out, bench::episode_json(episode).dump() + "\n");
+  std::fprintf(stderr, "dynchan replay: %s trial %d with %s: %s after %.1f s (%zu cycles); wrote %s\n", episode.crowd.c_str(),
+               spec.index, o.planner.c_str(), std::string(sim::to_string(episode.result.outcome)).c_str(),
+               episode.result.travel_time_s, episode.frames.size(), o.out.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_replay_command(CLI::App& app) {
+  auto o = std::make_shared<ReplayOptions>();
+  CLI::App* sub = app.add_subcommand("replay", "Write one trial as a self-contained HTML episode viewer");
+  add_data_options(sub, o->source);
+  sub->add_flag("--synthetic", o->synthetic, "Use the synthetic crowd of the observability experiment");
+  sub->add_option("--seed", o->seed, "Seed (synthetic crowd: trial K uses crowd seed SEED + K)")->capture_default_str();
+  sub->add_option("--trial", o->trial, "Trial index (paper schedule, or synthetic schedule)")->capture_default_str();
+  sub->add_option("--planner", o->planner, "Planner name")->capture_default_str();
+  sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")->capture_default_str();
+  sub->add_option("-o,--output", o->out, "HTML file to write")->capture_default_str();
+  sub->add_option("--json", o->json_out, "Also write the recorded episode as JSON here");
+  return {sub, [o] { return run_replay(*o); }};
+}
+
+}  // namespace dynchan::cli
