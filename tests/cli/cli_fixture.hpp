@@ -25,6 +25,13 @@ inline std::string env_or_empty(const char* name) {
   return v != nullptr ? v : "";
 }
 
+/// Where the ETH/UCY data sets are: $DYNCHAN_DATA, else ../shared/datasets beside the source tree.
+inline std::string dataset_dir() {
+  const std::string env = env_or_empty("DYNCHAN_DATA");
+  if (!env.empty()) return env;
+  return (fs::path(env_or_empty("DYNCHAN_SOURCE_DIR")) / ".." / "shared" / "datasets").string();
+}
+
 inline std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);

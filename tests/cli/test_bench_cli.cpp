@@ -13,11 +13,7 @@ namespace {
 using namespace dynchan::testkit;
 using nlohmann::json;
 
-std::string data_dir() {
-  const std::string env = env_or_empty("DYNCHAN_DATA");
-  if (!env.empty()) return env;
-  return (fs::path(env_or_empty("DYNCHAN_SOURCE_DIR")) / ".." / "shared" / "datasets").string();
-}
+std::string data_dir() { return dataset_dir(); }
 
 // A tiny configuration: the quick subset with 4 trials per data set.
 std::string tiny(const fs::path& out) {

@@ -13,11 +13,7 @@ namespace {
 using namespace dynchan::testkit;
 using nlohmann::json;
 
-std::string data_dir() {
-  const std::string env = env_or_empty("DYNCHAN_DATA");
-  if (!env.empty()) return env;
-  return (fs::path(env_or_empty("DYNCHAN_SOURCE_DIR")) / ".." / "shared" / "datasets").string();
-}
+std::string data_dir() { return dataset_dir(); }
 
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> out(1);
