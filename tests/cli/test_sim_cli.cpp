@@ -83,7 +83,7 @@ TEST_F(CliTest, SimOnTheSyntheticCrowdIsSeeded) {
 }
 
 TEST_F(CliTest, SimRejectsBadArgumentsWithOneLine) {
-  for (const std::string args :
+  for (const std::string& args :
        {std::string("sim"), std::string("sim --data /no/such/place"), std::string("sim --data ucy_zara01 --data-dir ") +
                                                                            shell_quote(data_dir()) + " --trials zero",
         std::string("sim --data ucy_zara01 --data-dir ") + shell_quote(data_dir()) + " --format xml",
