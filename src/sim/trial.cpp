@@ -136,7 +136,6 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
   std::vector<Pedestrian> sensed;
   double peds_sum = 0.0;
   double plan_sum = 0.0;
-  std::optional<double> progress;
   const auto finish = [&](Outcome o, int cycle, std::string reason = {}) {
     r.outcome = o;
     r.reason = std::move(reason);
@@ -194,7 +193,6 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
         // A new path every cycle: project afresh (the progress hint is only valid on one path).
         const PursuitResult pr = pure_pursuit(state, decision.path, config.robot, config.pursuit);
         command = pr.command;
-        progress = pr.progress_m;
       }
       if (std::isnan(command.speed_mps) || std::isnan(command.steering_rad)) {
         throw std::runtime_error("planner returned a NaN command");
@@ -208,7 +206,6 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
       break;
     }
   }
-  (void)progress;
   if (r.cycles > 0) {
     r.plan_time_mean_us = plan_sum / r.cycles;
     r.peds_mean = peds_sum / r.cycles;
