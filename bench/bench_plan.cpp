@@ -60,13 +60,16 @@ void BM_Triangulation(benchmark::State& state) {
   }
 }
 
+// plan() as a robot replanning at a high rate calls it: one ChannelPlanner, its working memory and
+// the result's storage reused from call to call.
 void BM_Plan(benchmark::State& state) {
   const auto scenes = scenes_of(static_cast<int>(state.range(0)));
-  const dynchan::PlannerConfig config;
+  dynchan::ChannelPlanner planner;
+  dynchan::PlanResult r;
   std::size_t i = 0;
   double tri = 0.0, search = 0.0, funnel = 0.0, ok = 0.0, expansions = 0.0;
   for (auto _ : state) {
-    const dynchan::PlanResult r = dynchan::plan(scenes[i % scenes.size()], config);
+    planner.plan(scenes[i % scenes.size()], r);
     benchmark::DoNotOptimize(r.path.length_m);
     tri += r.timing.triangulation_us;
     search += r.timing.search_us;
@@ -83,9 +86,22 @@ void BM_Plan(benchmark::State& state) {
   state.counters["expansions"] = expansions / n;
 }
 
+// The one-shot free function: every call allocates its working memory and result anew.
+void BM_PlanOneShot(benchmark::State& state) {
+  const auto scenes = scenes_of(static_cast<int>(state.range(0)));
+  const dynchan::PlannerConfig config;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const dynchan::PlanResult r = dynchan::plan(scenes[i % scenes.size()], config);
+    benchmark::DoNotOptimize(r.path.length_m);
+    ++i;
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_BareTriangulation)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Triangulation)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Plan)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanOneShot)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

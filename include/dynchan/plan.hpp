@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -85,7 +86,35 @@ inline constexpr double kMaxPathSamples = 1e6;
 /// Plans a path from scene.robot.position to scene.goal through the crowd.
 /// Throws std::invalid_argument for invalid input (non-finite numbers or beyond kMaxSceneValue, start equal to goal,
 /// duplicate ids, a config out of range); otherwise returns ok or no_path with a reason.
+/// Equivalent to ChannelPlanner(config).plan(scene).
 PlanResult plan(const Scene& scene, const PlannerConfig& config = {});
+
+/// plan() for a robot that replans at a high rate: one config, and the working memory
+/// (triangulation, vertex arrays, search nodes) kept from call to call, so that a warmed-up call
+/// allocates little beyond the triangulation's own blocks. Results equal plan()'s. Not thread-safe:
+/// one ChannelPlanner per thread.
+class ChannelPlanner {
+ public:
+  /// Throws std::invalid_argument when the config is out of range.
+  explicit ChannelPlanner(const PlannerConfig& config = {});
+  ~ChannelPlanner();
+  ChannelPlanner(ChannelPlanner&&) noexcept;
+  ChannelPlanner& operator=(ChannelPlanner&&) noexcept;
+  ChannelPlanner(const ChannelPlanner&) = delete;
+  ChannelPlanner& operator=(const ChannelPlanner&) = delete;
+
+  [[nodiscard]] const PlannerConfig& config() const { return config_; }
+  /// Plans as plan() does.
+  [[nodiscard]] PlanResult plan(const Scene& scene);
+  /// The same into `result`, overwriting it and reusing its vectors' storage. An invalid scene
+  /// throws before `result` is touched.
+  void plan(const Scene& scene, PlanResult& result);
+
+ private:
+  struct Workspace;
+  PlannerConfig config_;
+  std::unique_ptr<Workspace> ws_;
+};
 
 /// Throws std::invalid_argument naming the first problem with the scene.
 void validate(const Scene& scene);

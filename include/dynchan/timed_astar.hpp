@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -103,7 +104,31 @@ GateStep cross_gate(const SearchProblem& problem, const Waypoint& from, int left
 /// Time to drive from `from` straight to the goal (the last leg of a channel).
 double time_to_goal(const SearchProblem& problem, const Waypoint& from);
 
+/// The search's heuristic: the time to drive the straight line from `from` to the goal from its
+/// speed, accelerating, with no corner (admissible and consistent; see timed_astar.cpp).
+double lower_bound_to_goal(const SearchProblem& problem, const Waypoint& from);
+
+/// Working memory of timed_astar() (nodes, open list, closed states), kept between calls by a
+/// planner that replans at a high rate so that a call allocates nothing once warmed up.
+class SearchWorkspace {
+ public:
+  SearchWorkspace();
+  ~SearchWorkspace();
+  SearchWorkspace(SearchWorkspace&&) noexcept;
+  SearchWorkspace& operator=(SearchWorkspace&&) noexcept;
+  SearchWorkspace(const SearchWorkspace&) = delete;
+  SearchWorkspace& operator=(const SearchWorkspace&) = delete;
+
+ private:
+  friend void timed_astar(const SearchProblem& problem, SearchWorkspace& workspace, SearchResult& result);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Runs Timed A* from the face containing problem.start to the face containing problem.goal.
 SearchResult timed_astar(const SearchProblem& problem);
+
+/// The same into `result` (overwritten, its storage reused), with the given working memory.
+void timed_astar(const SearchProblem& problem, SearchWorkspace& workspace, SearchResult& result);
 
 }  // namespace dynchan

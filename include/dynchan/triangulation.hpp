@@ -31,8 +31,13 @@ struct Location {
 /// first occurrence is the vertex, later ones are listed in duplicate_of().
 class Triangulation {
  public:
+  /// An empty triangulation (no points, no faces).
+  Triangulation();
   /// Triangulates the points. Fewer than three points, or collinear points, give no faces.
   explicit Triangulation(std::span<const Vec2> points);
+  /// Triangulates a new point set, keeping this object's arrays (their capacity) for reuse: what a
+  /// planner called at a high rate does, instead of allocating them anew each call.
+  void assign(std::span<const Vec2> points);
   ~Triangulation();
   Triangulation(Triangulation&&) noexcept;
   Triangulation& operator=(Triangulation&&) noexcept;

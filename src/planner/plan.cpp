@@ -69,12 +69,11 @@ bool inside_or_on(Vec2 p, const Workspace& w) {
   return p.x >= w.min.x && p.x <= w.max.x && p.y >= w.min.y && p.y <= w.max.y;
 }
 
-VertexSet build_vertices(const Scene& scene, const PlannerConfig& config) {
-  VertexSet set;
-  const std::size_t n = scene.pedestrians.size();
-  set.points.reserve(n + 8);
-  set.search.reserve(n + 8);
-  set.report.reserve(n + 8);
+/// Fills `set` (its storage reused) with the scene's pedestrians and anchors.
+void build_vertices(const Scene& scene, const PlannerConfig& config, VertexSet& set) {
+  set.points.clear();
+  set.search.clear();
+  set.report.clear();
   for (const Pedestrian& p : scene.pedestrians) {
     set.points.push_back(p.position);
     set.search.push_back({p.position, p.velocity, config.r_base()});
@@ -105,12 +104,20 @@ VertexSet build_vertices(const Scene& scene, const PlannerConfig& config) {
     const double m = config.frame_margin_m + config.d_thresh();
     add_rectangle(set, lo - Vec2{m, m}, hi + Vec2{m, m}, -5);
   }
-  return set;
 }
 
-}  // namespace
+/// Throws if two pedestrians share an id; `ids` is scratch storage.
+void require_unique_ids(const Scene& scene, std::vector<std::int64_t>& ids) {
+  // Sort a copy (cheaper than hashing at these sizes).
+  ids.resize(scene.pedestrians.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = scene.pedestrians[i].id.value;
+  std::sort(ids.begin(), ids.end());
+  const auto dup = std::adjacent_find(ids.begin(), ids.end());
+  if (dup != ids.end()) throw std::invalid_argument("pedestrian id " + std::to_string(*dup) + " is a duplicate");
+}
 
-void validate(const Scene& scene) {
+/// Validates everything but the ids.
+void validate_values(const Scene& scene) {
   require_finite(scene.robot.position, "robot.position");
   require_finite(scene.goal, "goal");
   if (!std::isfinite(scene.robot.heading_rad) || !within_bound(scene.robot.heading_rad)) {
@@ -129,25 +136,79 @@ void validate(const Scene& scene) {
   }
   for (std::size_t i = 0; i < scene.pedestrians.size(); ++i) {
     const Pedestrian& p = scene.pedestrians[i];
-    require_finite(p.position, "pedestrians[" + std::to_string(i) + "].position");
-    require_finite(p.velocity, "pedestrians[" + std::to_string(i) + "].velocity");
+    // The field name is built only for the error: this loop runs on every planning call.
+    if (!within_bound(p.position.x) || !within_bound(p.position.y)) {
+      require_finite(p.position, "pedestrians[" + std::to_string(i) + "].position");
+    }
+    if (!within_bound(p.velocity.x) || !within_bound(p.velocity.y)) {
+      require_finite(p.velocity, "pedestrians[" + std::to_string(i) + "].velocity");
+    }
   }
-  // Duplicate ids: sort a copy (cheaper than hashing at these sizes).
-  std::vector<std::int64_t> ids(scene.pedestrians.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = scene.pedestrians[i].id.value;
-  std::sort(ids.begin(), ids.end());
-  const auto dup = std::adjacent_find(ids.begin(), ids.end());
-  if (dup != ids.end()) throw std::invalid_argument("pedestrian id " + std::to_string(*dup) + " is a duplicate");
 }
 
-PlanResult plan(const Scene& scene, const PlannerConfig& config) {
-  const auto t_start = Clock::now();
-  validate(config);
-  validate(scene);
-  PlanResult result;
+/// Empties a result for reuse, keeping its vectors' storage.
+void reset(PlanResult& r) {
+  r.status = PlanStatus::no_path;
+  r.reason.clear();
+  r.vertices.clear();
+  r.channel.clear();
+  r.gates.clear();
+  r.circles.clear();
+  r.funnel = {};
+  r.path.points.clear();
+  r.path.times_s.clear();
+  r.path.length_m = 0.0;
+  r.path.duration_s = 0.0;
+  r.local_free_circle.reset();
+  r.expansions = 0;
+  r.timing = {};
+}
 
-  VertexSet vs = build_vertices(scene, config);
-  const Triangulation tri(vs.points);
+}  // namespace
+
+void validate(const Scene& scene) {
+  validate_values(scene);
+  std::vector<std::int64_t> ids;
+  require_unique_ids(scene, ids);
+}
+
+/// What a ChannelPlanner keeps between calls.
+struct ChannelPlanner::Workspace {
+  std::vector<std::int64_t> ids;
+  VertexSet vertices;
+  Triangulation triangulation;
+  SearchWorkspace search;
+  SearchResult found;
+  std::vector<Portal> portals;
+};
+
+ChannelPlanner::ChannelPlanner(const PlannerConfig& config) : config_(config), ws_(std::make_unique<Workspace>()) {
+  validate(config_);
+}
+ChannelPlanner::~ChannelPlanner() = default;
+ChannelPlanner::ChannelPlanner(ChannelPlanner&&) noexcept = default;
+ChannelPlanner& ChannelPlanner::operator=(ChannelPlanner&&) noexcept = default;
+
+PlanResult ChannelPlanner::plan(const Scene& scene) {
+  PlanResult result;
+  plan(scene, result);
+  return result;
+}
+
+PlanResult plan(const Scene& scene, const PlannerConfig& config) { return ChannelPlanner(config).plan(scene); }
+
+void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
+  const auto t_start = Clock::now();
+  const PlannerConfig& config = config_;
+  Workspace& ws = *ws_;
+  validate_values(scene);
+  require_unique_ids(scene, ws.ids);
+  reset(result);
+
+  VertexSet& vs = ws.vertices;
+  build_vertices(scene, config, vs);
+  ws.triangulation.assign(vs.points);
+  const Triangulation& tri = ws.triangulation;
   result.timing.triangulation_us = micros_since(t_start);
 
   const auto t_search = Clock::now();
@@ -164,7 +225,8 @@ PlanResult plan(const Scene& scene, const PlannerConfig& config) {
   problem.clearance = ClearanceModel{config.r_obs, config.k_threat_s, config.k_enlarge_s};
   problem.horizon_s = config.horizon_s;
   problem.max_expansions = static_cast<std::size_t>(config.max_expansions);
-  SearchResult found = timed_astar(problem);
+  SearchResult& found = ws.found;
+  timed_astar(problem, ws.search, found);
   result.timing.search_us = micros_since(t_search);
   result.expansions = found.expansions;
   if (found.start_face != kOuterFace) result.local_free_circle = circumcircle(tri, found.start_face);
@@ -173,19 +235,19 @@ PlanResult plan(const Scene& scene, const PlannerConfig& config) {
     const Face& face = tri.faces()[static_cast<std::size_t>(f)];
     result.channel.push_back(face.v);
   }
-  result.vertices = std::move(vs.report);
+  result.vertices.assign(vs.report.begin(), vs.report.end());
   if (!found.found) {
     result.status = PlanStatus::no_path;
     result.reason = found.reason;
     result.timing.total_us = micros_since(t_start);
-    return result;
+    return;
   }
 
   // Clearance circles: one per gate end, the largest any of its gates asks for.
   const auto t_funnel = Clock::now();
   result.circles.assign(result.vertices.size(), Circle{});
-  std::vector<Portal> portals;
-  portals.reserve(found.gates.size());
+  std::vector<Portal>& portals = ws.portals;
+  portals.clear();
   for (const SearchGate& g : found.gates) {
     const SearchVertex& l = vs.search[static_cast<std::size_t>(g.left)];
     const SearchVertex& r = vs.search[static_cast<std::size_t>(g.right)];
@@ -209,7 +271,7 @@ PlanResult plan(const Scene& scene, const PlannerConfig& config) {
     result.funnel = {};
     result.timing.funnel_us = micros_since(t_funnel);
     result.timing.total_us = micros_since(t_start);
-    return result;
+    return;
   }
   result.path.points = sample_path(result.funnel, config.sample_step_m);
   result.path.times_s = time_stamps(problem.profile, result.path.points, scene.robot.speed_mps, problem.heading);
@@ -218,7 +280,6 @@ PlanResult plan(const Scene& scene, const PlannerConfig& config) {
   result.timing.funnel_us = micros_since(t_funnel);
   result.status = PlanStatus::ok;
   result.timing.total_us = micros_since(t_start);
-  return result;
 }
 
 }  // namespace dynchan

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
+#include <functional>
 #include <stdexcept>
 
 #include "dynchan/tolerances.hpp"
@@ -132,11 +132,42 @@ double time_to_goal(const SearchProblem& pb, const Waypoint& from) {
   return leg(pb, from, pb.goal, nullptr).time_s;
 }
 
+double lower_bound_to_goal(const SearchProblem& pb, const Waypoint& from) {
+  // Any remaining route is at least the straight line long, starts at the waypoint's speed, and can
+  // only lose time to corners: driving the straight line without turning is a lower bound, and a
+  // consistent one (accelerating along a longer route never arrives sooner). It is tighter than
+  // distance / v_max by the time still needed to get up to speed.
+  return drive_stretch(pb.profile, distance(from.point, pb.goal), from.speed).time_s;
+}
+
+struct SearchWorkspace::Impl {
+  std::vector<Node> nodes;
+  std::vector<char> closed;
+  std::vector<QueueEntry> open;  // a min-heap on f_s (std::push_heap / pop_heap with greater<>)
+};
+
+SearchWorkspace::SearchWorkspace() : impl_(std::make_unique<Impl>()) {}
+SearchWorkspace::~SearchWorkspace() = default;
+SearchWorkspace::SearchWorkspace(SearchWorkspace&&) noexcept = default;
+SearchWorkspace& SearchWorkspace::operator=(SearchWorkspace&&) noexcept = default;
+
 SearchResult timed_astar(const SearchProblem& pb) {
+  SearchWorkspace workspace;
+  SearchResult result;
+  timed_astar(pb, workspace, result);
+  return result;
+}
+
+void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResult& result) {
   if (pb.triangulation == nullptr) throw std::invalid_argument("timed_astar: no triangulation");
   const Triangulation& tri = *pb.triangulation;
   const auto& faces = tri.faces();
-  SearchResult result;
+  result.found = false;
+  result.reason.clear();
+  result.faces.clear();
+  result.gates.clear();
+  result.eta_goal_s = 0.0;
+  result.expansions = 0;
   const Location start_loc = tri.locate(pb.start);
   const Location goal_loc = tri.locate(pb.goal);
   result.start_face = start_loc.face;
@@ -144,14 +175,15 @@ SearchResult timed_astar(const SearchProblem& pb) {
   if (start_loc.face == kOuterFace || goal_loc.face == kOuterFace) {
     result.reason = start_loc.face == kOuterFace ? "the start lies outside the triangulated area"
                                                  : "the goal lies outside the triangulated area";
-    return result;
+    return;
   }
 
-  std::vector<Node> nodes;
-  nodes.reserve(256);
+  std::vector<Node>& nodes = workspace.impl_->nodes;
+  nodes.clear();
   // A search state is a face together with the edge it was entered through: the crossing point,
   // and so the time, depend on it. Four slots per face: three edges and the start.
-  std::vector<char> closed(faces.size() * 4, 0);
+  std::vector<char>& closed = workspace.impl_->closed;
+  closed.assign(faces.size() * 4, 0);
   const auto state = [](int face, int slot) { return static_cast<std::size_t>(face) * 4 + static_cast<std::size_t>(slot); };
   // Channels are loopless: a face may not appear twice on one node's path.
   const auto on_path = [&nodes](int node, int face) {
@@ -160,20 +192,24 @@ SearchResult timed_astar(const SearchProblem& pb) {
     }
     return false;
   };
-  std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>> open;
-  const double inv_v = 1.0 / pb.profile.v_max;
+  std::vector<QueueEntry>& open = workspace.impl_->open;
+  open.clear();
+  const auto push = [&open](double f_s, int node) {
+    open.push_back({f_s, node});
+    std::push_heap(open.begin(), open.end(), std::greater<>{});
+  };
 
   const Waypoint start{pb.start, pb.heading, 0.0, pb.speed_mps};
-  const double f_start = start_loc.face == goal_loc.face ? time_to_goal(pb, start)
-                                                         : distance(pb.start, pb.goal) * inv_v;
+  const double f_start = start_loc.face == goal_loc.face ? time_to_goal(pb, start) : lower_bound_to_goal(pb, start);
   nodes.push_back(Node{start_loc.face, 3, -1, -1, -1, start, f_start, true, {}});
-  open.push({nodes[0].f_s, 0});
+  push(nodes[0].f_s, 0);
 
   std::size_t blocked = 0;
   int goal_node = -1;
   while (!open.empty()) {
-    const QueueEntry top = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), std::greater<>{});
+    const QueueEntry top = open.back();
+    open.pop_back();
     const int face = nodes[static_cast<std::size_t>(top.node)].face;
     const std::size_t here = state(face, nodes[static_cast<std::size_t>(top.node)].slot);
     if (closed[here]) continue;
@@ -185,7 +221,7 @@ SearchResult timed_astar(const SearchProblem& pb) {
     ++result.expansions;
     if (pb.max_expansions != 0 && result.expansions > pb.max_expansions) {
       result.reason = "search stopped at the expansion limit (max_expansions)";
-      return result;
+      return;
     }
     const Face& f = faces[static_cast<std::size_t>(face)];
     for (int i = 0; i < 3; ++i) {
@@ -204,17 +240,17 @@ SearchResult timed_astar(const SearchProblem& pb) {
         continue;
       }
       const double f_s = next == goal_loc.face ? step.at.eta_s + time_to_goal(pb, step.at)  // exact
-                                               : step.at.eta_s + distance(step.at.point, pb.goal) * inv_v;
+                                               : step.at.eta_s + lower_bound_to_goal(pb, step.at);
       Node child{next, slot, top.node, left, right, step.at, f_s, step.checked, std::move(step.feasible)};
       nodes.push_back(std::move(child));
-      open.push({nodes.back().f_s, static_cast<int>(nodes.size() - 1)});
+      push(nodes.back().f_s, static_cast<int>(nodes.size() - 1));
     }
   }
 
   if (goal_node < 0) {
     result.reason = "no channel: every route from the robot's face to the goal's face crosses a gate too "
                     "narrow at the robot's arrival (" + std::to_string(blocked) + " gates blocked)";
-    return result;
+    return;
   }
   result.found = true;
   result.eta_goal_s = nodes[static_cast<std::size_t>(goal_node)].f_s;
@@ -228,7 +264,6 @@ SearchResult timed_astar(const SearchProblem& pb) {
   }
   std::reverse(result.faces.begin(), result.faces.end());
   std::reverse(result.gates.begin(), result.gates.end());
-  return result;
 }
 
 }  // namespace dynchan

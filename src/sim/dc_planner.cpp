@@ -29,9 +29,14 @@ Decision DynamicChannelPlanner::decide(const Observation& obs) {
   scene.goal = obs.goal;
   scene.pedestrians.assign(obs.pedestrians.begin(), obs.pedestrians.end());
   scene.workspace = obs.workspace;
-  // The planner's speed model is the robot's: its limit may not exceed the robot's.
-  PlannerConfig config = config_;
-  config.v_max = std::min(config.v_max, obs.limits.max_speed_mps);
+  // The planner's speed model is the robot's: its limit may not exceed the robot's. The planner
+  // keeps its working memory from cycle to cycle; it is made anew only when that limit changes.
+  const double v_max = std::min(config_.v_max, obs.limits.max_speed_mps);
+  if (!planner_ || planner_->config().v_max != v_max) {
+    PlannerConfig config = config_;
+    config.v_max = v_max;
+    planner_.emplace(config);
+  }
   Decision d;
   if (scene.robot.position == scene.goal) {
     d.kind = Decision::Kind::command;
@@ -39,7 +44,7 @@ Decision DynamicChannelPlanner::decide(const Observation& obs) {
     d.status = "at_goal";
     return d;
   }
-  last_result_ = plan(scene, config);
+  planner_->plan(scene, last_result_);
   d.status = std::string(to_string(last_result_.status));
   if (last_result_.status == PlanStatus::ok) {
     d.kind = Decision::Kind::path;

@@ -30,23 +30,31 @@ using Point = Kernel::Point_2;
 
 struct Triangulation::Impl {
   Delaunay dt;
+  std::vector<std::pair<Point, int>> input;  // the points with their indices, in insertion order
 };
 
-Triangulation::Triangulation(std::span<const Vec2> points)
-    : impl_(std::make_unique<Impl>()), points_(points.begin(), points.end()) {
-  for (const Vec2& p : points_) {
+Triangulation::Triangulation() : impl_(std::make_unique<Impl>()) {}
+
+Triangulation::Triangulation(std::span<const Vec2> points) : Triangulation() { assign(points); }
+
+void Triangulation::assign(std::span<const Vec2> points) {
+  for (const Vec2& p : points) {
     if (!is_finite(p)) throw std::invalid_argument("triangulation: non-finite point");
   }
+  points_.assign(points.begin(), points.end());
+  faces_.clear();
+  hull_edges_.clear();
+  Delaunay& dt = impl_->dt;
+  dt.clear();
   // Sort the points along a Hilbert curve, carrying their indices with them (no indirection), then
   // insert each with the previous vertex as the location hint: CGAL's fast path for range insertion.
-  std::vector<std::pair<Point, int>> input;
-  input.reserve(points_.size());
+  std::vector<std::pair<Point, int>>& input = impl_->input;
+  input.clear();
   for (std::size_t i = 0; i < points_.size(); ++i) {
     input.emplace_back(Point(points_[i].x, points_[i].y), static_cast<int>(i));
   }
   using PointOf = CGAL::First_of_pair_property_map<std::pair<Point, int>>;
   CGAL::spatial_sort(input.begin(), input.end(), CGAL::Spatial_sort_traits_adapter_2<Kernel, PointOf>());
-  Delaunay& dt = impl_->dt;
   duplicate_of_.assign(points_.size(), -1);
   Delaunay::Vertex_handle hint;
   for (const auto& [point, index] : input) {

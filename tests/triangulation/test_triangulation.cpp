@@ -127,6 +127,39 @@ TEST(Triangulation, DuplicatePointsMapToOneVertex) {
   EXPECT_EQ(distinct_vertices(t), 3);
 }
 
+TEST(Triangulation, AssignGivesWhatAFreshTriangulationGives) {
+  // One object reused across point sets of every kind (larger, smaller, degenerate, duplicates)
+  // must answer exactly as a new one built on the same points.
+  const std::uint64_t seed = testkit::test_seed();
+  testkit::Random rng(seed + 7);
+  Triangulation reused;
+  EXPECT_TRUE(reused.faces().empty());
+  for (int k = 0; k < testkit::test_count(100); ++k) {
+    std::vector<Vec2> pts;
+    const int n = rng.integer(0, 200);
+    const bool collinear = k % 7 == 3;
+    for (int i = 0; i < n; ++i) {
+      const double x = rng.uniform(0, 30);
+      pts.push_back({x, collinear ? 2.0 * x : rng.uniform(0, 30)});
+      if (k % 5 == 1 && i % 4 == 0) pts.push_back(pts.back());  // duplicates
+    }
+    reused.assign(pts);
+    const Triangulation fresh(pts);
+    SCOPED_TRACE("case " + std::to_string(k) + " seed " + std::to_string(seed) + " " + dump(pts));
+    ASSERT_EQ(reused.faces().size(), fresh.faces().size());
+    for (std::size_t f = 0; f < fresh.faces().size(); ++f) {
+      EXPECT_EQ(reused.faces()[f].v, fresh.faces()[f].v);
+      EXPECT_EQ(reused.faces()[f].neighbor, fresh.faces()[f].neighbor);
+    }
+    EXPECT_EQ(reused.duplicate_of(), fresh.duplicate_of());
+    EXPECT_EQ(reused.hull_edges(), fresh.hull_edges());
+    EXPECT_EQ(reused.num_points(), fresh.num_points());
+    const Vec2 q{rng.uniform(0, 30), rng.uniform(0, 30)};
+    EXPECT_EQ(reused.locate(q).face, fresh.locate(q).face);
+    if (testing::Test::HasFailure()) return;
+  }
+}
+
 TEST(Triangulation, LocateAgreesWithBruteForce) {
   const std::uint64_t seed = testkit::test_seed();
   testkit::Random rng(seed + 1);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -72,6 +73,7 @@ class DynamicChannelPlanner final : public Planner {
 
  private:
   PlannerConfig config_;
+  std::optional<ChannelPlanner> planner_;  // config_ with v_max capped at the robot's limit
   Scene last_scene_;
   PlanResult last_result_;
 };
