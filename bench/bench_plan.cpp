@@ -45,16 +45,21 @@ void BM_BareTriangulation(benchmark::State& state) {
   }
 }
 
-// The project's triangulation layer (CGAL plus the copy into its own face arrays).
+// The project's triangulation layer on the points plan() triangulates (the pedestrians and the
+// workspace corners, its anchors), one object reused as ChannelPlanner reuses it: CGAL plus the
+// copy into the project's own face arrays.
 void BM_Triangulation(benchmark::State& state) {
   const auto scenes = scenes_of(static_cast<int>(state.range(0)));
   std::vector<std::vector<dynchan::Vec2>> points(scenes.size());
   for (std::size_t s = 0; s < scenes.size(); ++s) {
     for (const auto& p : scenes[s].pedestrians) points[s].push_back(p.position);
+    const dynchan::Workspace w = scenes[s].workspace.value();
+    points[s].insert(points[s].end(), {w.min, {w.max.x, w.min.y}, w.max, {w.min.x, w.max.y}});
   }
+  dynchan::Triangulation t;
   std::size_t i = 0;
   for (auto _ : state) {
-    const dynchan::Triangulation t(points[i % points.size()]);
+    t.assign(points[i % points.size()]);
     benchmark::DoNotOptimize(t.faces().size());
     ++i;
   }

@@ -12,7 +12,7 @@ out=$(mktemp)
 if [ "${1:-}" = "--realtime-malloc" ]; then
   export MALLOC_TRIM_THRESHOLD_=-1 MALLOC_MMAP_MAX_=0
 fi
-build/bench/bench_plan --benchmark_filter='BM_(BareTriangulation|Triangulation|Plan)/' \
+build/bench/bench_plan --benchmark_filter='BM_(BareTriangulation|Triangulation|Plan|PlanOneShot)/' \
   --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.3 \
   --benchmark_format=json >"$out"
 /usr/bin/python3 - "$out" <<'PY'
@@ -22,13 +22,14 @@ by = {}
 for b in runs:
     name, n = b["run_name"].split("/")
     by.setdefault(int(n), {})[name] = b
-print("| pedestrians | bare triangulation (us) | dynchan triangulation (us) | plan() total (us) | "
-      "triangulation / search / funnel (us) | A* expansions | plan / bare |")
-print("|---|---|---|---|---|---|---|")
+print("| pedestrians | bare triangulation (us) | dynchan triangulation, with anchors (us) | plan() (us) | "
+      "triangulation / search / funnel (us) | A* expansions | plan / bare | one-shot plan() (us) | one-shot / bare |")
+print("|---|---|---|---|---|---|---|---|---|")
 for n in sorted(by):
-    bare, tri, plan = by[n]["BM_BareTriangulation"], by[n]["BM_Triangulation"], by[n]["BM_Plan"]
+    bare, tri, plan, once = (by[n][k] for k in ("BM_BareTriangulation", "BM_Triangulation", "BM_Plan", "BM_PlanOneShot"))
     print(f"| {n} | {bare['real_time']:.1f} | {tri['real_time']:.1f} | {plan['real_time']:.1f} | "
           f"{plan['tri_us']:.1f} / {plan['search_us']:.1f} / {plan['funnel_us']:.1f} | {plan['expansions']:.0f} | "
-          f"{plan['real_time'] / bare['real_time']:.2f} |")
+          f"{plan['real_time'] / bare['real_time']:.2f} | {once['real_time']:.1f} | "
+          f"{once['real_time'] / bare['real_time']:.2f} |")
 PY
 rm -f "$out"

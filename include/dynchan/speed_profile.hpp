@@ -21,8 +21,10 @@ struct SpeedProfile {
   [[nodiscard]] double corner_speed(double phi_rad) const;
   /// The same from cos(phi), without trigonometry: cos(phi / 2) = sqrt((1 + cos(phi)) / 2).
   [[nodiscard]] double corner_speed_from_cos(double cos_phi) const;
-  /// The corner between unit directions a and b (a zero vector: no corner).
+  /// The corner between directions a and b (a zero vector: no corner).
   [[nodiscard]] double corner_speed_between(Vec2 a, Vec2 b) const;
+  /// The same for a and b each a unit vector or zero (no normalisation: the search's hot path).
+  [[nodiscard]] double corner_speed_between_units(Vec2 a, Vec2 b) const;
 };
 
 /// Time and exit speed for driving a straight stretch of length_m entered at speed v_in.

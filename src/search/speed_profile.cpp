@@ -21,6 +21,11 @@ double SpeedProfile::corner_speed_between(Vec2 a, Vec2 b) const {
   return corner_speed_from_cos(dot(a, b) / std::sqrt(norm_sq(a) * norm_sq(b)));
 }
 
+double SpeedProfile::corner_speed_between_units(Vec2 a, Vec2 b) const {
+  if (norm_sq(a) == 0.0 || norm_sq(b) == 0.0) return v_max;
+  return corner_speed_from_cos(dot(a, b));  // clamped to [-1, 1] there
+}
+
 StretchTime drive_stretch(const SpeedProfile& profile, double length_m, double v_in) {
   const double v_max = profile.v_max;
   const double a = profile.a_max;
@@ -49,7 +54,7 @@ std::vector<double> time_stamps(const SpeedProfile& profile, std::span<const Vec
     if (len > 0.0) {
       const Vec2 dir = step / len;
       // Slow down for the corner at points[i-1] (braking is taken as immediate).
-      v = std::min(v, profile.corner_speed_between(prev_dir, dir));
+      v = std::min(v, profile.corner_speed_between_units(prev_dir, dir));
       const StretchTime st = drive_stretch(profile, len, v);
       t += st.time_s;
       v = st.v_out;

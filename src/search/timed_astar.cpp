@@ -78,7 +78,7 @@ StretchTime leg(const SearchProblem& pb, const Waypoint& from, Vec2 q, Vec2* dir
   const double len = norm(step);
   const Vec2 dir = len > 0.0 ? step / len : from.dir;
   double v = from.speed;
-  if (len > 0.0) v = std::min(v, pb.profile.corner_speed_between(from.dir, dir));
+  if (len > 0.0) v = std::min(v, pb.profile.corner_speed_between_units(from.dir, dir));
   if (dir_out != nullptr) *dir_out = dir;
   return drive_stretch(pb.profile, len, v);
 }
@@ -87,13 +87,21 @@ Vec2 at(const SearchVertex& v, double t) { return v.position + v.velocity * t; }
 
 }  // namespace
 
-double clearance_radius(const SearchVertex& self, const SearchVertex& other, const ClearanceModel& m) {
+namespace {
+
+/// clearance_radius() with the gate vector e (from self to the other end) and its length given.
+double clearance_toward(const SearchVertex& self, Vec2 e, double len, const ClearanceModel& m) {
   if (self.clearance_m <= 0.0) return 0.0;  // static anchor
-  const Vec2 e = other.position - self.position;
-  const double len = norm(e);
   const double v_proj = len > 0.0 ? dot(self.velocity, e) / len : 0.0;
   if (v_proj >= 0.0) return self.clearance_m + m.k_threat_s * v_proj;
   return std::max(m.r_min, self.clearance_m + m.k_enlarge_s * v_proj);
+}
+
+}  // namespace
+
+double clearance_radius(const SearchVertex& self, const SearchVertex& other, const ClearanceModel& m) {
+  const Vec2 e = other.position - self.position;
+  return clearance_toward(self, e, norm(e), m);
 }
 
 GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int right) {
@@ -108,10 +116,14 @@ GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int
     step.allowed = false;
     return step;
   }
-  const double clear_l = clearance_radius(vl, vr, pb.clearance);
-  const double clear_r = clearance_radius(vr, vl, pb.clearance);
+  const Vec2 e = vr.position - vl.position;
+  const double len = norm(e);
+  const double clear_l = clearance_toward(vl, e, len, pb.clearance);
+  const double clear_r = clearance_toward(vr, -e, len, pb.clearance);  // the same as clearance_radius(vr, vl)
+  // A gate whose ends stand still is where it is at any time: one pass gives the fixed point.
+  const bool moving = !(vl.velocity == Vec2{} && vr.velocity == Vec2{});
   double t_gate = from.eta_s;
-  for (int pass = 0; pass < 2; ++pass) {
+  for (int pass = 0; pass < (moving ? 2 : 1); ++pass) {
     const auto seg = usable_gate(at(vl, t_gate), at(vr, t_gate), clear_l, clear_r);
     step.at.point = best_crossing_point(seg[0], seg[1], from.point, pb.goal);
     const StretchTime st = leg(pb, from, step.at.point, &step.at.dir);

@@ -53,8 +53,27 @@ void Triangulation::assign(std::span<const Vec2> points) {
   for (std::size_t i = 0; i < points_.size(); ++i) {
     input.emplace_back(Point(points_[i].x, points_[i].y), static_cast<int>(i));
   }
+  // The points extreme in x and y go first: then the hull is (nearly) final from the start and
+  // the others land inside it, which CGAL inserts faster than points outside the hull. With a
+  // planner's anchors (the workspace corners around the crowd) these are the anchors.
+  std::size_t front = 0;
+  if (input.size() > 8) {
+    const auto extreme = [&](auto better) {
+      std::size_t best = front;
+      for (std::size_t i = front + 1; i < input.size(); ++i) {
+        if (better(input[i].first, input[best].first)) best = i;
+      }
+      std::swap(input[front], input[best]);
+      ++front;
+    };
+    extreme([](const Point& a, const Point& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+    extreme([](const Point& a, const Point& b) { return a.x() > b.x() || (a.x() == b.x() && a.y() > b.y()); });
+    extreme([](const Point& a, const Point& b) { return a.y() < b.y() || (a.y() == b.y() && a.x() > b.x()); });
+    extreme([](const Point& a, const Point& b) { return a.y() > b.y() || (a.y() == b.y() && a.x() < b.x()); });
+  }
   using PointOf = CGAL::First_of_pair_property_map<std::pair<Point, int>>;
-  CGAL::spatial_sort(input.begin(), input.end(), CGAL::Spatial_sort_traits_adapter_2<Kernel, PointOf>());
+  CGAL::spatial_sort(input.begin() + static_cast<std::ptrdiff_t>(front), input.end(),
+                     CGAL::Spatial_sort_traits_adapter_2<Kernel, PointOf>());
   duplicate_of_.assign(points_.size(), -1);
   Delaunay::Vertex_handle hint;
   for (const auto& [point, index] : input) {
@@ -68,16 +87,17 @@ void Triangulation::assign(std::span<const Vec2> points) {
 
   if (dt.dimension() < 2) return;
   faces_.reserve(dt.number_of_faces());
+  // Number the finite faces; infinite ones get kOuterFace, so that a neighbour's number needs no
+  // infiniteness test.
   int next = 0;
-  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) f->info() = next++;
+  for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) f->info() = dt.is_infinite(f) ? kOuterFace : next++;
   for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
     Face face;
     for (int i = 0; i < 3; ++i) {
       face.v[static_cast<std::size_t>(i)] = f->vertex(i)->info();
-      const auto n = f->neighbor(i);
-      const bool outer = dt.is_infinite(n);
-      face.neighbor[static_cast<std::size_t>(i)] = outer ? kOuterFace : n->info();
-      if (outer) hull_edges_.push_back({f->info(), i});
+      const int n = f->neighbor(i)->info();
+      face.neighbor[static_cast<std::size_t>(i)] = n;
+      if (n == kOuterFace) hull_edges_.push_back({f->info(), i});
     }
     faces_.push_back(face);
   }

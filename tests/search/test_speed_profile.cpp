@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "dynchan/speed_profile.hpp"
@@ -33,6 +34,19 @@ TEST(SpeedProfile, CornerSpeedFallsWithTheTurningAngle) {
   EXPECT_NEAR(kProfile.corner_speed(M_PI / 2), 1.2 * std::cos(M_PI / 4), 1e-12);
   EXPECT_DOUBLE_EQ(kProfile.corner_speed(M_PI), 1.2 * 0.25);
   EXPECT_GT(kProfile.corner_speed(0.3), kProfile.corner_speed(0.6));
+}
+
+TEST(SpeedProfile, CornerSpeedOfUnitVectorsEqualsTheGeneralFormula) {
+  // The unnormalised fast path against the general one, over every turning angle.
+  for (int k = 0; k <= 3600; ++k) {
+    const double a = 2.0 * M_PI * k / 3600.0;
+    const Vec2 u{std::cos(0.7), std::sin(0.7)};
+    const Vec2 w{std::cos(0.7 + a), std::sin(0.7 + a)};
+    EXPECT_NEAR(kProfile.corner_speed_between_units(u, w), kProfile.corner_speed_between(u * 3.0, w * 0.5), 1e-9)
+        << "turn " << a << " rad";
+  }
+  EXPECT_DOUBLE_EQ(kProfile.corner_speed_between_units({}, {1, 0}), 1.2);
+  EXPECT_DOUBLE_EQ(kProfile.corner_speed_between_units({1, 0}, {}), 1.2);
 }
 
 TEST(SpeedProfile, TimeStampsAreNonDecreasingAndSlowAtCorners) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <set>
 #include <vector>
@@ -71,6 +72,26 @@ TEST(UsableGate, KeepsTheClearanceFromBothEnds) {
   const auto narrow = usable_gate({0, 0}, {2, 0}, 1.0, 3.0);
   EXPECT_EQ(narrow[0], narrow[1]);
   EXPECT_NEAR(narrow[0].x, 0.5, 1e-12);
+}
+
+TEST(TimedAStar, HeuristicIsALowerBoundOnTheTimeToTheGoal) {
+  // From any waypoint the straight leg to the goal (time_to_goal, which slows for the turn) takes
+  // at least the heuristic, and the heuristic is at least the distance at full speed.
+  const std::uint64_t seed = testkit::test_seed();
+  testkit::Random rng(seed + 11);
+  SearchProblem pb;
+  pb.goal = {10, 0};
+  for (int k = 0; k < testkit::test_count(2000); ++k) {
+    pb.profile = {rng.uniform(0.1, 3.0), rng.uniform(0.1, 3.0), rng.uniform(0.01, 1.0)};
+    const double a = rng.uniform(-M_PI, M_PI);
+    const Waypoint w{{rng.uniform(-20, 20), rng.uniform(-20, 20)},
+                     k % 4 == 0 ? Vec2{} : Vec2{std::cos(a), std::sin(a)}, 0.0, rng.uniform(0.0, pb.profile.v_max)};
+    const double h = lower_bound_to_goal(pb, w);
+    const double d = distance(w.point, pb.goal);
+    EXPECT_LE(h, time_to_goal(pb, w) + 1e-12) << "case " << k << " seed " << seed;
+    EXPECT_GE(h, d / pb.profile.v_max - 1e-12) << "case " << k << " seed " << seed;
+    if (HasFailure()) return;
+  }
 }
 
 TEST(TimedAStar, StartAndGoalInOneFaceGiveAOneFaceChannel) {
