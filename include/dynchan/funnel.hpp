@@ -41,11 +41,15 @@ struct FunnelPath {
 };
 
 /// Shrinks circles (never grows them) only as far as a funnel path needs: start and goal lie
-/// outside every circle, the two circles of every portal do not overlap (both shrink in
-/// proportion, to touching), and no circle swallows the next distinct one on the same side.
-/// Nothing else is shrunk: a circle reaching across a neighbouring portal keeps its radius (the
-/// funnel wraps it). Radii stay >= 0. Throws std::invalid_argument for non-finite input or a
-/// portal index out of range.
+/// outside every circle; no left circle overlaps a right circle, whether they are the two ends of
+/// one portal or of different ones (the path runs between them: both shrink in proportion, to
+/// touching, where it then passes); no circle swallows the next distinct one on the same side;
+/// and where the channel leaves a gate end and comes back to it (portals g and, later, h share
+/// an end, some portal between them does not), the other end's circle of g keeps 1 um off h's
+/// gap and vice versa (else it would close the corner between them, and the path would cross h
+/// there, out of order). Nothing else is shrunk: a circle reaching across a neighbouring portal
+/// keeps its radius (the funnel wraps it). Radii stay >= 0. Throws std::invalid_argument for
+/// non-finite input or a portal index out of range.
 void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
                              std::span<const Portal> portals);
 
@@ -56,9 +60,8 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
 /// touch is passed at the touching point. A radius-0 circle (a static anchor) is a point kept on
 /// its side like any other; where the path touches one (it bends there, or a pinch lies on it)
 /// the path passes through the point exactly, so that gates ending there are crossed. Requires
-/// consistent circles (see above); circles of
-/// opposite sides that overlap without sharing a portal cannot both be kept, and are not.
-/// With no portals the path is the straight segment. Throws std::invalid_argument for non-finite
+/// consistent circles (see above): circles of opposite sides that overlap cannot both be kept,
+/// and are not. With no portals the path is the straight segment. Throws std::invalid_argument for non-finite
 /// input, negative radii or a portal index out of range.
 FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
                        std::span<const Portal> portals);

@@ -111,12 +111,16 @@ bool reaches(const Tangent& t, const Circle& o, int o_side) {
 }
 
 /// True when tangent t, before it ends, passes the centre of o on o's wrong side: no later turn
-/// can bring o back to its side without wrapping it.
+/// can bring o back to its side without wrapping it. Not when the line leaves o's disk (or, missing
+/// it, passes its centre) behind the tangent's start: a circle just behind the start, the start
+/// next to it, is not passed at all.
 bool passes_on_wrong_side(const Tangent& t, const Circle& o, int o_side) {
   const Vec2 rel = o.center - t.from;
   const double r = std::max(0.0, o.radius);
-  if (t.degenerate || dot(rel, t.dir) + r <= 0.0) return false;
-  return o_side * cross(t.dir, rel) < 0.0 && reaches(t, o, o_side);
+  const double e = o_side * cross(t.dir, rel);
+  const double half_chord = std::sqrt(std::max(0.0, (r - e) * (r + e)));
+  if (t.degenerate || dot(rel, t.dir) + half_chord <= 0.0) return false;
+  return e < 0.0 && reaches(t, o, o_side);
 }
 
 /// True when the line of tangent t keeps the disk o on o's side (o_side: +1 left of the direction
@@ -360,6 +364,7 @@ constexpr double kPinchRelative = 1e-9;
 struct Wrapped {
   Node node;
   double wrap = 0.0;
+  bool fresh = false;  // Inserted by the last pass of the tightener (it was entered).
 };
 
 /// Uniform grid over the circles of positive radius, for "which circles might this piece enter".
@@ -529,6 +534,7 @@ class Tightener {
     const std::size_t max_passes = 4 * (circles_.size() + path.size()) + 64;
     for (std::size_t pass = 0; pass < max_passes; ++pass) {
       drop_wrong_way(path);
+      for (Wrapped& w : path) w.fresh = false;
       if (!insert_entered(path)) return;
     }
     drop_wrong_way(path);
@@ -625,8 +631,15 @@ class Tightener {
         // (a big circle inserted next to the one it was entered beside, which pokes out of it on
         // the far side): the neighbour goes instead, and comes back where the path still enters
         // it. Dropping the big one again would only have it entered, and inserted, once more.
+        // Not when the smaller one is the one just inserted: it was entered, and the big one
+        // turns the wrong way because the smaller one takes over its turn (the smaller one pokes
+        // out of it where the path runs); dropping the smaller one would have it entered, and
+        // inserted, once more.
         for (const std::size_t j : {i - 1, i + 1}) {
-          if (j == 0 || j + 1 >= path.size() || pinned(path[j]) || path[j].node.side != path[i].node.side) continue;
+          if (j == 0 || j + 1 >= path.size() || pinned(path[j]) || path[j].fresh ||
+              path[j].node.side != path[i].node.side) {
+            continue;
+          }
           const Circle ci = circle(path[i].node.circle);
           const Circle cj = circle(path[j].node.circle);
           if (cj.radius < ci.radius && distance(ci.center, cj.center) < ci.radius + cj.radius) {
@@ -650,6 +663,14 @@ class Tightener {
     int circle = -1;
     int side = 1;
     double depth = 0.0;
+  };
+
+  /// What estimate_wrap() says about a circle inserted between two nodes.
+  struct WrapEstimate {
+    bool valid = false;
+    double wrap = 0.0;           // Its wrap (rad).
+    double change_before = 0.0;  // Change of the wrap of the node before it.
+    double change_after = 0.0;   // Change of the wrap of the node after it.
   };
 
   /// The side to wrap circle c on, seen from a point `at` of the path moving in direction `dir`.
@@ -707,12 +728,73 @@ class Tightener {
     for (std::size_t k = path.size(); k-- > 1;) {
       const Hit& h = hits[k];
       if (h.circle < 0) continue;
-      path.insert(path.begin() + static_cast<std::ptrdiff_t>(k), Wrapped{{h.circle, h.side}, 0.0});
+      path.insert(path.begin() + static_cast<std::ptrdiff_t>(k), Wrapped{{h.circle, h.side}, 0.0, true});
     }
     // New circles start from their raw turn (just entered: a small positive one), the others
-    // continue their tracked wrap.
+    // continue their tracked wrap; except a new circle whose raw turn looks the wrong way while the
+    // headings around it say that it is wrapped by more than half a turn (see estimate_wrap). Each
+    // new circle lies between two old nodes (one insertion per gap); the estimates read their
+    // tracked wraps before any is changed.
+    std::vector<std::pair<std::size_t, WrapEstimate>> big;  // Rarely any.
+    for (std::size_t j = 1; j + 1 < path.size(); ++j) {
+      if (!path[j].fresh) continue;
+      const double raw = turn_at(path, j);
+      if (raw >= -kSweepNoiseRad) continue;
+      WrapEstimate e = estimate_wrap(path, j);
+      const double wrap = raw + 2.0 * std::numbers::pi;
+      if (!e.valid || std::abs(e.wrap - wrap) >= std::abs(e.wrap - raw)) continue;
+      e.wrap = wrap;
+      big.emplace_back(j, e);
+    }
+    for (const auto& [j, e] : big) {
+      path[j].wrap = e.wrap;
+      path[j - 1].wrap += e.change_before;
+      path[j + 1].wrap += e.change_after;
+    }
     for (std::size_t i = 1; i + 1 < path.size(); ++i) refresh(path, i);
     return true;
+  }
+
+  /// The wrap of circle n = path[j], just inserted between nodes a = path[j - 1] and b =
+  /// path[j + 1], as the turn of the path's heading from the new tangent a -> n to the new tangent
+  /// n -> b, and the change that this brings to a's and b's wraps (0 at the start and the goal). A raw turn says this only modulo a full turn:
+  /// a circle entered by the arc around a nearly concentric neighbour that was wrapped by almost
+  /// half a turn takes that wrap over and can be wrapped by more than half a turn (its raw turn
+  /// then looks the wrong way), while the neighbour's wrap falls to about zero. Headings are
+  /// measured from the old tangent a -> b: on a circle (of radius > 0, not the start or goal) by
+  /// where the new tangent touches it along its old arc, taken within half a turn of the arc's
+  /// middle; at a point by the principal angle between the directions.
+  [[nodiscard]] WrapEstimate estimate_wrap(const std::vector<Wrapped>& path, std::size_t j) const {
+    const Node a = path[j - 1].node;
+    const Node n = path[j].node;
+    const Node b = path[j + 1].node;
+    const bool a_inner = j - 1 > 0;
+    const bool b_inner = j + 2 < path.size();
+    const Tangent old = tangent_between(a, b);
+    const Tangent in = tangent_between(a, n);
+    const Tangent out = tangent_between(n, b);
+    if (old.degenerate || in.degenerate || out.degenerate) return {};
+    const auto principal = [&](Vec2 d) { return std::atan2(cross(old.dir, d), dot(old.dir, d)); };
+    // The angle around circle c (turning side s) from point p to point q, within half a turn of
+    // `middle`.
+    const auto around = [](const Circle& c, int s, Vec2 p, Vec2 q, double middle) {
+      const Vec2 u = p - c.center;
+      const Vec2 v = q - c.center;
+      const double angle = std::atan2(s * cross(u, v), dot(u, v));
+      return middle + std::remainder(angle - middle, 2.0 * std::numbers::pi);
+    };
+    // Heading change of the tangent leaving a, and of the one reaching b.
+    double leave = principal(in.dir);
+    if (a_inner && circle(a.circle).radius > tol::length_m) {
+      // The new tangent leaves a `back` before the old one did.
+      leave = -a.side * around(circle(a.circle), a.side, in.from, old.from, 0.5 * path[j - 1].wrap);
+    }
+    double reach = principal(out.dir);
+    if (b_inner && circle(b.circle).radius > tol::length_m) {
+      // The new tangent reaches b `on` after the old one did.
+      reach = b.side * around(circle(b.circle), b.side, old.to, out.to, 0.5 * path[j + 1].wrap);
+    }
+    return {true, n.side * (reach - leave), a_inner ? a.side * leave : 0.0, b_inner ? -b.side * reach : 0.0};
   }
 
   /// The segment from `a` to `b` that runs from node k - 1 to node k.
@@ -870,6 +952,176 @@ bool fix_same_side(Circle& a, Circle& b) {
   return false;
 }
 
+/// Shrinks a left and a right circle that overlap to touching, both in proportion (as a gate's
+/// two ends): each keeps the same share of its clearance, so neither pedestrian's clearance is
+/// sacrificed for the other's, and a radius-0 end (an anchor) gives up nothing while the other
+/// shrinks to touch it. Returns whether it shrank.
+bool fix_opposite_sides(Circle& l, Circle& r) {
+  const double len = distance(l.center, r.center);
+  const double sum = l.radius + r.radius;
+  if (!(sum > len * (1.0 + kConsistencySlack)) || !(sum > 0.0)) return false;
+  const double scale = len / sum;
+  l.radius *= scale;
+  r.radius = std::min(r.radius * scale, std::max(0.0, len - l.radius));
+  return true;
+}
+
+/// How far (m) a circle that would close a gate's gap out of order is kept from that gap, so that
+/// the path passes it rather than touching the gate there: far above the rounding of tangent
+/// points, negligible against any clearance.
+constexpr double kOutOfOrderClearanceM = 1e-6;
+
+/// A circle that must keep off the free gap of a portal it is not an end of (see (4) below).
+struct KeepOff {
+  int circle = 0;
+  std::size_t portal = 0;
+};
+
+/// The free gap of portal p: the part of the segment between its centres outside both circles,
+/// or false when they touch or overlap.
+bool free_gap(std::span<const Circle> circles, const Portal& p, Vec2& from, Vec2& to) {
+  const Circle& l = circles[static_cast<std::size_t>(p.left)];
+  const Circle& r = circles[static_cast<std::size_t>(p.right)];
+  const double len = distance(l.center, r.center);
+  if (!(len > l.radius + r.radius)) return false;
+  const Vec2 u = (r.center - l.center) / len;
+  from = l.center + u * l.radius;
+  to = r.center - u * r.radius;
+  return true;
+}
+
+/// What make_circles_consistent() checks beyond each portal's own two ends and the same-side
+/// neighbours, found once: radii only shrink afterwards, so no other pair can come to overlap
+/// and no other circle to reach a gap.
+struct OtherConflicts {
+  /// (2b): (left, right) ends of different portals whose circles overlap.
+  std::vector<std::pair<int, int>> opposite;
+  /// (4): circles reaching the gap of a portal that the channel comes back to an end of.
+  std::vector<KeepOff> closers;
+};
+
+/// Each gate end's sides, and whether the channel may come back to it after leaving it, from the
+/// runs of portals that share an end (a fan repeats one end over many portals), sorted by circle.
+/// The overlapping left/right pairs: beyond a few dozen ends from a sweep, O(m log m + pairs) for
+/// m portals rather than all pairs of ends. The closers need the portals of the (rare) ends met in
+/// more than one stretch of portals. No array over all circles: plan() passes one circle per
+/// vertex of the triangulation, and few of them are gate ends.
+OtherConflicts other_conflicts(std::span<const Circle> circles, std::span<const Portal> portals) {
+  OtherConflicts out;
+  struct End {
+    double from;  // Interval of its circle on the sweep axis.
+    double to;
+    int circle;
+    int sides;  // Bit 0 left, bit 1 right.
+  };
+  // First one entry per run of portals with the same end on the same side, sorted by circle, then
+  // merged into one per end.
+  std::vector<End> ends;
+  ends.reserve(portals.size() + 2);
+  for (std::size_t k = 0; k < portals.size(); ++k) {
+    if (k == 0 || portals[k].left != portals[k - 1].left) ends.push_back({0.0, 0.0, portals[k].left, 1});
+    if (k == 0 || portals[k].right != portals[k - 1].right) ends.push_back({0.0, 0.0, portals[k].right, 2});
+  }
+  std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) { return a.circle < b.circle; });
+  std::vector<int> again;  // Ends in more than one run: the channel may come back to them.
+  std::size_t merged = 0;
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    if (merged > 0 && ends[merged - 1].circle == ends[i].circle) {
+      ends[merged - 1].sides |= ends[i].sides;
+      if (again.empty() || again.back() != ends[i].circle) again.push_back(ends[i].circle);
+    } else {
+      ends[merged++] = ends[i];
+    }
+  }
+  ends.resize(merged);
+  if (ends.size() < 2) return out;
+
+  // (2b) A left end and a right end whose circles overlap.
+  const auto check = [&](const End& a, const End& b) {
+    const bool a_left = (a.sides & 1) != 0 && (b.sides & 2) != 0;
+    if (!a_left && !((a.sides & 2) != 0 && (b.sides & 1) != 0)) return;
+    const Circle& ca = circles[static_cast<std::size_t>(a.circle)];
+    const Circle& cb = circles[static_cast<std::size_t>(b.circle)];
+    const double sum = ca.radius + cb.radius;
+    if (!(sum * sum > norm_sq(ca.center - cb.center) * (1.0 + 2.0 * kConsistencySlack))) return;
+    out.opposite.emplace_back(a_left ? a.circle : b.circle, a_left ? b.circle : a.circle);
+  };
+  // A few dozen ends (a channel through a thousand pedestrians has about twenty): every pair is
+  // cheaper than sorting them. More: a sweep along the longer axis of their bounding box, the
+  // ends ordered by where their circle's interval on the axis begins (an end whose interval ended
+  // before the next one begins can meet none of the rest).
+  constexpr std::size_t kAllPairsEnds = 32;
+  if (ends.size() <= kAllPairsEnds) {
+    for (std::size_t i = 0; i < ends.size(); ++i) {
+      for (std::size_t j = i + 1; j < ends.size(); ++j) check(ends[i], ends[j]);
+    }
+  } else {
+    Vec2 lo = circles[static_cast<std::size_t>(ends.front().circle)].center;
+    Vec2 hi = lo;
+    for (const End& e : ends) {
+      const Vec2 p = circles[static_cast<std::size_t>(e.circle)].center;
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+    }
+    const bool along_x = hi.x - lo.x >= hi.y - lo.y;
+    for (End& e : ends) {
+      const Circle& x = circles[static_cast<std::size_t>(e.circle)];
+      const double at = along_x ? x.center.x : x.center.y;
+      e.from = at - x.radius;
+      e.to = at + x.radius;
+    }
+    std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) {
+      return a.from != b.from ? a.from < b.from : a.circle < b.circle;
+    });
+    std::vector<std::size_t> active;
+    for (std::size_t k = 0; k < ends.size(); ++k) {
+      std::size_t kept = 0;
+      for (const std::size_t a : active) {
+        if (ends[a].to < ends[k].from) continue;
+        active[kept++] = a;
+        check(ends[a], ends[k]);
+      }
+      active.resize(kept);
+      active.push_back(k);
+    }
+  }
+  // In index order, so that the result does not depend on the order the pairs were found in.
+  std::sort(out.opposite.begin(), out.opposite.end());
+
+  // (4) For every end v in more than one run: its portals, in stretches of consecutive ones;
+  // portals g before h of different stretches, the other end of each against the other's segment.
+  const auto comes_near = [&](int c, std::size_t k) {
+    const Circle& x = circles[static_cast<std::size_t>(c)];
+    const Portal& p = portals[k];
+    if (c == p.left || c == p.right) return false;
+    // Within the clearance that (4) keeps: a circle touching the segment counts.
+    return distance_to_segment(x.center, circles[static_cast<std::size_t>(p.left)].center,
+                               circles[static_cast<std::size_t>(p.right)].center) <
+           x.radius + kOutOfOrderClearanceM;
+  };
+  std::vector<std::pair<std::size_t, int>> uses;  // (portal index, stretch) of v.
+  for (const int v : again) {
+    uses.clear();
+    for (std::size_t k = 0; k < portals.size(); ++k) {
+      if (portals[k].left != v && portals[k].right != v) continue;
+      const int stretch = uses.empty() ? 0 : uses.back().second + (uses.back().first + 1 != k ? 1 : 0);
+      uses.emplace_back(k, stretch);
+    }
+    if (uses.back().second == 0) continue;  // One stretch: a fan, crossed in order.
+    const auto other_end = [&](std::size_t k) { return portals[k].left == v ? portals[k].right : portals[k].left; };
+    for (std::size_t i = 0; i < uses.size(); ++i) {
+      for (std::size_t j = i + 1; j < uses.size(); ++j) {
+        if (uses[j].second == uses[i].second) continue;
+        const std::size_t g = uses[i].first;
+        const std::size_t h = uses[j].first;
+        if (comes_near(other_end(g), h)) out.closers.push_back({other_end(g), h});
+        if (comes_near(other_end(h), g)) out.closers.push_back({other_end(h), g});
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
@@ -881,13 +1133,9 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
     c.radius = std::clamp(c.radius, 0.0,
                           std::min(distance(c.center, start), distance(c.center, goal)));
   }
-  // Each pass only shrinks radii, and a shrink happens only when a condition is violated by more
-  // than the slack, so the loop ends; the bound is a safety net for pathological input (the
-  // tangent code clamps whatever is left).
-  constexpr int kMaxPasses = 200;
-  for (int pass = 0; pass < kMaxPasses; ++pass) {
+  // (2) The two circles of a portal do not overlap: shrink both in proportion.
+  const auto fix_portals = [&] {
     bool changed = false;
-    // (2) The two circles of a portal do not overlap: shrink both in proportion.
     for (const Portal& p : portals) {
       Circle& l = circles[static_cast<std::size_t>(p.left)];
       Circle& r = circles[static_cast<std::size_t>(p.right)];
@@ -898,14 +1146,27 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
         }
         continue;
       }
-      const double len = distance(l.center, r.center);
-      const double sum = l.radius + r.radius;
-      if (sum > len * (1.0 + kConsistencySlack) && sum > 0.0) {
-        const double scale = len / sum;
-        l.radius *= scale;
-        r.radius = std::min(r.radius * scale, std::max(0.0, len - l.radius));
-        changed = true;
-      }
+      changed |= fix_opposite_sides(l, r);
+    }
+    return changed;
+  };
+  // The conflicts of (2b) and (4) below, found once, after a first round of (2) so that the
+  // portals' own pairs are no longer among them (radii only shrink from here).
+  bool changed = fix_portals();
+  const OtherConflicts other = other_conflicts(circles, portals);
+  // Each pass only shrinks radii, and a shrink happens only when a condition is violated by more
+  // than the slack, so the loop ends; the bound is a safety net for pathological input (the
+  // tangent code clamps whatever is left).
+  constexpr int kMaxPasses = 200;
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    if (pass > 0) changed = fix_portals();
+    // (2b) No left circle overlaps a right circle, whether or not they are the ends of one portal:
+    // the path runs between such a pair (it has the one on its left, the other on its right), so
+    // overlapping, no path could keep both. Same rule as (2). (A pair whose centres' segment runs
+    // round the start or the goal, outside the channel, need not shrink; it does, which costs
+    // only clearance that no path uses.)
+    for (const auto& [l, r] : other.opposite) {
+      changed |= fix_opposite_sides(circles[static_cast<std::size_t>(l)], circles[static_cast<std::size_t>(r)]);
     }
     // (3) Consecutive distinct ends on the same side do not swallow one another: shrink the
     // larger. Forward and backward, so that a shrink propagates along a wall in one pass.
@@ -928,6 +1189,25 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
           }
           last_right = p.right;
         }
+      }
+    }
+    // (4) A circle does not close the gap of a portal it is not an end of, where the channel
+    // comes back to that portal's other end: with portals g = (x, v) and, later, h = (b, v), and
+    // the channel going elsewhere in between (round a vertex, through a triangle on the far side
+    // of one it already crossed), x's circle reaching h's gap closes off the corner between g's
+    // gap, x and h's gap, and a path through g's gap has to cross h right there, before the
+    // portals in between; likewise b's circle reaching g's gap, for the path leaving through h.
+    // The circle shrinks to keep just off the gap (a circle reaching the gap far from v, past
+    // the part the channel goes round, would not close the corner; it shrinks all the same).
+    for (const KeepOff& k : other.closers) {
+      Vec2 a;
+      Vec2 b;
+      if (!free_gap(circles, portals[k.portal], a, b)) continue;
+      Circle& x = circles[static_cast<std::size_t>(k.circle)];
+      const double d = distance_to_segment(x.center, a, b);
+      if (x.radius > d - 0.5 * kOutOfOrderClearanceM) {
+        x.radius = std::max(0.0, d - kOutOfOrderClearanceM);
+        changed = true;
       }
     }
     if (!changed) break;

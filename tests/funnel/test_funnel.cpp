@@ -740,12 +740,82 @@ TEST(MakeCirclesConsistent, OnlyShrinksAndMakesEveryConditionHold) {
       last_left = p.left;
       last_right = p.right;
     }
+    // No left end overlaps a right end, of any two portals.
+    for (const Portal& p : portals) {
+      for (const Portal& q : portals) {
+        if (p.left == q.right) continue;
+        const Circle& l = fixed[static_cast<std::size_t>(p.left)];
+        const Circle& r = fixed[static_cast<std::size_t>(q.right)];
+        ASSERT_LE(l.radius + r.radius, distance(l.center, r.center) * (1 + 1e-9) + 1e-15) << fail();
+      }
+    }
+    // Portals g before h sharing an end v, with a portal between them that does not have v: the
+    // other end of each keeps off the other's free gap.
+    const auto has = [](const Portal& p, int v) { return p.left == v || p.right == v; };
+    for (std::size_t g = 0; g < portals.size(); ++g) {
+      for (std::size_t h = g + 2; h < portals.size(); ++h) {
+        for (const int v : {portals[g].left, portals[g].right}) {
+          if (!has(portals[h], v)) continue;
+          bool leaves = false;
+          for (std::size_t m = g + 1; m < h; ++m) leaves = leaves || !has(portals[m], v);
+          if (!leaves) continue;
+          for (const auto& [from, to] : {std::pair{g, h}, std::pair{h, g}}) {
+            const Portal& own = portals[from];
+            const Portal& other = portals[to];
+            const int x = own.left == v ? own.right : own.left;
+            if (has(other, x)) continue;
+            const Circle& a = fixed[static_cast<std::size_t>(other.left)];
+            const Circle& b = fixed[static_cast<std::size_t>(other.right)];
+            const double len = distance(a.center, b.center);
+            if (!(len > a.radius + b.radius)) continue;  // No free gap.
+            const Vec2 u = (b.center - a.center) / len;
+            const Circle& c = fixed[static_cast<std::size_t>(x)];
+            ASSERT_GE(distance_to_segment(c.center, a.center + u * a.radius, b.center - u * b.radius), c.radius)
+                << fail() << ": circle " << x << " closes the gap of portal " << to;
+          }
+        }
+      }
+    }
     // Whatever it left behind, the funnel gives a finite path from start to goal.
     const FunnelPath path = funnel_path(start, goal, fixed, portals);
     ASSERT_TRUE(std::isfinite(path.length_m)) << fail();
     ASSERT_EQ(path.pieces.front().from, start) << fail();
     ASSERT_EQ(path.pieces.back().to, goal) << fail();
     for (const Vec2& s : sample_path(path, 0.05)) ASSERT_TRUE(is_finite(s)) << fail();
+  }
+}
+
+TEST(MakeCirclesConsistent, SeparatesEveryLeftAndRightEndAmongManyGateEnds) {
+  // Enough gate ends (more than a few dozen) that the overlapping left/right pairs are found by
+  // the sweep, not by trying every pair: none may be missed.
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = testkit::test_count(300);
+  for (int k = 0; k < count; ++k) {
+    testkit::Random rng(seed + 7919u * static_cast<std::uint64_t>(k));
+    std::vector<Circle> circles;
+    const int n = rng.integer(40, 160);
+    const double side = rng.uniform(5, 40);
+    for (int i = 0; i < n; ++i) {
+      circles.push_back({{rng.uniform(0, side), rng.uniform(0, side * rng.uniform(0.05, 1))}, rng.uniform(0, 2.5)});
+    }
+    std::vector<Portal> portals;
+    for (int i = rng.integer(40, 200); i > 0; --i) portals.push_back({rng.integer(0, n - 1), rng.integer(0, n - 1)});
+    std::vector<Circle> fixed = circles;
+    make_circles_consistent({-1, -1}, {side + 1, -1}, fixed, portals);
+    std::vector<int> sides(static_cast<std::size_t>(n), 0);
+    for (const Portal& p : portals) {
+      sides[static_cast<std::size_t>(p.left)] |= 1;
+      sides[static_cast<std::size_t>(p.right)] |= 2;
+    }
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) {
+        if (a == b || (sides[static_cast<std::size_t>(a)] & 1) == 0 || (sides[static_cast<std::size_t>(b)] & 2) == 0) continue;
+        const Circle& l = fixed[static_cast<std::size_t>(a)];
+        const Circle& r = fixed[static_cast<std::size_t>(b)];
+        ASSERT_LE(l.radius + r.radius, distance(l.center, r.center) * (1 + 1e-9) + 1e-15)
+            << "case " << k << " (seed " << seed << "): left " << a << ", right " << b;
+      }
+    }
   }
 }
 
@@ -772,6 +842,29 @@ TEST(MakeCirclesConsistent, KeepsACircleThatReachesAcrossTheNeighbouringPortal) 
   bool wraps_two = false;
   for (const PathPiece& p : path.pieces) wraps_two |= p.kind == PathPiece::Kind::arc && p.circle == 2;
   EXPECT_TRUE(wraps_two) << describe(path);
+}
+
+TEST(MakeCirclesConsistent, ShrinksALeftAndARightCircleOfDifferentPortalsToTouchingInProportion) {
+  // A corridor heading east: left circle 0 and right circle 3 (the far vertex of the second
+  // triangle) are the ends of no common portal, yet the path runs between them, and they overlap
+  // by 0.027 m. Both shrink by the same factor, as a portal's two ends do, to touching, and the
+  // path passes through the point where they touch.
+  std::vector<Circle> circles{{{0, 1}, 1.0}, {{0, -1.5}, 0.3}, {{3, 1.2}, 0.2}, {{2.2, -1}, 2.0}};
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}};
+  const Vec2 start{-1.5, -0.3};
+  const Vec2 goal{4.5, 0.3};
+  make_circles_consistent(start, goal, circles, portals);
+  const double len = distance(circles[0].center, circles[3].center);
+  EXPECT_NEAR(circles[0].radius, 1.0 * len / 3.0, 1e-12);
+  EXPECT_NEAR(circles[3].radius, 2.0 * len / 3.0, 1e-12);
+  EXPECT_EQ(circles[1].radius, 0.3);
+  EXPECT_EQ(circles[2].radius, 0.2);
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  EXPECT_EQ(check_path_properties({start, goal, circles, portals, {}}, path), "") << describe(path);
+  const Vec2 touch = lerp(circles[0].center, circles[3].center, 1.0 / 3.0);
+  bool through = false;
+  for (const PathPiece& p : path.pieces) through = through || distance(p.to, touch) < 1e-9;
+  EXPECT_TRUE(through) << describe(path);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -975,6 +1068,209 @@ TEST(FunnelPath, WrapsABigCircleInsteadOfTheSmallerOverlappingOneItWasEnteredBes
   const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {6, 5}, {6, 7}, {6, 8}, {6, 9}, {6, 10}, {6, 11}, {6, 12}};
   const FunnelPath path = funnel_path(start, goal, circles, portals);
   expect_planner_properties({start, goal, circles, portals, {}}, path);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Regressions from planner crowds at DYNCHAN_TEST_COUNT=3000 and 20000 (issue #2): the circles and
+// portals plan() passed to the funnel, renumbered to the gate ends, before make_circles_consistent()
+// had its last say; the test runs it as plan() does, then the funnel, and checks the path against
+// the circles it returned. The scenes are also saved by the planner property test's regression
+// list (tests/planner/test_plan_properties.cpp).
+
+/// plan()'s last two steps: make the circles consistent, then the funnel; checks the path against
+/// the consistent circles. Returns them.
+std::vector<Circle> expect_consistent_planner_properties(Vec2 start, Vec2 goal, std::vector<Circle> circles,
+                                                         const std::vector<Portal>& portals) {
+  make_circles_consistent(start, goal, circles, portals);
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+  return circles;
+}
+
+TEST(FunnelPath, KeepsALeftAndARightCircleThatOverlappedWithoutBeingTheEndsOfOneGate) {
+  // Seed 1 case 2255: circle 5 (left) and circle 1 (right) overlapped by 0.06 m, but no portal
+  // has both, so make_circles_consistent() left them; no path can keep both, and the path cut
+  // circle 1 by 0.04 m. They now shrink to touching, and the path passes where they touch.
+  const Vec2 start{0.0, 5.883484054145521};
+  const Vec2 goal{11.766968108291042, 5.883484054145521};
+  std::vector<Circle> circles{
+      {{0.0, 11.766968108291042}, 0.0},
+      {{0.24487397288787835, 4.038789261643124}, 0.1966393036446739},
+      {{0.34339252625577493, 5.254816650466542}, 0.3792178836798554},
+      {{0.7280225602742887, 3.746914849736217}, 0.36782790516331915},
+      {{0.0, 0.0}, 0.0},
+      {{1.6652662767466713, 3.7856281133854566}, 1.3058708150823375},
+      {{8.563579288751306, 1.773182970038635}, 1.8228933793971258},
+      {{10.672249468721791, 0.502182027441865}, 1.204406778669887},
+      {{11.766968108291042, 0.0}, 0.0},
+      {{10.507251095260909, 3.5296515517773157}, 1.3123630768627697},
+      {{11.530881232593336, 6.725285888605718}, 0.8742810425585457},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {3, 1}, {3, 4}, {5, 4}, {6, 4}, {7, 4}, {7, 8}, {9, 8}, {10, 8}};
+  const std::vector<Circle> fixed = expect_consistent_planner_properties(start, goal, circles, portals);
+  EXPECT_LE(fixed[5].radius + fixed[1].radius, distance(fixed[5].center, fixed[1].center) * (1 + 1e-12));
+}
+
+TEST(FunnelPath, KeepsALeftAndARightCircleThatOverlappedByMicrometres) {
+  // Seed 3 case 2801: circle 4 (left) and circle 2 (right) overlapped by 3.2e-6 m; the path
+  // entered circle 2 by as much.
+  const Vec2 start{0.0, 2.7735009811261455};
+  const Vec2 goal{5.547001962252291, 2.7735009811261455};
+  std::vector<Circle> circles{
+      {{0.0, 5.547001962252291}, 0.0},
+      {{3.9803002334646322, 4.368007916204527}, 1.7948036277643633},
+      {{4.801026699787302, 5.119683122543592}, 0.8597010642697508},
+      {{5.250618201718191, 5.378538247883706}, 0.34091546836011266},
+      {{5.547001962252291, 5.547001962252291}, 0.0},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {4, 3}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, WrapsANearlyConcentricBiggerCircleByMoreThanHalfATurn) {
+  // Default seed case 1046: the goal lies on circles 5 and 6 (right, nearly concentric: 5 pokes
+  // out of 6 by 4 mm, beyond the goal). The funnel wraps 5 by 3.09 rad; 6, entered by that arc,
+  // is inserted before it and takes the turn over: 3.22 rad, more than half a turn, so that its
+  // raw turn looks the wrong way. It was taken for a wrong-way turn and dropped, again and again,
+  // and the path ran straight to the goal on the wrong side of both circles.
+  const Vec2 start{0.0, 5.669467095138408};
+  const Vec2 goal{11.338934190276817, 5.669467095138408};
+  std::vector<Circle> circles{
+      {{0.6786196464279035, 7.381768686517939}, 1.6510177298085362},
+      {{0.0, 0.0}, 0.0},
+      {{5.922593784569601, 6.827218239415013}, 1.3936289876237697},
+      {{7.074149833712945, 0.9257981658701477}, 1.7897518787519866},
+      {{6.621981783119027, 6.4634200350915965}, 1.304107983798129},
+      {{10.382831733593678, 6.533985961634855}, 1.2890014655553477},
+      {{10.297685788935699, 6.6568734622667645}, 1.4349806852850153},
+      {{7.8401342760962285, 8.100068530227995}, 1.2650282335722725},
+      {{11.338934190276817, 11.338934190276817}, 0.0},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}, {4, 3}, {4, 5}, {4, 6}, {7, 6}, {8, 6}, {8, 5}};
+  const std::vector<Circle> fixed = expect_consistent_planner_properties(start, goal, circles, portals);
+  const FunnelPath path = funnel_path(start, goal, fixed, portals);
+  bool wraps_six = false;
+  for (const PathPiece& p : path.pieces) {
+    wraps_six |= p.kind == PathPiece::Kind::arc && p.circle == 6 && std::abs(p.sweep_rad) > kPi;
+  }
+  EXPECT_TRUE(wraps_six) << describe(path);
+}
+
+TEST(FunnelPath, CrossesTheGatesInOrderWhereAnEndCircleReachedAGateTheChannelComesBackTo) {
+  // Seed 42 case 1825: the channel leaves the corner (0, 0) after gate (2, 1), winds round vertex
+  // 3 and comes back to the corner with gate (6, 1). Circle 2 reached across that gate (1.13 m
+  // from its centre, radius 1.48), closing off the corner between gate (2, 1), circle 2 and gate
+  // (6, 1): every path through the gap of (2, 1) had to cross (6, 1) right there, before the
+  // gates round vertex 3. Circle 2 now keeps off that gap.
+  const Vec2 start{0.0, 18.439088914585774};
+  const Vec2 goal{36.87817782917155, 18.439088914585774};
+  std::vector<Circle> circles{
+      {{1.905168551070119, 12.33839376745537}, 1.2657656150530365},
+      {{0.0, 0.0}, 0.0},
+      {{1.6354303322908381, 1.3344697060157094}, 1.4841323624746712},
+      {{8.430282337425103, 1.3914882305485166}, 0.9902414090589777},
+      {{5.909412397269992, 4.812369765623677}, 1.3678820370184763},
+      {{9.013721069410577, 2.992156572432182}, 0.7134428030793578},
+      {{11.490915171167089, 1.4001681795972778}, 1.6476278468611438},
+      {{36.87817782917155, 0.0}, 0.0},
+      {{33.82172765750266, 0.7547539904122174}, 1.2745687691387433},
+      {{35.880721491705636, 9.28999326818291}, 1.4423309562070328},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}, {4, 3}, {5, 3}, {6, 3}, {6, 1}, {6, 7}, {8, 7}, {9, 7}};
+  const std::vector<Circle> fixed = expect_consistent_planner_properties(start, goal, circles, portals);
+  EXPECT_LT(fixed[2].radius, distance_to_segment(fixed[2].center, fixed[6].center, fixed[1].center));
+}
+
+TEST(FunnelPath, DropsTheBigCircleWhenTheSmallerOneJustInsertedTakesOverItsTurn) {
+  // Default seed case 3539: the path wraps circle 3 and enters circle 2 (same side, smaller,
+  // poking out of 3 where the path runs). Inserted beside 3, circle 2 takes 3's turn over and 3
+  // turns the wrong way; the rule for a big circle turning the wrong way beside a smaller one
+  // (see WrapsABigCircleInsteadOfTheSmallerOverlappingOneItWasEnteredBeside) dropped 2 instead,
+  // which was entered, and inserted, once more, until the pass limit: the path cut circle 2 by
+  // 0.74 m.
+  const Vec2 start{0.0, 6.504436355879909};
+  const Vec2 goal{13.008872711759818, 6.504436355879909};
+  std::vector<Circle> circles{
+      {{0.0, 13.008872711759818}, 0.0},
+      {{1.4298955987554494, 3.3479881654393724}, 1.8122483480433356},
+      {{0.6638376279669219, 11.852240145906638}, 1.3131781537466414},
+      {{1.7523394635252756, 10.916884038022607}, 2.01109035092294},
+      {{8.090488841983857, 11.831424917204272}, 2.263183678838728},
+      {{13.008872711759818, 13.008872711759818}, 0.0},
+      {{11.59396995020738, 8.209730070865122}, 1.2539051552892029},
+      {{12.61889465423219, 3.5606408214895233}, 1.5860255213892172},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {0, 4}, {5, 4}, {5, 6}, {5, 7}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, DoesNotTakeACircleJustBehindTheStartForOnePassedOnTheWrongSide) {
+  // Default seed case 14255: the start lies 0.16 m above circle 1, the right end of the first
+  // gate; the channel runs north, west of circle 2, then east along the workspace's top edge.
+  // The tangent from the start to circle 2 heads north-west, away from circle 1, but its line
+  // crosses circle 1's disk behind the start, and the funnel took circle 1 for one that the path
+  // passes on the wrong side: it kept it, and the path ran straight to the goal, south of all
+  // the circles, missing the gates along the top.
+  const Vec2 start{0.0, 5.883484054145521};
+  const Vec2 goal{11.766968108291042, 5.883484054145521};
+  std::vector<Circle> circles{
+      {{0.0, 11.766968108291042}, 0.0},
+      {{0.2374208386274701, 3.538138169164211}, 2.18132781906111},
+      {{0.302612217864149, 8.325747253178207}, 1.9237233818322093},
+      {{2.016161701590697, 9.793754416345871}, 1.4932294748867456},
+      {{4.603159244690616, 10.171677680001038}, 1.3587203224380706},
+      {{9.240690423146047, 11.467258002755946}, 1.5412535422659313},
+      {{11.766968108291042, 11.766968108291042}, 0.0},
+      {{9.217099049652274, 8.424878700638406}, 1.5137298242623087},
+      {{11.360914847875971, 3.8320633266258444}, 1.299852050751157},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {6, 5}, {6, 7}, {6, 8}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, UndoesTheLoopsOfTheFunnelAroundNestedSameSideCircles) {
+  // Random channel seed 20208465 (FunnelPath.KeepsEveryPropertyOnRandomChannels with
+  // DYNCHAN_TEST_COUNT=20000): oversized left circles nest (the anchor 13 lies 0.016 m inside
+  // circle 10, circle 12 inside circle 10 too), the funnel decides on tangents between them that
+  // do not exist (clamped), and its path loops back round circle 21 and wraps circle 10 by 4 rad.
+  // The tightener must undo the loops; a first version of the wrap estimates for inserted circles
+  // (see WrapsANearlyConcentricBiggerCircleByMoreThanHalfATurn) kept them.
+  const Vec2 start{-1.5679613029535928, -0.24336607693203027};
+  const Vec2 goal{-6.034599460792184, 1.1702813246405304};
+  std::vector<Circle> circles{
+      {{-1.1728714152781166, -1.06296781018411}, 0.472896405508904},
+      {{-1.665562144287294, -1.3143134428410725}, 0.0},
+      {{-2.364592137819247, -1.412264537476636}, 0.5618873217718641},
+      {{-3.0537354926545417, -1.2595596414060006}, 0.42620150335509865},
+      {{-3.6459550709664037, -0.875485013421141}, 0.5382874240626313},
+      {{-4.066454973324645, -0.30854834948565557}, 0.5309821072493857},
+      {{-4.203178993575733, 0.13318187028371226}, 0.7397027722176729},
+      {{-4.306498430449234, 0.32602874765279655}, 0.5209224619818933},
+      {{-4.447908117927222, 0.4929662342585379}, 0.47516271235047314},
+      {{-4.621138430791385, 0.6265928889792485}, 0.4309649833715582},
+      {{-4.818508925378501, 0.7209841598325496}, 0.45362884172705265},
+      {{-4.9905988862782005, 0.7676319904506348}, 0.2753286040832584},
+      {{-5.12791764906312, 0.7578843012974151}, 0.13766430204162985},
+      {{-5.255920699821212, 0.7072218985392524}, 0.0},
+      {{-5.458125501840396, 0.5297816857005377}, 0.2690200942157771},
+      {{-1.9928081947207117, 0.4504867238776681}, 0.3415903795131643},
+      {{-2.203522053544952, 0.32075233106110934}, 0.09414070184094939},
+      {{-2.296751928635645, 0.30768855925965977}, 0.0},
+      {{-2.388663219260313, 0.3280548647374401}, 0.09414070184094935},
+      {{-2.467647751859992, 0.37927903240385363}, 0.18828140368189888},
+      {{-2.5237299711284775, 0.4548915738571597}, 0.28242210552284774},
+      {{-2.6087749146986177, 0.7818085596936268}, 0.5861841363647036},
+      {{-2.883257069795267, 1.2941325531812593}, 0.5608347142677177},
+      {{-3.2589311631221967, 1.737624721514146}, 0.0},
+      {{-3.719141081428647, 2.0926221283525437}, 0.5812196897642202},
+      {{-4.243482680126012, 2.3433853944923584}, 0.5106924418223923},
+      {{-4.849378411838601, 2.4831195965130926}, 0.5435046860665083},
+      {{-5.510051638253003, 2.436221145694473}, 0.5177521962939347},
+      {{-6.125904758541399, 2.1924722769359724}, 0.0},
+      {{-6.544307999605561, 1.8650900884687813}, 0.5312629946256022},
+  };
+  const std::vector<Portal> portals{{0, 15}, {0, 16}, {1, 16}, {1, 17}, {2, 17}, {3, 17}, {3, 18}, {4, 18}, {4, 19}, {5, 19}, {5, 20}, {6, 20}, {6, 21}, {6, 22}, {7, 22}, {8, 22}, {8, 23}, {8, 24}, {9, 24}, {9, 25}, {10, 25}, {11, 25}, {11, 26}, {12, 26}, {12, 27}, {12, 28}, {13, 28}, {13, 29}, {14, 29}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "dynchan/plan.hpp"
@@ -37,61 +40,93 @@ double first_crossing(const std::vector<Vec2>& pts, Vec2 a, Vec2 b) {
   return -1.0;
 }
 
+// The crowd of case k of the property test below, for `seed`.
+Scene property_crowd(std::uint64_t seed, int k) {
+  CrowdSpec spec;
+  spec.pedestrians = 3 + k % 80;
+  spec.density_per_m2 = 0.03 + 0.02 * (k % 6);
+  spec.speed_mps = k % 3 == 0 ? 0.0 : 1.3;
+  spec.workspace = k % 4 != 0;
+  return random_crowd(spec, seed + 104729u * static_cast<std::uint64_t>(k));
+}
+
+// Plans case k and checks every property of the path; counts it in `planned` when it has one.
+void check_plan_properties(std::uint64_t seed, int k, int& planned) {
+  const Scene scene = property_crowd(seed, k);
+  const PlanResult r = plan(scene);
+  SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(k) + ": " + testkit::describe(scene));
+  if (r.status != PlanStatus::ok) {
+    EXPECT_FALSE(r.reason.empty());
+    EXPECT_TRUE(r.local_free_circle.has_value());
+    return;
+  }
+  ++planned;
+  const auto& pts = r.path.points;
+  ASSERT_GE(pts.size(), 2u);
+  EXPECT_LE(distance(pts.front(), scene.robot.position), 1e-9);
+  EXPECT_LE(distance(pts.back(), scene.goal), 1e-9);
+  ASSERT_EQ(pts.size(), r.path.times_s.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    ASSERT_TRUE(is_finite(pts[i]) && std::isfinite(r.path.times_s[i]));
+    if (i > 0) {
+      ASSERT_GE(r.path.times_s[i], r.path.times_s[i - 1]);
+      ASSERT_LE(distance(pts[i], pts[i - 1]), PlannerConfig{}.sample_step_m + 1e-9);
+    }
+  }
+  // Every gate is crossed, in order.
+  ASSERT_EQ(r.gates.size() + 1, r.channel.size());
+  double last = -1.0;
+  for (const GateCrossing& g : r.gates) {
+    const double at = first_crossing(pts, vertex_position(r, g.a), vertex_position(r, g.b));
+    ASSERT_GE(at, 0.0) << "gate " << g.a.value << "-" << g.b.value << " is not crossed";
+    ASSERT_GE(at, last - 1e-9) << "gate " << g.a.value << "-" << g.b.value << " crossed out of order";
+    last = at;
+    if (g.checked) {
+      EXPECT_TRUE(g.feasible.contains(g.eta_s));
+    }
+  }
+  // Every gate end's circle is kept.
+  for (std::size_t v = 0; v < r.circles.size(); ++v) {
+    const Circle& c = r.circles[v];
+    if (c.radius <= 0.0) continue;
+    for (const Vec2& p : pts) {
+      ASSERT_GE(distance(p, c.center), c.radius - 1e-6)
+          << "circle of vertex " << r.vertices[v].id.value << " (centre " << c.center.x << ", " << c.center.y
+          << ", radius " << c.radius << ") entered at (" << p.x << ", " << p.y << ") by " << c.radius - distance(p, c.center);
+    }
+  }
+  EXPECT_NEAR(r.path.length_m, r.funnel.length_m, 1e-9);
+  EXPECT_GE(r.path.length_m, distance(scene.robot.position, scene.goal) - 1e-9);
+}
+
 TEST(PlanProperties, PathsRunStartToGoalThroughTheGatesInOrderAndKeepTheirCircles) {
   const std::uint64_t seed = testkit::test_seed();
   const int count = testkit::test_count(400);
   int planned = 0;
   for (int k = 0; k < count; ++k) {
-    CrowdSpec spec;
-    spec.pedestrians = 3 + k % 80;
-    spec.density_per_m2 = 0.03 + 0.02 * (k % 6);
-    spec.speed_mps = k % 3 == 0 ? 0.0 : 1.3;
-    spec.workspace = k % 4 != 0;
-    const Scene scene = random_crowd(spec, seed + 104729u * static_cast<std::uint64_t>(k));
-    const PlanResult r = plan(scene);
-    SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(k) + ": " + testkit::describe(scene));
-    if (r.status != PlanStatus::ok) {
-      EXPECT_FALSE(r.reason.empty());
-      EXPECT_TRUE(r.local_free_circle.has_value());
-      continue;
-    }
-    ++planned;
-    const auto& pts = r.path.points;
-    ASSERT_GE(pts.size(), 2u);
-    EXPECT_LE(distance(pts.front(), scene.robot.position), 1e-9);
-    EXPECT_LE(distance(pts.back(), scene.goal), 1e-9);
-    ASSERT_EQ(pts.size(), r.path.times_s.size());
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      ASSERT_TRUE(is_finite(pts[i]) && std::isfinite(r.path.times_s[i]));
-      if (i > 0) {
-        ASSERT_GE(r.path.times_s[i], r.path.times_s[i - 1]);
-        ASSERT_LE(distance(pts[i], pts[i - 1]), PlannerConfig{}.sample_step_m + 1e-9);
-      }
-    }
-    // Every gate is crossed, in order.
-    ASSERT_EQ(r.gates.size() + 1, r.channel.size());
-    double last = -1.0;
-    for (const GateCrossing& g : r.gates) {
-      const double at = first_crossing(pts, vertex_position(r, g.a), vertex_position(r, g.b));
-      ASSERT_GE(at, 0.0) << "gate " << g.a.value << "-" << g.b.value << " is not crossed";
-      ASSERT_GE(at, last - 1e-9) << "gate " << g.a.value << "-" << g.b.value << " crossed out of order";
-      last = at;
-      if (g.checked) {
-        EXPECT_TRUE(g.feasible.contains(g.eta_s));
-      }
-    }
-    // Every gate end's circle is kept.
-    for (std::size_t v = 0; v < r.circles.size(); ++v) {
-      const Circle& c = r.circles[v];
-      if (c.radius <= 0.0) continue;
-      for (const Vec2& p : pts) {
-        ASSERT_GE(distance(p, c.center), c.radius - 1e-6) << "circle of vertex " << r.vertices[v].id.value;
-      }
-    }
-    EXPECT_NEAR(r.path.length_m, r.funnel.length_m, 1e-9);
-    EXPECT_GE(r.path.length_m, distance(scene.robot.position, scene.goal) - 1e-9);
+    check_plan_properties(seed, k, planned);
+    if (HasFatalFailure()) return;
   }
   EXPECT_GT(planned, count / 3) << "most random crowds of this density have a channel";
+}
+
+// Cases of the test above that failed at DYNCHAN_TEST_COUNT=3000 or 20000 (issue #2): overlapping
+// left and right circles of different gates, a wrap of more than half a turn round nearly
+// concentric circles, a gate end's circle closing another gate's gap out of order, a circle just
+// behind the start, a circle just inserted dropped for a bigger one. The funnel tests keep the
+// circles and gates of each (tests/funnel/test_funnel.cpp), which stay regressions if the search
+// comes to choose other channels for these crowds.
+TEST(PlanProperties, KeepTheirPropertiesOnCrowdsThatOnceBrokeThem) {
+  const std::vector<std::pair<std::uint64_t, std::vector<int>>> known{
+      {20190520, {1046, 2885, 3539, 4277, 10094, 13379, 14182, 14255}},
+      {1, {1639, 2255}},
+      {3, {2489, 2801}},
+      {42, {904, 1825, 2344, 2429}},
+  };
+  int planned = 0;
+  for (const auto& [seed, cases] : known) {
+    for (const int k : cases) check_plan_properties(seed, k, planned);
+  }
 }
 
 TEST(PlanProperties, IsDeterministic) {
