@@ -27,8 +27,8 @@ struct Location {
   bool on_boundary = false;  ///< True when the point lies on an edge or vertex of `face`.
 };
 
-/// Delaunay triangulation of a point set, exact predicates. Duplicate points are merged: the
-/// first occurrence is the vertex, later ones are listed in duplicate_of().
+/// Delaunay triangulation of a point set, exact predicates. Duplicate points are merged: one of
+/// them (the one inserted first) is the vertex, duplicate_of() maps the others to it.
 class Triangulation {
  public:
   /// An empty triangulation (no points, no faces).
