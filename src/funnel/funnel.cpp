@@ -971,6 +971,23 @@ bool fix_opposite_sides(Circle& l, Circle& r) {
 /// points, negligible against any clearance.
 constexpr double kOutOfOrderClearanceM = 1e-6;
 
+/// Shrinks circles x and y in proportion so that they keep `margin` apart, when they come closer
+/// than half of it (a radius-0 one gives up nothing). Returns whether it shrank.
+bool keep_apart(Circle& x, Circle& y, double margin) {
+  const double room = distance(x.center, y.center) - margin;
+  const double sum = x.radius + y.radius;
+  if (!(sum > room + 0.5 * margin) || !(sum > 0.0)) return false;
+  if (!(room > 0.0)) {
+    x.radius = 0.0;
+    y.radius = 0.0;
+    return true;
+  }
+  const double scale = room / sum;
+  x.radius *= scale;
+  y.radius = std::min(y.radius * scale, std::max(0.0, room - x.radius));
+  return true;
+}
+
 /// A circle that must keep off the free gap of a portal it is not an end of (see (4) below).
 struct KeepOff {
   int circle = 0;
@@ -1199,11 +1216,27 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
     // portals in between; likewise b's circle reaching g's gap, for the path leaving through h.
     // The circle shrinks to keep just off the gap (a circle reaching the gap far from v, past
     // the part the channel goes round, would not close the corner; it shrinks all the same).
+    //
+    // Where the gap is nearest x's centre decides how: inside the gap, the distance is to the line
+    // through the portal's centres, which the ends' shrinking does not move, and x alone shrinks
+    // to keep off it. At an end of the gap, keeping off the gap is keeping off that end's circle
+    // (a circle clear of it is at least as far from the gap), and the two shrink in proportion,
+    // as opposite ends do: shrinking x alone there let the gap grow towards x whenever that end
+    // shrank, and two circles each closing the other's portal chased each other by a micrometre
+    // a pass, never settling.
     for (const KeepOff& k : other.closers) {
       Vec2 a;
       Vec2 b;
-      if (!free_gap(circles, portals[k.portal], a, b)) continue;
+      const Portal& p = portals[k.portal];
+      if (!free_gap(circles, p, a, b)) continue;
       Circle& x = circles[static_cast<std::size_t>(k.circle)];
+      const double len_sq = norm_sq(b - a);
+      const double t = len_sq > 0.0 ? dot(x.center - a, b - a) / len_sq : 0.0;
+      if (!(t > 0.0 && t < 1.0)) {
+        Circle& end = circles[static_cast<std::size_t>(t <= 0.0 ? p.left : p.right)];
+        changed |= keep_apart(x, end, kOutOfOrderClearanceM);
+        continue;
+      }
       const double d = distance_to_segment(x.center, a, b);
       if (x.radius > d - 0.5 * kOutOfOrderClearanceM) {
         x.radius = std::max(0.0, d - kOutOfOrderClearanceM);

@@ -698,91 +698,105 @@ TEST(FunnelPath, RejectsBadInput) {
 // ---------------------------------------------------------------------------------------------
 // make_circles_consistent.
 
+// One random set of circles and portals (not necessarily a channel) from case_seed: after
+// make_circles_consistent() every condition it promises holds.
+void expect_consistent_random_case(std::uint64_t case_seed) {
+  testkit::Random rng(case_seed);
+  std::vector<Circle> circles;
+  const int n = rng.integer(2, 12);
+  for (int i = 0; i < n; ++i) {
+    circles.push_back({{rng.uniform(-3, 3), rng.uniform(-3, 3)}, rng.uniform(0, 1) < 0.1 ? -1.0 : rng.uniform(0, 3)});
+  }
+  std::vector<Portal> portals;
+  for (int i = rng.integer(0, 15); i > 0; --i) portals.push_back({rng.integer(0, n - 1), rng.integer(0, n - 1)});
+  const Vec2 start{rng.uniform(-3, 3), rng.uniform(-3, 3)};
+  const Vec2 goal{rng.uniform(-3, 3), rng.uniform(-3, 3)};
+  std::vector<Circle> fixed = circles;
+  make_circles_consistent(start, goal, fixed, portals);
+  const auto fail = [&] { return "seed " + std::to_string(case_seed); };
+  for (int i = 0; i < n; ++i) {
+    const Circle& c = fixed[static_cast<std::size_t>(i)];
+    ASSERT_GE(c.radius, 0.0) << fail();
+    ASSERT_LE(c.radius, std::max(0.0, circles[static_cast<std::size_t>(i)].radius)) << fail();
+    ASSERT_LE(c.radius, distance(c.center, start) * (1 + 1e-12)) << fail();
+    ASSERT_LE(c.radius, distance(c.center, goal) * (1 + 1e-12)) << fail();
+  }
+  int last_left = -1;
+  int last_right = -1;
+  for (const Portal& p : portals) {
+    const Circle& l = fixed[static_cast<std::size_t>(p.left)];
+    const Circle& r = fixed[static_cast<std::size_t>(p.right)];
+    if (p.left != p.right) {
+      ASSERT_LE(l.radius + r.radius, distance(l.center, r.center) * (1 + 1e-9) + 1e-15) << fail();
+    }
+    for (auto [last, now] : {std::pair{last_left, p.left}, std::pair{last_right, p.right}}) {
+      if (last >= 0 && last != now) {
+        const Circle& a = fixed[static_cast<std::size_t>(last)];
+        const Circle& b = fixed[static_cast<std::size_t>(now)];
+        ASSERT_LE(std::abs(a.radius - b.radius), distance(a.center, b.center) * (1 + 1e-9) + 1e-15) << fail();
+      }
+    }
+    last_left = p.left;
+    last_right = p.right;
+  }
+  // No left end overlaps a right end, of any two portals.
+  for (const Portal& p : portals) {
+    for (const Portal& q : portals) {
+      if (p.left == q.right) continue;
+      const Circle& l = fixed[static_cast<std::size_t>(p.left)];
+      const Circle& r = fixed[static_cast<std::size_t>(q.right)];
+      ASSERT_LE(l.radius + r.radius, distance(l.center, r.center) * (1 + 1e-9) + 1e-15) << fail();
+    }
+  }
+  // Portals g before h sharing an end v, with a portal between them that does not have v: the
+  // other end of each keeps off the other's free gap.
+  const auto has = [](const Portal& p, int v) { return p.left == v || p.right == v; };
+  for (std::size_t g = 0; g < portals.size(); ++g) {
+    for (std::size_t h = g + 2; h < portals.size(); ++h) {
+      for (const int v : {portals[g].left, portals[g].right}) {
+        if (!has(portals[h], v)) continue;
+        bool leaves = false;
+        for (std::size_t m = g + 1; m < h; ++m) leaves = leaves || !has(portals[m], v);
+        if (!leaves) continue;
+        for (const auto& [from, to] : {std::pair{g, h}, std::pair{h, g}}) {
+          const Portal& own = portals[from];
+          const Portal& other = portals[to];
+          const int x = own.left == v ? own.right : own.left;
+          if (has(other, x)) continue;
+          const Circle& a = fixed[static_cast<std::size_t>(other.left)];
+          const Circle& b = fixed[static_cast<std::size_t>(other.right)];
+          const double len = distance(a.center, b.center);
+          if (!(len > a.radius + b.radius)) continue;  // No free gap.
+          const Vec2 u = (b.center - a.center) / len;
+          const Circle& c = fixed[static_cast<std::size_t>(x)];
+          ASSERT_GE(distance_to_segment(c.center, a.center + u * a.radius, b.center - u * b.radius), c.radius)
+              << fail() << ": circle " << x << " closes the gap of portal " << to;
+        }
+      }
+    }
+  }
+  // Whatever it left behind, the funnel gives a finite path from start to goal.
+  const FunnelPath path = funnel_path(start, goal, fixed, portals);
+  ASSERT_TRUE(std::isfinite(path.length_m)) << fail();
+  ASSERT_EQ(path.pieces.front().from, start) << fail();
+  ASSERT_EQ(path.pieces.back().to, goal) << fail();
+  for (const Vec2& s : sample_path(path, 0.05)) ASSERT_TRUE(is_finite(s)) << fail();
+}
+
 TEST(MakeCirclesConsistent, OnlyShrinksAndMakesEveryConditionHold) {
   const std::uint64_t seed = testkit::test_seed();
   const int count = testkit::test_count(1000);
   for (int k = 0; k < count; ++k) {
-    testkit::Random rng(seed + static_cast<std::uint64_t>(k));
-    std::vector<Circle> circles;
-    const int n = rng.integer(2, 12);
-    for (int i = 0; i < n; ++i) {
-      circles.push_back({{rng.uniform(-3, 3), rng.uniform(-3, 3)}, rng.uniform(0, 1) < 0.1 ? -1.0 : rng.uniform(0, 3)});
-    }
-    std::vector<Portal> portals;
-    for (int i = rng.integer(0, 15); i > 0; --i) portals.push_back({rng.integer(0, n - 1), rng.integer(0, n - 1)});
-    const Vec2 start{rng.uniform(-3, 3), rng.uniform(-3, 3)};
-    const Vec2 goal{rng.uniform(-3, 3), rng.uniform(-3, 3)};
-    std::vector<Circle> fixed = circles;
-    make_circles_consistent(start, goal, fixed, portals);
-    const auto fail = [&] { return "seed " + std::to_string(seed + static_cast<std::uint64_t>(k)); };
-    for (int i = 0; i < n; ++i) {
-      const Circle& c = fixed[static_cast<std::size_t>(i)];
-      ASSERT_GE(c.radius, 0.0) << fail();
-      ASSERT_LE(c.radius, std::max(0.0, circles[static_cast<std::size_t>(i)].radius)) << fail();
-      ASSERT_LE(c.radius, distance(c.center, start) * (1 + 1e-12)) << fail();
-      ASSERT_LE(c.radius, distance(c.center, goal) * (1 + 1e-12)) << fail();
-    }
-    int last_left = -1;
-    int last_right = -1;
-    for (const Portal& p : portals) {
-      const Circle& l = fixed[static_cast<std::size_t>(p.left)];
-      const Circle& r = fixed[static_cast<std::size_t>(p.right)];
-      if (p.left != p.right) {
-        ASSERT_LE(l.radius + r.radius, distance(l.center, r.center) * (1 + 1e-9) + 1e-15) << fail();
-      }
-      for (auto [last, now] : {std::pair{last_left, p.left}, std::pair{last_right, p.right}}) {
-        if (last >= 0 && last != now) {
-          const Circle& a = fixed[static_cast<std::size_t>(last)];
-          const Circle& b = fixed[static_cast<std::size_t>(now)];
-          ASSERT_LE(std::abs(a.radius - b.radius), distance(a.center, b.center) * (1 + 1e-9) + 1e-15) << fail();
-        }
-      }
-      last_left = p.left;
-      last_right = p.right;
-    }
-    // No left end overlaps a right end, of any two portals.
-    for (const Portal& p : portals) {
-      for (const Portal& q : portals) {
-        if (p.left == q.right) continue;
-        const Circle& l = fixed[static_cast<std::size_t>(p.left)];
-        const Circle& r = fixed[static_cast<std::size_t>(q.right)];
-        ASSERT_LE(l.radius + r.radius, distance(l.center, r.center) * (1 + 1e-9) + 1e-15) << fail();
-      }
-    }
-    // Portals g before h sharing an end v, with a portal between them that does not have v: the
-    // other end of each keeps off the other's free gap.
-    const auto has = [](const Portal& p, int v) { return p.left == v || p.right == v; };
-    for (std::size_t g = 0; g < portals.size(); ++g) {
-      for (std::size_t h = g + 2; h < portals.size(); ++h) {
-        for (const int v : {portals[g].left, portals[g].right}) {
-          if (!has(portals[h], v)) continue;
-          bool leaves = false;
-          for (std::size_t m = g + 1; m < h; ++m) leaves = leaves || !has(portals[m], v);
-          if (!leaves) continue;
-          for (const auto& [from, to] : {std::pair{g, h}, std::pair{h, g}}) {
-            const Portal& own = portals[from];
-            const Portal& other = portals[to];
-            const int x = own.left == v ? own.right : own.left;
-            if (has(other, x)) continue;
-            const Circle& a = fixed[static_cast<std::size_t>(other.left)];
-            const Circle& b = fixed[static_cast<std::size_t>(other.right)];
-            const double len = distance(a.center, b.center);
-            if (!(len > a.radius + b.radius)) continue;  // No free gap.
-            const Vec2 u = (b.center - a.center) / len;
-            const Circle& c = fixed[static_cast<std::size_t>(x)];
-            ASSERT_GE(distance_to_segment(c.center, a.center + u * a.radius, b.center - u * b.radius), c.radius)
-                << fail() << ": circle " << x << " closes the gap of portal " << to;
-          }
-        }
-      }
-    }
-    // Whatever it left behind, the funnel gives a finite path from start to goal.
-    const FunnelPath path = funnel_path(start, goal, fixed, portals);
-    ASSERT_TRUE(std::isfinite(path.length_m)) << fail();
-    ASSERT_EQ(path.pieces.front().from, start) << fail();
-    ASSERT_EQ(path.pieces.back().to, goal) << fail();
-    for (const Vec2& s : sample_path(path, 0.05)) ASSERT_TRUE(is_finite(s)) << fail();
+    expect_consistent_random_case(seed + static_cast<std::uint64_t>(k));
+    if (HasFatalFailure()) return;
   }
+}
+
+TEST(MakeCirclesConsistent, TwoCirclesClosingEachOthersGapSettle) {
+  // Case seed 141: circles 3 and 6 each reach the gap of a portal the other is an end of, near
+  // that end. Shrinking each alone to keep off the gap let the other's gap grow towards it: they
+  // chased each other by a micrometre a pass and were still 0.5 um into a gap after 200 passes.
+  expect_consistent_random_case(141);
 }
 
 TEST(MakeCirclesConsistent, SeparatesEveryLeftAndRightEndAmongManyGateEnds) {
