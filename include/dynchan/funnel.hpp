@@ -66,7 +66,9 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
 FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
                        std::span<const Portal> portals);
 
-/// Points along the path at most step_m apart, including both ends and every piece's ends.
+/// Points along the path at most step_m apart (and at most a quarter turn apart along an arc, so
+/// that the polyline keeps every wrapped circle's centre on its side), including both ends and
+/// every piece's ends.
 /// Throws std::invalid_argument unless step_m > 0 (and the samples would number at most 5e7).
 std::vector<Vec2> sample_path(const FunnelPath& path, double step_m);
 

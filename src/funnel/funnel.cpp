@@ -236,7 +236,7 @@ class Funnel {
     // circle of the other chain, passing its centre on the wrong side (a big circle on the right
     // whose tangent runs outside a radius-0 anchor on the left). The path must wrap that circle
     // between the two: the own chain is committed up to its end, and v is then seen from there.
-    if (!own.empty() && crosses_other_chain(own.back(), v, other)) {
+    if (!own.empty() && crosses_other_chain(own, v, other)) {
       while (!own.empty()) {
         advance_apex(own.front());
         own.pop_front();
@@ -260,13 +260,25 @@ class Funnel {
         // For v on the left, crossing means its tangent turns clockwise past o's, and does so
         // before it ends: with circles v may be reached before the line runs into o.
         if (v.side * cross(to_o.dir, to_v.dir) >= 0.0) break;
-        if (!reaches(to_v, circle(o.circle), o.side)) break;
+        // Not reaching o, v's tangent can still pass a circle further along the other chain on
+        // its wrong side (o nearly inside the apex's circle: the short tangent to it says little
+        // about the direction of the chain beyond); the apex advances past o all the same.
+        if (!reaches(to_v, circle(o.circle), o.side) && !passes_later_circle(to_v, other)) break;
         advance_apex(o);
         other.pop_front();
       }
       if (v == apex_) return;
     }
     own.push_back(v);
+  }
+
+  /// Whether tangent t passes the centre of a circle of `other` after its first on that circle's
+  /// wrong side, before t ends.
+  [[nodiscard]] bool passes_later_circle(const Tangent& t, const Chain& other) const {
+    for (std::size_t i = 1; i < other.size(); ++i) {
+      if (passes_on_wrong_side(t, circle(other[i].circle), other[i].side)) return true;
+    }
+    return false;
   }
 
   /// Whether the centre of a circle of `other` lies inside the triangle a, b, c.
@@ -283,18 +295,41 @@ class Funnel {
     return false;
   }
 
-  /// Whether the tangent from u to v passes the centre of a circle of `other` on that circle's
-  /// wrong side, abreast of the tangent.
-  [[nodiscard]] bool crosses_other_chain(Node u, Node v, const Chain& other) const {
-    const Tangent t = tangent_between(u, v);
+  /// Whether the tangent from the end u of chain `own` to v passes the centre of a circle of
+  /// `other` on that circle's wrong side, abreast of the tangent. Not a circle that the path from
+  /// the apex along `own` to u already passes abreast, on its own side and nearer than the
+  /// tangent's line: the path goes by it there, and only the line of the tangent, far off, has it
+  /// on the wrong side (a v just outside a fat u, whose short tangent turns back across the
+  /// channel, has a circle of the other side that the path passed long before "abreast").
+  [[nodiscard]] bool crosses_other_chain(const Chain& own, Node v, const Chain& other) const {
+    const Tangent t = tangent_between(own.back(), v);
     if (t.degenerate) return false;
     const double len = distance(t.from, t.to);
     for (std::size_t i = 0; i < other.size(); ++i) {
       const Node o = other[i];
-      const Vec2 rel = circle(o.circle).center - t.from;
+      const Vec2 c = circle(o.circle).center;
+      const Vec2 rel = c - t.from;
       const double along = dot(rel, t.dir);
       if (along <= 0.0 || along >= len) continue;
-      if (o.side * cross(t.dir, rel) < -kEnterDepthM) return true;
+      const double offset = o.side * cross(t.dir, rel);
+      if (offset < -kEnterDepthM && !passed_before(own, o.side, c, -offset)) return true;
+    }
+    return false;
+  }
+
+  /// Whether a tangent of the path from the apex along `own` passes the point c abreast, on side
+  /// c_side (+1: c to its left), nearer than `nearer_than` (m).
+  [[nodiscard]] bool passed_before(const Chain& own, int c_side, Vec2 c, double nearer_than) const {
+    Node from = apex_;
+    for (std::size_t k = 0; k < own.size(); ++k) {
+      const Tangent s = tangent_between(from, own[k]);
+      from = own[k];
+      if (s.degenerate) continue;
+      const Vec2 rel = c - s.from;
+      const double along = dot(rel, s.dir);
+      if (along < 0.0 || along > distance(s.from, s.to)) continue;
+      const double offset = c_side * cross(s.dir, rel);
+      if (offset >= 0.0 && offset < nearer_than) return true;
     }
     return false;
   }
@@ -1324,8 +1359,16 @@ std::vector<Vec2> sample_path(const FunnelPath& path, double step_m) {
                                 std::to_string(step_m));
   }
   constexpr double kMaxSamples = 5e7;
+  // Along an arc, samples are also at most a quarter turn apart: the chord of an arc of more than
+  // half a turn (a tight U-turn round a small circle, shorter than step_m) passes the circle's
+  // centre on the wrong side, and the sampled path would miss the gates that end there.
+  constexpr double kMaxSampleTurnRad = 0.5 * std::numbers::pi;
+  const auto pieces_of = [&](const PathPiece& p) {
+    const double by_turn = p.kind == PathPiece::Kind::arc ? std::ceil(std::abs(p.sweep_rad) / kMaxSampleTurnRad) : 1.0;
+    return std::max({1.0, std::ceil(p.length() / step_m), by_turn});
+  };
   double count = 1.0;
-  for (const PathPiece& p : path.pieces) count += std::ceil(p.length() / step_m) + 1.0;
+  for (const PathPiece& p : path.pieces) count += pieces_of(p) + 1.0;
   if (!(count <= kMaxSamples)) {
     throw std::invalid_argument("sample_path: step_m = " + std::to_string(step_m) +
                                 " m would give more than 5e7 samples");
@@ -1336,7 +1379,7 @@ std::vector<Vec2> sample_path(const FunnelPath& path, double step_m) {
   out.push_back(path.pieces.front().from);
   for (const PathPiece& p : path.pieces) {
     const double len = p.length();
-    const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(len / step_m)));
+    const auto n = static_cast<std::size_t>(pieces_of(p));
     for (std::size_t k = 1; k < n; ++k) {
       out.push_back(p.point_at(len * static_cast<double>(k) / static_cast<double>(n)));
     }

@@ -695,6 +695,34 @@ TEST(FunnelPath, RejectsBadInput) {
   EXPECT_THROW(sample_path(path, 1e-12), std::invalid_argument);
 }
 
+TEST(SamplePath, KeepsSamplesOfAnArcWithinAQuarterTurnOfEachOther) {
+  // An arc of 1.8 turns clockwise round a circle of radius 1 cm, far shorter than the step: one
+  // chord from end to end would pass the centre on the wrong side.
+  const Vec2 centre{2.0, 3.0};
+  PathPiece arc;
+  arc.kind = PathPiece::Kind::arc;
+  arc.center = centre;
+  arc.radius = 0.01;
+  arc.sweep_rad = -0.9 * 2.0 * kPi;
+  arc.from = centre + Vec2{0.01, 0.0};
+  arc.to = centre + Vec2{0.01 * std::cos(arc.sweep_rad), 0.01 * std::sin(arc.sweep_rad)};
+  const FunnelPath path{{arc}, arc.length()};
+  const std::vector<Vec2> samples = sample_path(path, 0.25);
+  ASSERT_GE(samples.size(), 2u);
+  EXPECT_EQ(samples.front(), arc.from);
+  EXPECT_EQ(samples.back(), arc.to);
+  double turned = 0.0;
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    const Vec2 a = samples[i - 1] - centre;
+    const Vec2 b = samples[i] - centre;
+    const double step = std::atan2(cross(a, b), dot(a, b));
+    EXPECT_LE(step, 0.0) << "sample " << i << " turns the wrong way";
+    EXPECT_GE(step, -0.5 * kPi - 1e-12) << "samples " << i - 1 << " and " << i << " more than a quarter turn apart";
+    turned += step;
+  }
+  EXPECT_NEAR(turned, arc.sweep_rad, 1e-9);
+}
+
 // ---------------------------------------------------------------------------------------------
 // make_circles_consistent.
 
@@ -1287,6 +1315,90 @@ TEST(FunnelPath, UndoesTheLoopsOfTheFunnelAroundNestedSameSideCircles) {
   expect_consistent_planner_properties(start, goal, circles, portals);
 }
 
+TEST(FunnelPath, SamplesATightUTurnRoundASmallCircleOnItsSide) {
+  // Seed 42 case 5687 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000: the channel fans
+  // round left circle 0 (radius 0.065 m) through gates to 1, 2 and 3; the path wraps it by 3.25 rad
+  // in an arc 0.21 m long, shorter than the planner's sample step. Sampled as one chord, the arc
+  // passed the circle's centre on its wrong side, and the sampled path missed the gates to 1 and 2.
+  const Vec2 start{0.0, 4.3852900965351456};
+  const Vec2 goal{8.7705801930702911, 4.3852900965351456};
+  std::vector<Circle> circles{
+      {{2.379866410117796, 4.1133469852081195}, 0.065385102689432248},
+      {{0.0, 0.0}, 0.0},
+      {{2.8790218886553212, 3.8257491394880527}, 0.23666359644732929},
+      {{2.3962403438664959, 4.5535350958773106}, 0.37510743808840985},
+      {{0.0, 8.7705801930702911}, 0.0},
+      {{5.4024632651427362, 8.0423744988251418}, 2.0320951768127564},
+      {{8.7705801930702911, 8.7705801930702911}, 0.0},
+      {{7.3300856803654373, 7.9856613760036046}, 1.5337792302039746},
+      {{6.7994484731358948, 5.7388467652372377}, 1.5220369959865312},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {4, 3}, {4, 5}, {6, 5}, {6, 7}, {6, 8}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, AdvancesPastAChainCircleNearlyInsideTheApexCircle) {
+  // Seed 42 case 13109 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000: apex circle 3 nearly
+  // contains right circle 4, the first of the right chain 4, 5, 8, ..., 13 along the top and east
+  // walls. The goal's tangent from 3 turned past the short tangent to 4 without reaching 4, and
+  // the funnel took the goal straight from 3, across the right chain: the path missed every gate
+  // from the one to 7 on.
+  const Vec2 start{0.0, 11.766968108291042};
+  const Vec2 goal{23.533936216582084, 11.766968108291042};
+  std::vector<Circle> circles{
+      {{0.0, 23.533936216582084}, 0.0},
+      {{1.038720487873193, 6.839808468784784}, 1.2238358007079009},
+      {{3.1322391018008933, 17.35172147699814}, 1.2924260685731939},
+      {{2.717595057204107, 20.821587550582727}, 1.9994722050158591},
+      {{2.4693767055433522, 21.636887831123879}, 1.1751288513542195},
+      {{8.0758423739480296, 22.086234895770108}, 2.0120255148077444},
+      {{23.533936216582084, 23.533936216582084}, 0.0},
+      {{14.867010991065468, 21.952613771752397}, 1.2334695613507116},
+      {{19.286863191846411, 22.33971378127583}, 1.7419252295546959},
+      {{20.685206461693987, 21.928085419163573}, 1.4387023144365432},
+      {{20.458325706707697, 20.839425487657984}, 1.2194986356858275},
+      {{22.60113092813944, 16.648530887108475}, 1.261383773804267},
+      {{22.900590477267556, 10.312098319055341}, 1.5867491702025873},
+      {{23.005829265397299, 8.197405756826214}, 1.3316743547763474},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {6, 5}, {6, 7}, {6, 8}, {6, 9}, {6, 10}, {6, 11}, {6, 12}, {6, 13}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, IgnoresACircleOfTheOtherSidePassedLongBeforeWhenAShortTangentTurnsBack) {
+  // Seed 99 case 2192 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=3000: the right chain
+  // 8, 11, 12 turns south at 12 towards 13; the line of the tangent 12 -> 13 has left circle 6,
+  // which the path passed (on its left) 13 m back, "abreast" on its wrong side. The funnel took
+  // that for the tangent swinging past 6, committed 8, 11, 12 and then 6, and the path went round
+  // 11 by 3.3 rad, back west round 6 and east again, entering circle 12.
+  const Vec2 start{0.0, 11.180339887498947};
+  const Vec2 goal{22.360679774997894, 11.180339887498947};
+  std::vector<Circle> circles{
+      {{-8.0, -6.3841686173913894}, 0.0},
+      {{1.1988166563359559, 15.414168146597005}, 1.6559120863444909},
+      {{-8.0, 29.551191206296036}, 0.0},
+      {{0.82035283415459626, 19.977179874499598}, 1.3628654026971256},
+      {{2.345893310474668, 21.353219137388539}, 1.3776348487969936},
+      {{4.3700372674431369, 14.052314635799075}, 1.32067227917372},
+      {{8.0359815266986878, 21.551191206296036}, 1.8043969077504605},
+      {{12.205882323553189, 13.745947962009639}, 1.3327121171258156},
+      {{13.777895103370586, 20.049143884561609}, 1.4834004626976716},
+      {{16.941721196554067, 20.172335974816246}, 1.7782066590909542},
+      {{30.360679774997894, 29.551191206296036}, 0.0},
+      {{19.092190674164723, 20.511120951848099}, 1.9762267737892967},
+      {{19.826762131629987, 19.638166186499696}, 1.6314991149097195},
+      {{19.121414639165064, 15.339754106285428}, 1.3249557361966806},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {3, 1}, {4, 1}, {4, 5}, {6, 5}, {6, 7}, {6, 8}, {6, 9}, {10, 9}, {10, 11}, {10, 12}, {10, 13}};
+  make_circles_consistent(start, goal, circles, portals);
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+  for (const PathPiece& p : path.pieces) {
+    EXPECT_LT(std::abs(p.sweep_rad), kPi) << "a U-turn round circle " << p.circle << "\n" << describe(path);
+    EXPECT_NE(p.circle, 6) << "wraps left circle 6, passed long before\n" << describe(path);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Random channels.
 
@@ -1304,6 +1416,25 @@ TEST(FunnelPath, KeepsEveryPropertyOnRandomChannels) {
     const FunnelPath path = funnel_path(ch.start, ch.goal, ch.circles, ch.portals);
     const std::string problem = check_path_properties(ch, path);
     ASSERT_EQ(problem, "") << "seed " << s << "\n" << describe(ch) << describe(path);
+  }
+}
+
+TEST(FunnelPath, KeepsEveryPropertyOnTheRandomChannelThatOnceLooped) {
+  // Seed 20194675 of the test above: the radius-0 right end 35 lies 0.011 m outside the fat right
+  // circle 34, and the short tangent 34 -> 35 turns back across the channel; the line of that
+  // tangent has left circle 6, which the path passed long before, "abreast" on its wrong side
+  // (2.8 m off). The funnel committed the right chain across the channel and made a U-turn round
+  // it (3.3 rad), which the tightener then wound round the left wall until its pass limit.
+  CorridorSpec spec;
+  spec.closed = false;
+  spec.zero_radius_probability = 0.15;
+  spec.oversize_probability = 0.15;
+  spec.max_steps = 20;
+  const Channel ch = random_corridor(20194675, spec);
+  const FunnelPath path = funnel_path(ch.start, ch.goal, ch.circles, ch.portals);
+  EXPECT_EQ(check_path_properties(ch, path), "") << describe(ch) << describe(path);
+  for (const PathPiece& p : path.pieces) {
+    EXPECT_LT(std::abs(p.sweep_rad), kPi) << "a U-turn round circle " << p.circle << "\n" << describe(path);
   }
 }
 

@@ -121,7 +121,8 @@ TEST(PlanProperties, KeepTheirPropertiesOnCrowdsThatOnceBrokeThem) {
       {20190520, {1046, 2885, 3539, 4277, 10094, 13379, 14182, 14255}},
       {1, {1639, 2255}},
       {3, {2489, 2801}},
-      {42, {904, 1825, 2344, 2429}},
+      {42, {904, 1825, 2344, 2429, 5687, 13109}},
+      {99, {2192}},
   };
   int planned = 0;
   for (const auto& [seed, cases] : known) {
