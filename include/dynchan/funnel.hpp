@@ -38,6 +38,9 @@ struct PathPiece {
 struct FunnelPath {
   std::vector<PathPiece> pieces;  ///< In order; each piece starts where the previous one ended.
   double length_m = 0.0;          ///< Sum of the pieces' lengths.
+  /// False when the tightening pass gave up at its work bound (degenerate channels of thousands of
+  /// gates): the pieces are finite and join start to goal, but may enter circles.
+  bool settled = true;
 };
 
 /// Shrinks circles (never grows them) only as far as a funnel path needs: start and goal lie

@@ -531,7 +531,8 @@ class Tightener {
   /// Circles from index `real` on are waypoints (pinches) that the path must pass: never dropped.
   Tightener(Vec2 start, Vec2 goal, std::span<const Circle> circles, std::span<const Portal> portals, int real)
       : start_(start), goal_(goal), circles_(circles), real_(real), grid_(circles), side_(circles.size(), 0),
-        best_gap_(circles.size(), 0) {
+        best_gap_(circles.size(), 0), portals_(portals.size()),
+        pinches_(circles.size() - static_cast<std::size_t>(real)) {
     // The side each circle has in the channel: +1 left, -1 right, 0 none, 2 both (a channel
     // that winds around it so that it is passed on both sides: then its side is read off the path).
     const auto mark = [&](int i, int s) {
@@ -563,16 +564,24 @@ class Tightener {
     return path;
   }
 
-  void tighten(std::vector<Wrapped>& path) {
-    // Every insertion fixes an entered circle; the bound only stops a cycle that rounding could
-    // cause, leaving a finite path.
-    const std::size_t max_passes = 4 * (circles_.size() + path.size()) + 64;
-    for (std::size_t pass = 0; pass < max_passes; ++pass) {
+  /// Tightens to a fixed point. Returns false when it gave up: the path grew beyond what any
+  /// channel over these portals needs (every node is a gate end or a pinch, each passed at most
+  /// twice), or the passes' total work beyond a generous multiple of that, as happens when
+  /// drops and insertions cycle (seen on 10,000 collinear pedestrians with the start and goal on
+  /// their line: 31,000 nodes for 6,000 circles after 200 passes, minutes of work). The path is
+  /// finite either way.
+  bool tighten(std::vector<Wrapped>& path) {
+    // A channel of P portals has at most P + 1 distinct gate ends (consecutive portals share one).
+    const std::size_t most_nodes = 2 * (portals_ + pinches_) + 64;
+    const std::size_t most_work = 16 * most_nodes;
+    std::size_t work = 0;
+    for (;;) {
       drop_wrong_way(path);
       for (Wrapped& w : path) w.fresh = false;
-      if (!insert_entered(path)) return;
+      work += path.size();
+      if (path.size() > most_nodes || work > most_work) return false;
+      if (!insert_entered(path)) return true;
     }
-    drop_wrong_way(path);
   }
 
   /// The pieces of the path: on every circle but the first and last, the arc from where the
@@ -939,6 +948,8 @@ class Tightener {
   CircleGrid grid_;
   std::vector<int> side_;
   std::vector<std::size_t> best_gap_;  // Scratch for insert_entered(): 0 = none.
+  std::size_t portals_ = 0;            // Number of portals, and of pinch waypoints (the circles from real_ on):
+  std::size_t pinches_ = 0;            // they bound the nodes a path needs (see tighten()).
 };
 
 void check_finite(Vec2 p, const char* what) {
@@ -1349,8 +1360,10 @@ FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
 
   Tightener tightener(start, goal, all, portals, real);
   std::vector<Wrapped> path = tightener.wrap(nodes);
-  tightener.tighten(path);
-  return tightener.emit(path);
+  const bool settled = tightener.tighten(path);
+  FunnelPath out = tightener.emit(path);
+  out.settled = settled;
+  return out;
 }
 
 std::vector<Vec2> sample_path(const FunnelPath& path, double step_m) {

@@ -262,6 +262,15 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   }
   make_circles_consistent(scene.robot.position, scene.goal, result.circles, portals);
   result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals);
+  if (!result.funnel.settled) {  // a degenerate channel the funnel gave up on: no path it can vouch for
+    result.status = PlanStatus::no_path;
+    result.reason = "the funnel did not settle on a path through the channel's " + std::to_string(portals.size()) +
+                    " gates within its work bound";
+    result.funnel = {};
+    result.timing.funnel_us = micros_since(t_funnel);
+    result.timing.total_us = micros_since(t_start);
+    return;
+  }
   double samples = 1.0;
   for (const PathPiece& p : result.funnel.pieces) samples += std::ceil(p.length() / config.sample_step_m) + 1.0;
   if (!(samples <= kMaxPathSamples)) {  // a path of a million kilometres: too many points to return

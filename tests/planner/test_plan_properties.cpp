@@ -58,6 +58,8 @@ void check_plan_properties(std::uint64_t seed, int k, int& planned) {
   if (r.status != PlanStatus::ok) {
     EXPECT_FALSE(r.reason.empty());
     EXPECT_TRUE(r.local_free_circle.has_value());
+    // The funnel's work bound is for degenerate channels of thousands of gates, never these.
+    EXPECT_EQ(r.reason.find("did not settle"), std::string::npos) << r.reason;
     return;
   }
   ++planned;

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "robustness/hostile_scenes.hpp"
 #include "testkit/testkit.hpp"
@@ -83,6 +84,20 @@ TEST(HostileCrowds, EveryGeneratedSceneGivesOkOrNoPathWithFiniteNumbers) {
                 to_string(static_cast<Kind>(i)), ok[i], no_path[i], worst[i].us,
                 static_cast<unsigned long long>(worst[i].index));
   }
+}
+
+// Case 177993 of the million-scene run (seed 20190520): 10,000 collinear pedestrians with the
+// start and goal on their line. The funnel's tightening cycled, dropping and inserting circles
+// until the path had 31,000 nodes for 6,000 circles: minutes in one plan() call. Its work is now
+// bounded, and plan() reports no_path when it gives up.
+TEST(HostileCrowds, TheCollinearSceneThatTookMinutesEndsWithOkOrNoPath) {
+  const Scene scene = testkit::hostile::hostile_scene(20190520, 177993);
+  ASSERT_EQ(scene.pedestrians.size(), 10000u);
+  const PlanResult r = plan(scene);
+  EXPECT_EQ(testkit::hostile::check_result(r), "");
+  if (r.status == PlanStatus::no_path) EXPECT_FALSE(r.reason.empty());
+  std::printf("case 177993: %s%s%s\n", std::string(to_string(r.status)).c_str(), r.reason.empty() ? "" : ": ",
+              r.reason.c_str());
 }
 
 // The 10,000-pedestrian scenes, one of each kind, whatever DYNCHAN_TEST_COUNT says.
