@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "dynchan/speed_profile.hpp"
 #include "dynchan/timed_astar.hpp"
@@ -262,24 +263,24 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   }
   make_circles_consistent(scene.robot.position, scene.goal, result.circles, portals);
   result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals);
-  if (!result.funnel.settled) {  // a degenerate channel the funnel gave up on: no path it can vouch for
+  // A channel but no path to return: no_path with the reason, the funnel's pieces dropped.
+  const auto no_path_after_funnel = [&](std::string reason) {
     result.status = PlanStatus::no_path;
-    result.reason = "the funnel did not settle on a path through the channel's " + std::to_string(portals.size()) +
-                    " gates within its work bound";
+    result.reason = std::move(reason);
     result.funnel = {};
     result.timing.funnel_us = micros_since(t_funnel);
     result.timing.total_us = micros_since(t_start);
+  };
+  if (!result.funnel.settled) {  // a degenerate channel the funnel gave up on: no path it can vouch for
+    no_path_after_funnel("the funnel did not settle on a path through the channel's " + std::to_string(portals.size()) +
+                         " gates within its work bound");
     return;
   }
   double samples = 1.0;
   for (const PathPiece& p : result.funnel.pieces) samples += std::ceil(p.length() / config.sample_step_m) + 1.0;
   if (!(samples <= kMaxPathSamples)) {  // a path of a million kilometres: too many points to return
-    result.status = PlanStatus::no_path;
-    result.reason = "the path is " + std::to_string(result.funnel.length_m) + " m long: more than 1e6 points at "
-                    "sample_step_m = " + std::to_string(config.sample_step_m) + " m (raise sample_step_m)";
-    result.funnel = {};
-    result.timing.funnel_us = micros_since(t_funnel);
-    result.timing.total_us = micros_since(t_start);
+    no_path_after_funnel("the path is " + std::to_string(result.funnel.length_m) + " m long: more than 1e6 points at "
+                         "sample_step_m = " + std::to_string(config.sample_step_m) + " m (raise sample_step_m)");
     return;
   }
   result.path.points = sample_path(result.funnel, config.sample_step_m);
