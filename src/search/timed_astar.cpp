@@ -197,8 +197,11 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
   std::vector<char>& closed = workspace.impl_->closed;
   closed.assign(faces.size() * 4, 0);
   const auto state = [](int face, int slot) { return static_cast<std::size_t>(face) * 4 + static_cast<std::size_t>(slot); };
-  // Channels are loopless: a face may not appear twice on one node's path.
-  const auto on_path = [&nodes](int node, int face) {
+  // Channels are loopless: a face may not appear twice on one node's path. Every node on the path
+  // of a node being expanded has been expanded itself, so a face with no closed state is on no
+  // path: the walk up the parents is needed only for faces expanded before.
+  const auto on_path = [&nodes, &closed, &state](int node, int face) {
+    if (!(closed[state(face, 0)] | closed[state(face, 1)] | closed[state(face, 2)] | closed[state(face, 3)])) return false;
     for (int n = node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
       if (nodes[static_cast<std::size_t>(n)].face == face) return true;
     }
