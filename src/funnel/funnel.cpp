@@ -165,6 +165,21 @@ constexpr double kSweepNoiseRad = 1e-7;
 /// Largest wrong-way turn at a committed circle that advance_apex() takes back (rad); see there.
 constexpr double kBacktrackRad = 0.5 * std::numbers::pi;
 
+/// The turn of the path at a circle wrapped on `side`, from the direction it arrives in to the
+/// direction it leaves in, in (-pi, pi]: > 0 the right way. 0 when either tangent is degenerate.
+double raw_turn(const Tangent& in, const Tangent& out, int side) {
+  if (in.degenerate || out.degenerate) return 0.0;
+  return std::atan2(side * cross(in.dir, out.dir), dot(in.dir, out.dir));
+}
+
+/// The branch of a turn (raw in (-pi, pi]) that continues a tracked wrap angle: a circle wrapped
+/// by more than half a turn has a raw turn below zero, and only the history tells the two apart.
+double continue_wrap(double raw, double tracked) {
+  if (raw >= 0.0) return raw;
+  const double big = raw + 2.0 * std::numbers::pi;
+  return std::abs(big - tracked) < std::abs(raw - tracked) ? big : raw;
+}
+
 class Funnel {
  public:
   Funnel(Vec2 start, Vec2 goal, std::span<const Circle> circles)
@@ -243,6 +258,8 @@ class Funnel {
       }
     }
 
+    Tangent to_v;  // From the apex to v, when to_v_known (for the apex as it is).
+    bool to_v_known = false;
     if (own.empty()) {
       // v is seen directly from the apex. If its tangent passes beyond the first circle of the
       // other side, the path must wrap that circle: the apex advances to it (and on, as far as v
@@ -253,9 +270,11 @@ class Funnel {
         if (to_o.degenerate) {  // o sits on the apex: moving there costs nothing.
           advance_apex(o);
           other.pop_front();
+          to_v_known = false;
           continue;
         }
-        const Tangent to_v = tangent_between(apex_, v);
+        to_v = tangent_between(apex_, v);
+        to_v_known = true;
         if (to_v.degenerate) break;
         // For v on the left, crossing means its tangent turns clockwise past o's, and does so
         // before it ends: with circles v may be reached before the line runs into o.
@@ -266,10 +285,12 @@ class Funnel {
         if (!reaches(to_v, circle(o.circle), o.side) && !passes_later_circle(to_v, other)) break;
         advance_apex(o);
         other.pop_front();
+        to_v_known = false;
       }
       if (v == apex_) return;
     }
     own.push_back(v);
+    if (own.size() == 1) track_apex_turn(to_v_known ? to_v : tangent_between(apex_, v));
   }
 
   /// Whether tangent t passes the centre of a circle of `other` after its first on that circle's
@@ -354,17 +375,52 @@ class Funnel {
   /// A wrong-way turn is told from a real wrap of more than half a turn (a U-turn around one
   /// circle) by its size: wrong-way turns are taken back up to kBacktrackRad.
   void advance_apex(Node next) {
+    bool at_apex = true;
     while (committed_.size() >= 2) {
       const Node at = committed_.back();
       const Tangent in = tangent_between(committed_[committed_.size() - 2], at);
       const Tangent out = tangent_between(at, next);
       if (in.degenerate || out.degenerate) break;
-      const double turn = std::atan2(at.side * cross(in.dir, out.dir), dot(in.dir, out.dir));
+      double turn = raw_turn(in, out, at.side);
+      // At the apex, the turn tracked over the portals seen from it tells a wrap of more than
+      // half a turn (a channel fanning round the apex's circle, its raw turn looking the wrong
+      // way) from a wrong-way turn.
+      if (at_apex && past_half_turn(at.side * cross(in.dir, out.dir), out.dir)) turn += 2.0 * std::numbers::pi;
       if (turn >= -kSweepNoiseRad || turn <= -kBacktrackRad) break;
       committed_.pop_back();
+      at_apex = false;
     }
     committed_.push_back(next);
     apex_ = next;
+    apex_turn_known_ = false;
+    apex_in_known_ = false;
+  }
+
+  /// Whether a turn at the apex, leaving in direction `dir` with sine `sin` (towards the apex's
+  /// side, from the direction it arrives in), is one of more than half a turn: it continues the
+  /// turn tracked at the apex on that branch (see continue_wrap, whose choice this is, without
+  /// the angles: the tracked turn was past half a turn already, or it was within its upper half
+  /// and turns on, by less than half a turn, past it).
+  [[nodiscard]] bool past_half_turn(double sin, Vec2 dir) const {
+    if (!apex_turn_known_ || sin >= 0.0) return false;
+    return apex_past_half_ || (apex_turn_upper_ && apex_.side * cross(apex_out_dir_, dir) > 0.0);
+  }
+
+  /// Follows the turn at the apex towards the tangent `out` to a new end seen directly from it
+  /// (the first of its chain): portals that fan round the apex turn the tangent out of it step by
+  /// step, and so the turn is known past half a turn.
+  void track_apex_turn(const Tangent& out) {
+    if (committed_.size() < 2) return;
+    if (!apex_in_known_) {
+      apex_in_ = tangent_between(committed_[committed_.size() - 2], apex_);
+      apex_in_known_ = true;
+    }
+    if (apex_in_.degenerate || out.degenerate) return;
+    const double sin = apex_.side * cross(apex_in_.dir, out.dir);
+    apex_past_half_ = past_half_turn(sin, out.dir);
+    apex_turn_upper_ = sin >= 0.0;
+    apex_out_dir_ = out.dir;
+    apex_turn_known_ = true;
   }
 
   Vec2 start_;
@@ -372,24 +428,17 @@ class Funnel {
   std::span<const Circle> circles_;
   Node apex_{kStartIndex, 1};
   std::vector<Node> committed_{Node{kStartIndex, 1}};  // The path so far: start, ..., apex.
+  // The turn at the apex towards the last end seen directly from it, when known: past half a
+  // turn, in its upper half (sine >= 0), and the direction it leaves in.
+  bool apex_turn_known_ = false;
+  bool apex_past_half_ = false;
+  bool apex_turn_upper_ = false;
+  Vec2 apex_out_dir_;
+  Tangent apex_in_;  // The tangent arriving at the apex, when apex_in_known_.
+  bool apex_in_known_ = false;
   Chain left_;
   Chain right_;
 };
-
-/// The turn of the path at a circle wrapped on `side`, from the direction it arrives in to the
-/// direction it leaves in, in (-pi, pi]: > 0 the right way. 0 when either tangent is degenerate.
-double raw_turn(const Tangent& in, const Tangent& out, int side) {
-  if (in.degenerate || out.degenerate) return 0.0;
-  return std::atan2(side * cross(in.dir, out.dir), dot(in.dir, out.dir));
-}
-
-/// The branch of a turn (raw in (-pi, pi]) that continues a tracked wrap angle: a circle wrapped
-/// by more than half a turn has a raw turn below zero, and only the history tells the two apart.
-double continue_wrap(double raw, double tracked) {
-  if (raw >= 0.0) return raw;
-  const double big = raw + 2.0 * std::numbers::pi;
-  return std::abs(big - tracked) < std::abs(raw - tracked) ? big : raw;
-}
 
 /// Relative tolerance for "two circles touch" (make_circles_consistent shrinks overlapping
 /// portal ends, and same-side neighbours that swallow one another, to exactly touching).
@@ -400,6 +449,11 @@ struct Wrapped {
   Node node;
   double wrap = 0.0;
   bool fresh = false;  // Inserted by the last pass of the tightener (it was entered).
+  // The portals the path passes the circle at: those from `lo` to `hi` (indices into the portals;
+  // the start is at 0 and the goal at the last, a pinch at its own). The pieces between two nodes
+  // run from the one's `hi` to the other's `lo`.
+  int lo = 0;
+  int hi = 0;
 };
 
 /// Uniform grid over the circles of positive radius, for "which circles might this piece enter".
@@ -523,27 +577,16 @@ class CircleGrid {
 /// continuously so that a U-turn of more than half a turn is not mistaken for one, fell below
 /// zero; the straight tangent past it is shorter and keeps it on its side); (b) for every piece
 /// (tangent segment or arc) that enters a circle, insert the deepest such circle next to it, on
-/// the side the channel gives it. A path with neither is locally shortest among paths around the
-/// circles in its homotopy class, hence the shortest one. Each pass is linear in the number of
-/// pieces (the grid finds the candidates); typical channels need a few passes.
+/// the side the channel gives it at the portals that piece runs past (see side_for). A path with
+/// neither is locally shortest among paths around the circles in its homotopy class, hence the
+/// shortest one. Each pass is linear in the number of pieces (the grid finds the candidates);
+/// typical channels need a few passes.
 class Tightener {
  public:
   /// Circles from index `real` on are waypoints (pinches) that the path must pass: never dropped.
   Tightener(Vec2 start, Vec2 goal, std::span<const Circle> circles, std::span<const Portal> portals, int real)
-      : start_(start), goal_(goal), circles_(circles), real_(real), grid_(circles), side_(circles.size(), 0),
-        best_gap_(circles.size(), 0), portals_(portals.size()),
-        pinches_(circles.size() - static_cast<std::size_t>(real)) {
-    // The side each circle has in the channel: +1 left, -1 right, 0 none, 2 both (a channel
-    // that winds around it so that it is passed on both sides: then its side is read off the path).
-    const auto mark = [&](int i, int s) {
-      int& m = side_[static_cast<std::size_t>(i)];
-      m = m == 0 ? s : (m == s ? s : 2);
-    };
-    for (const Portal& p : portals) {
-      mark(p.left, 1);
-      mark(p.right, -1);
-    }
-  }
+      : start_(start), goal_(goal), circles_(circles), real_(real), grid_(circles), best_gap_(circles.size(), 0),
+        portal_list_(portals), portals_(portals.size()), pinches_(circles.size() - static_cast<std::size_t>(real)) {}
 
   [[nodiscard]] Circle circle(int index) const {
     if (index == kStartIndex) return {start_, 0.0};
@@ -553,15 +596,11 @@ class Tightener {
 
   /// Initial wraps of the funnel's nodes: a raw turn below the noise is a U-turn of more than
   /// half a turn (the funnel has taken back the wrong-way turns; see advance_apex).
-  [[nodiscard]] std::vector<Wrapped> wrap(const std::vector<Node>& nodes) const {
-    std::vector<Wrapped> path;
-    path.reserve(nodes.size());
-    for (const Node& n : nodes) path.push_back({n, 0.0});
+  void wrap(std::vector<Wrapped>& path) const {
     for (std::size_t i = 1; i + 1 < path.size(); ++i) {
       const double raw = turn_at(path, i);
       path[i].wrap = raw < -kSweepNoiseRad ? raw + 2.0 * std::numbers::pi : std::max(raw, 0.0);
     }
-    return path;
   }
 
   /// Tightens to a fixed point. Returns false when it gave up: the path grew beyond what any
@@ -707,6 +746,8 @@ class Tightener {
     int circle = -1;
     int side = 1;
     double depth = 0.0;
+    int lo = 0;  // Its portals (see Wrapped).
+    int hi = 0;
   };
 
   /// What estimate_wrap() says about a circle inserted between two nodes.
@@ -717,24 +758,115 @@ class Tightener {
     double change_after = 0.0;   // Change of the wrap of the node after it.
   };
 
-  /// The side to wrap circle c on, seen from a point `at` of the path moving in direction `dir`.
-  [[nodiscard]] int side_for(int c, Vec2 at, Vec2 dir) const {
-    const int s = side_[static_cast<std::size_t>(c)];
-    if (s == 1 || s == -1) return s;
-    return cross(dir, circle(c).center - at) >= 0.0 ? 1 : -1;
+  /// The side to wrap circle c on where the path enters it, seen from a point `at` of the piece
+  /// there moving in direction `dir`, and the portals it is passed at, in `hit`. The piece runs
+  /// past the portals from `first` to `last`: a circle that is an end of some of them on one side
+  /// only has that side there. Not the side it has elsewhere in the channel: a channel that winds
+  /// round a circle (a gate end that the path passes on its left before the channel comes round
+  /// to it from the other side, where it is a right end) passes its neighbours on both sides, at
+  /// different portals. A circle that is an end of none of them (or of some on either side) is
+  /// kept on the side of the piece its centre lies on, and passed at all of them.
+  void side_for(Hit& hit, Vec2 at, Vec2 dir, int first, int last, Node a, Node b) {
+    if (ends_.empty()) find_ends();
+    const int c = hit.circle;
+    first = std::max(first, 0);
+    last = std::min(last, static_cast<int>(portal_list_.size()) - 1);
+    // Its portals among these: only those from its first to its last portal need a look.
+    const End& e = ends_[static_cast<std::size_t>(c)];
+    int sides = 0;  // Bit 0 left, bit 1 right.
+    int lo = -1;
+    int hi = -1;
+    for (int k = std::max(first, e.first); k <= std::min(last, e.last); ++k) {
+      const Portal& p = portal_list_[static_cast<std::size_t>(k)];
+      const int here = (p.left == c ? 1 : 0) | (p.right == c ? 2 : 0);
+      if (here == 0) continue;
+      sides |= here;
+      if (lo < 0) lo = k;
+      hi = k;
+    }
+    if (sides == 1 || sides == 2) {
+      hit.side = sides == 1 ? 1 : -1;
+      hit.lo = lo;
+      hit.hi = hi;
+      return;
+    }
+    hit.side = cross(dir, circle(c).center - at) >= 0.0 ? 1 : -1;
+    // Overlapping a neighbour, it is one obstacle with it, kept on the neighbour's side.
+    const Circle cc = circle(c);
+    for (const Node m : {a, b}) {
+      if (m.circle < 0 || m.circle >= real_) continue;
+      const Circle cm = circle(m.circle);
+      if (cm.radius > 0.0 && distance(cm.center, cc.center) < cm.radius + cc.radius) {
+        hit.side = m.side;
+        break;
+      }
+    }
+    hit.lo = first;
+    hit.hi = std::max(first, last);
+  }
+
+  /// Fills ends_ (on the first circle entered: most paths enter none).
+  void find_ends() {
+    ends_.resize(circles_.size());
+    const auto mark = [&](int c, int side, std::size_t k) {
+      End& e = ends_[static_cast<std::size_t>(c)];
+      if (e.sides == 0) e.first = static_cast<int>(k);
+      e.last = static_cast<int>(k);
+      e.sides |= side;
+    };
+    for (std::size_t k = 0; k < portal_list_.size(); ++k) {
+      mark(portal_list_[k].left, 1, k);
+      mark(portal_list_[k].right, 2, k);
+    }
+  }
+
+  /// Whether the path at point p of w's circle, wrapping it, has the gate of portal k (one of
+  /// w's) ahead, within half a turn: the gate runs from w's centre to the portal's other end.
+  [[nodiscard]] bool gate_ahead(const Wrapped& w, Vec2 p, int k) const {
+    const Portal& q = portal_list_[static_cast<std::size_t>(k)];
+    if ((w.node.side > 0 ? q.left : q.right) != w.node.circle) return false;
+    const Circle cw = circle(w.node.circle);
+    const Vec2 g = circle(w.node.side > 0 ? q.right : q.left).center - cw.center;
+    return w.node.side * cross(p - cw.center, g) > 0.0;
+  }
+
+  [[nodiscard]] bool wraps_gates(const Wrapped& w) const {
+    return w.node.circle >= 0 && w.node.circle < real_ && circle(w.node.circle).radius > 0.0 && w.lo < w.hi;
+  }
+
+  /// The portal of w (a node of the path) at which the path arrives on it at point p: the first
+  /// of its portals whose gate lies ahead of p (the segment arriving crossed those before it).
+  [[nodiscard]] int arrival_portal(const Wrapped& w, Vec2 p) const {
+    if (!wraps_gates(w)) return w.lo;
+    for (int k = w.lo; k < w.hi; ++k) {
+      if (gate_ahead(w, p, k)) return k;
+    }
+    return w.hi;
+  }
+
+  /// The portal of w at which the path leaves it at point p: the first of the portals whose
+  /// gates, to the last of w's, lie ahead of p (the segment leaving crosses them).
+  [[nodiscard]] int departure_portal(const Wrapped& w, Vec2 p) const {
+    if (!wraps_gates(w)) return w.hi;
+    int k = w.hi;
+    while (k > w.lo && gate_ahead(w, p, k) && gate_ahead(w, p, k - 1)) --k;
+    return k;
   }
 
   /// Considers circle c, which the piece between nodes a and b (the new neighbours of c once it is
-  /// inserted there) enters by `depth`, for the best hit.
-  void consider(Hit& best, int c, int side, double depth, Node a, Node b) const {
+  /// inserted there, the piece running past portals first to last) enters by `depth` at the point
+  /// `at`, where the piece runs in direction `dir`, for the best hit.
+  void consider(Hit& best, int c, Vec2 at, Vec2 dir, double depth, Node a, Node b, int first, int last) {
     if (!(depth > kEnterDepthM) || depth <= best.depth) return;
-    const Node n{c, side};
-    if (n.circle == a.circle || n.circle == b.circle) return;
+    if (c == a.circle || c == b.circle) return;
+    Hit hit{c, 1, depth};
+    side_for(hit, at, dir, first, last, a, b);
+    const Node n{c, hit.side};
     // A circle overlapping a neighbour on the other side cannot be kept by any path here.
     for (const Node m : {a, b}) {
-      if (m.side != side && !tangent_exists(m, n)) return;
+      if (m.side != n.side && !tangent_exists(m, n)) return;
     }
-    best = {c, side, depth};
+    best = hit;
   }
 
   /// Inserts, for every piece that enters a circle, the deepest one. Returns whether it did.
@@ -772,7 +904,7 @@ class Tightener {
     for (std::size_t k = path.size(); k-- > 1;) {
       const Hit& h = hits[k];
       if (h.circle < 0) continue;
-      path.insert(path.begin() + static_cast<std::ptrdiff_t>(k), Wrapped{{h.circle, h.side}, 0.0, true});
+      path.insert(path.begin() + static_cast<std::ptrdiff_t>(k), Wrapped{{h.circle, h.side}, 0.0, true, h.lo, h.hi});
     }
     // New circles start from their raw turn (just entered: a small positive one), the others
     // continue their tracked wrap; except a new circle whose raw turn looks the wrong way while the
@@ -845,12 +977,20 @@ class Tightener {
   bool check_segment(const std::vector<Wrapped>& path, std::size_t k, Vec2 a, Vec2 b, std::vector<Hit>& hits) {
     Hit best;
     const Vec2 dir = b - a;
+    int x = -1;  // The portals the segment runs past, from x to y, once a circle is entered.
+    int y = -1;
     grid_.begin();
     grid_.visit_segment(a, b, [&](int c) {
       const Circle& o = circles_[static_cast<std::size_t>(c)];
       const double depth = o.radius - distance_to_segment(o.center, a, b);
       if (!(depth > kEnterDepthM)) return;
-      consider(best, c, side_for(c, a, dir), depth, path[k - 1].node, path[k].node);
+      if (x < 0) {
+        const int from = departure_portal(path[k - 1], a);
+        const int to = arrival_portal(path[k], b);
+        x = std::min(from, to);
+        y = std::max(from, to);
+      }
+      consider(best, c, a, dir, depth, path[k - 1].node, path[k].node, x, y);
     });
     if (best.circle < 0 || best.depth <= hits[k].depth) return false;
     hits[k] = best;
@@ -896,12 +1036,14 @@ class Tightener {
       const Vec2 radial = Vec2{c_ang * a.x - s_ang * a.y, s_ang * a.x + c_ang * a.y} / own.radius;
       const Vec2 at = own.center + radial * own.radius;
       const Vec2 dir = perp(radial) * static_cast<double>(node.side);
-      const int side = side_for(c, at, dir);
-      // Entered in the second half of the arc: o comes after this circle, else before it.
+      // Entered in the second half of the arc: o comes after this circle, else before it. The
+      // arc runs past the circle's portals and, on that half, on to the piece beyond.
       if (2.0 * at_angle >= sweep) {
-        consider(best_after, c, side, depth, node, path[i + 1].node);
+        consider(best_after, c, at, dir, depth, node, path[i + 1].node, std::min(path[i].lo, path[i + 1].lo),
+                 std::max(path[i].hi, path[i + 1].lo));
       } else {
-        consider(best_before, c, side, depth, path[i - 1].node, node);
+        consider(best_before, c, at, dir, depth, path[i - 1].node, node, std::min(path[i - 1].hi, path[i].lo),
+                 std::max(path[i - 1].hi, path[i].hi));
       }
     });
     bool any = false;
@@ -946,8 +1088,16 @@ class Tightener {
   std::span<const Circle> circles_;
   int real_ = 0;
   CircleGrid grid_;
-  std::vector<int> side_;
+  /// The portals a circle is an end of: the first and last of them, and its sides there (bit 0
+  /// left, bit 1 right; 0: none).
+  struct End {
+    int first = 0;
+    int last = -1;
+    int sides = 0;
+  };
+  std::vector<End> ends_;  // Empty until find_ends().
   std::vector<std::size_t> best_gap_;  // Scratch for insert_entered(): 0 = none.
+  std::span<const Portal> portal_list_;
   std::size_t portals_ = 0;            // Number of portals, and of pinch waypoints (the circles from real_ on):
   std::size_t pinches_ = 0;            // they bound the nodes a path needs (see tighten()).
 };
@@ -1324,6 +1474,39 @@ std::vector<Node> funnel_nodes(Vec2 from, Vec2 to, std::span<const Circle> circl
   return nodes;
 }
 
+/// Appends the committed nodes of the funnel over portals[first, last] to `path` (without the
+/// first node unless the path is empty), each with the portals it is passed at: a gate end from
+/// the first portal, from where the previous node is passed on, that has it on its side, through
+/// the run of portals that keep it there; the start at 0, a pinch (the pseudo-index to_index of the
+/// part's end) at `last`, the goal at the last portal.
+void append_part(std::vector<Wrapped>& path, const std::vector<Node>& part, std::span<const Portal> portals,
+                 int first, int last, int pinch_index) {
+  const int end = static_cast<int>(portals.size()) - 1;
+  int cursor = first;
+  for (std::size_t i = path.empty() ? 0 : 1; i < part.size(); ++i) {
+    const Node n = part[i];
+    Wrapped w{n, 0.0, false, cursor, cursor};
+    if (n.circle == kGoalIndex) {
+      w.lo = w.hi = std::max(end, 0);
+    } else if (n.circle == pinch_index) {
+      w.lo = w.hi = last;
+    } else if (n.circle >= 0) {
+      const auto on_side = [&](int k) {
+        const Portal& p = portals[static_cast<std::size_t>(k)];
+        return (n.side > 0 ? p.left : p.right) == n.circle;
+      };
+      int k = cursor;
+      while (k <= last && !on_side(k)) ++k;
+      if (k <= last) {
+        w.lo = w.hi = k;
+        while (w.hi < end && on_side(w.hi + 1)) ++w.hi;
+        cursor = k;
+      }
+    }
+    path.push_back(w);
+  }
+}
+
 }  // namespace
 
 FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
@@ -1335,7 +1518,7 @@ FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
   // tell a pinch from a tangent that ends before it is abreast of the other side's circle.
   std::vector<Circle> all(circles.begin(), circles.end());
   const auto real = static_cast<int>(circles.size());
-  std::vector<Node> nodes;
+  std::vector<Wrapped> path;
   Vec2 from = start;
   int from_index = kStartIndex;
   std::size_t first = 0;
@@ -1349,17 +1532,18 @@ FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
     if (distance(pinch, from) <= tol::length_m) continue;  // The same pinch again (a repeated portal).
     const int index = static_cast<int>(all.size());
     all.push_back({pinch, 0.0});
-    std::vector<Node> part = funnel_nodes(from, pinch, all, portals.subspan(first, k + 1 - first), from_index, index);
-    nodes.insert(nodes.end(), part.begin() + (nodes.empty() ? 0 : 1), part.end());
+    const std::vector<Node> part =
+        funnel_nodes(from, pinch, all, portals.subspan(first, k + 1 - first), from_index, index);
+    append_part(path, part, portals, static_cast<int>(first), static_cast<int>(k), index);
     from = pinch;
     from_index = index;
     first = k;
   }
-  std::vector<Node> part = funnel_nodes(from, goal, all, portals.subspan(first), from_index, kGoalIndex);
-  nodes.insert(nodes.end(), part.begin() + (nodes.empty() ? 0 : 1), part.end());
+  const std::vector<Node> part = funnel_nodes(from, goal, all, portals.subspan(first), from_index, kGoalIndex);
+  append_part(path, part, portals, static_cast<int>(first), static_cast<int>(portals.size()) - 1, kGoalIndex);
 
   Tightener tightener(start, goal, all, portals, real);
-  std::vector<Wrapped> path = tightener.wrap(nodes);
+  tightener.wrap(path);
   const bool settled = tightener.tighten(path);
   FunnelPath out = tightener.emit(path);
   out.settled = settled;

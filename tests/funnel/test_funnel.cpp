@@ -1399,6 +1399,72 @@ TEST(FunnelPath, IgnoresACircleOfTheOtherSidePassedLongBeforeWhenAShortTangentTu
   }
 }
 
+TEST(FunnelPath, PassesACircleOnBothSidesWhereTheChannelWindsRoundItsNeighbour) {
+  // Seed 99 case 9287 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000 (circles after
+  // make_circles_consistent, numbered by first use). The start lies on the west wall in a thin
+  // triangle; the channel runs south, fans round circle 0 counter-clockwise through its three
+  // gates (to the pinch where 0 and 3 touch) and leaves north over circle 3. Circle 3 is a right
+  // end, but its disk reaches the wall, and the path south from the start passes it on its LEFT
+  // before coming round to its gates. The tightener gave every circle the one side of its gates:
+  // it inserted 3 on the right there, and the path went round the crowd the other way, missing
+  // the first gate and looping twice through the rest (59 m in a 9 m room).
+  const Vec2 start{0.0, 4.3852900965351456};
+  const Vec2 goal{8.7705801930702911, 4.3852900965351456};
+  const std::vector<Circle> circles{
+      {{0.37047291683055572, 1.9985501199051998}, 0.54338907345189946},
+      {{0.0, 0.0}, 0.0},
+      {{1.3439937021982309, 2.2462127378521477}, 0.40665529921153865},
+      {{0.99428746999092255, 3.5841566663441724}, 1.1605160638268148},
+      {{0.0, 8.7705801930702911}, 0.0},
+      {{2.1430832813984955, 6.0957189777355598}, 1.8424462492996492},
+      {{1.4947060237173162, 8.5696978721997237}, 1.5081444904833143},
+      {{8.7705801930702911, 8.7705801930702911}, 0.0},
+      {{3.67629845357843, 7.9863160069155894}, 1.3899779193115527},
+      {{6.8907567983301146, 5.182892404713022}, 1.5900195205198484},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {4, 3}, {4, 5}, {4, 6}, {7, 6}, {7, 8}, {7, 9}};
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+  bool left = false;
+  bool right = false;
+  for (const PathPiece& p : path.pieces) {
+    if (p.circle == 3) (p.sweep_rad > 0.0 ? left : right) = true;
+  }
+  EXPECT_TRUE(left && right) << "circle 3 is passed on its left, then wrapped through its gates\n" << describe(path);
+  EXPECT_LT(path.length_m, 30.0) << describe(path);
+}
+
+TEST(FunnelPath, WrapsTheCircleTheStartLiesOnWhereTheGatesFanRoundItByMoreThanHalfATurn) {
+  // Seed 1 case 19852 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000: the start lies on
+  // circle 0 (its radius was clamped to reach it), the left end of the first five gates, which
+  // fan round it counter-clockwise by about 280 degrees before the channel leaves north-east. The
+  // turn at circle 0 then looks like a small wrong-way one (-80 degrees), and the funnel took the
+  // circle back off the path when the apex moved on: the path went straight north, crossing none
+  // of the five gates.
+  const Vec2 start{0.0, 5.8387420812114224};
+  const Vec2 goal{11.677484162422845, 5.8387420812114224};
+  const std::vector<Circle> circles{
+      {{0.57657474031178291, 5.2344141769506702}, 0.83525483957519975},
+      {{-8.0, -6.5057433543890841}, 0.0},
+      {{5.6368815827104131, 1.5771477680142878}, 1.5449051206242297},
+      {{5.5635256610659667, 1.8878840773483485}, 1.7916638060933137},
+      {{3.6561253191989649, 5.5354534403675446}, 1.6904612220082649},
+      {{0.62242597607191574, 8.6638943140742342}, 1.8279601299100694},
+      {{-8.0, 18.820794155180565}, 0.0},
+      {{8.594473277528671, 10.763123358834092}, 2.0789549910651859},
+      {{19.677484162422843, 18.820794155180565}, 0.0},
+      {{9.2446237957289963, 10.820794155180563}, 1.4414427881876555},
+      {{10.621628585894335, 5.6516283379748939}, 1.0723071161725715},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {6, 5}, {6, 7}, {8, 7}, {8, 9}, {8, 10}};
+  const FunnelPath path = funnel_path(start, goal, circles, portals);
+  expect_planner_properties({start, goal, circles, portals, {}}, path);
+  ASSERT_FALSE(path.pieces.empty());
+  ASSERT_GE(path.pieces.size(), 2u) << describe(path);
+  EXPECT_EQ(path.pieces[0].circle, 0) << "the path starts on circle 0 and wraps it\n" << describe(path);
+  EXPECT_GT(path.pieces[0].sweep_rad, kPi) << describe(path);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Random channels.
 

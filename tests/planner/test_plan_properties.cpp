@@ -132,6 +132,16 @@ TEST(PlanProperties, KeepTheirPropertiesOnCrowdsThatOnceBrokeThem) {
   }
 }
 
+// Cases of the first test above that failed at DYNCHAN_TEST_COUNT=20000 where the channel winds
+// round a circle: seed 99 case 9287 (a right gate end passed on its left on the way to the fan
+// round its neighbour) and seed 1 case 19852 (the start on the circle the gates fan round by
+// more than half a turn). tests/funnel/test_funnel.cpp keeps their circles and gates.
+TEST(PlanProperties, KeepTheirPropertiesWhereTheChannelWindsRoundACircle) {
+  int planned = 0;
+  check_plan_properties(99, 9287, planned);
+  check_plan_properties(1, 19852, planned);
+}
+
 TEST(PlanProperties, IsDeterministic) {
   CrowdSpec spec;
   spec.pedestrians = 60;
