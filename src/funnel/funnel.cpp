@@ -241,6 +241,17 @@ class Funnel {
           continue;
         }
         if (reaches(direct, cu, u.side)) break;
+        // A point u (an anchor, or a circle shrunk to nothing) that the direct tangent ends short
+        // of is no obstacle between them: the path via u and the direct one bound a loop with u on
+        // its edge, not inside, so dropping u keeps the homotopy unless a circle of the other
+        // chain lies inside that loop. (A goal on a workspace edge, just past a circle that bulges
+        // across the edge, with a corner anchor further up the same edge: keeping the corner sent
+        // the path up to it and back.)
+        if (cu.radius == 0.0 && dot(cu.center - direct.to, direct.dir) > 0.0 &&
+            !other_chain_inside(in.from, in.to, out.to, other)) {
+          own.pop_back();
+          continue;
+        }
         const bool overlap = distance(cu.center, cv.center) < cu.radius + cv.radius;
         if (!clears(direct, cu, u.side) && !overlap) break;
       }

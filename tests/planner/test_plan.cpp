@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "dynchan/plan.hpp"
+#include "dynchan/random_scene.hpp"
+#include "testkit/reference_path.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan {
@@ -156,6 +159,31 @@ TEST(Plan, WorkspaceCornersAreAnchorsWithNegativeIds) {
     }
   }
   EXPECT_EQ(anchors, 4) << "the workspace encloses everything: no extra frame";
+}
+
+// The goal on the workspace's right edge, a pedestrian's circle bulging 3 mm across that edge just
+// before it, and the top-right corner anchor further up the same edge (case 42 of the static
+// comparison at seed 8): the funnel kept the corner as a turning point, and the path went 12 m up
+// the edge to the corner and back down to the goal (50.75 m against a shortest 26.26 m).
+TEST(Plan, GoalOnAWorkspaceEdgeIsReachedWithoutGoingRoundTheCornerFurtherUp) {
+  CrowdSpec spec;
+  spec.pedestrians = 24;
+  spec.density_per_m2 = 0.04;
+  spec.speed_mps = 0.0;
+  const Scene scene = random_crowd(spec, 8u + 15485863u * 42u);
+  PlannerConfig config;
+  config.horizon_s = kInfinity;
+  std::vector<Circle> disks;
+  for (const Pedestrian& p : scene.pedestrians) disks.push_back({p.position, config.r_base()});
+  const double reference = testkit::reference_shortest_path(scene.robot.position, scene.goal, disks);
+  ASSERT_TRUE(std::isfinite(reference));
+  const PlanResult r = plan(scene, config);
+  SCOPED_TRACE(testkit::describe(scene));
+  expect_valid_path(r, scene);
+  EXPECT_LE(r.path.length_m, 1.05 * reference) << "reference " << reference;
+  double highest = -kInfinity;
+  for (const Vec2& p : r.path.points) highest = std::max(highest, p.y);
+  EXPECT_LE(highest, scene.goal.y + 2.0) << "the path went up towards the corner";
 }
 
 }  // namespace
