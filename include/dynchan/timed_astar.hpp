@@ -91,8 +91,10 @@ struct Waypoint {
 
 /// The robot's state after crossing the gate (left, right) from `from`, and whether it may.
 struct GateStep {
-  Waypoint at;           ///< State at the crossing point.
-  FeasibleSet feasible;  ///< Feasible set of the gate.
+  Waypoint at;                   ///< State at the crossing point.
+  std::array<Vec2, 2> usable{};  ///< The part of the gate the point was placed on (usable_gate(), at the ETA).
+  std::array<Circle, 2> ends{};  ///< The gate's left and right ends there, each with the clearance kept from it.
+  FeasibleSet feasible;          ///< Feasible set of the gate.
   bool checked = true;   ///< False when beyond the horizon.
   bool allowed = true;   ///< The ETA lies in the feasible set; beyond the horizon: the set is not empty.
 };
@@ -100,6 +102,14 @@ struct GateStep {
 /// One step of the search: target-attractive crossing point, kept clearance_radius() from both ends,
 /// with the gate's ends where they will be at the ETA (one fixed-point refinement), ETA from the speed profile, and the feasibility check.
 GateStep cross_gate(const SearchProblem& problem, const Waypoint& from, int left, int right);
+
+/// Whether segment [p0, p1] meets segment [a, b] (touching counts).
+bool segments_meet(Vec2 p0, Vec2 p1, Vec2 a, Vec2 b);
+
+/// Where and when the straight leg from `from` to `to` crosses the line through gate part [a, b]
+/// (the time from the speed profile, turning first from the arrival direction of `from`): the
+/// crossing of a gate that an any-angle leg passes without stopping at its own crossing point.
+Waypoint crossing_on_leg(const SpeedProfile& profile, const Waypoint& from, Vec2 to, Vec2 a, Vec2 b);
 
 /// Time to drive from `from` straight to the goal (the last leg of a channel).
 double time_to_goal(const SearchProblem& problem, const Waypoint& from);

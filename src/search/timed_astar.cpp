@@ -2,6 +2,7 @@
 #include "dynchan/timed_astar.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
@@ -64,6 +65,9 @@ struct Node {
   double f_s;       // ETA + heuristic
   bool checked;
   FeasibleSet feasible;
+  int anchor;                    // the node whose waypoint the leg to `at` starts from; -1 for the start
+  std::array<Vec2, 2> usable;    // the usable part of the gate crossed
+  std::array<Circle, 2> ends;    // its ends, with the clearance kept from each
 };
 
 struct QueueEntry {
@@ -124,8 +128,9 @@ GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int
   const bool moving = !(vl.velocity == Vec2{} && vr.velocity == Vec2{});
   double t_gate = from.eta_s;
   for (int pass = 0; pass < (moving ? 2 : 1); ++pass) {
-    const auto seg = usable_gate(at(vl, t_gate), at(vr, t_gate), clear_l, clear_r);
-    step.at.point = best_crossing_point(seg[0], seg[1], from.point, pb.goal);
+    step.ends = {Circle{at(vl, t_gate), clear_l}, Circle{at(vr, t_gate), clear_r}};
+    step.usable = usable_gate(step.ends[0].center, step.ends[1].center, clear_l, clear_r);
+    step.at.point = best_crossing_point(step.usable[0], step.usable[1], from.point, pb.goal);
     const StretchTime st = leg(pb, from, step.at.point, &step.at.dir);
     t_gate = from.eta_s + st.time_s;
     step.at.speed = st.v_out;
@@ -138,6 +143,29 @@ GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int
   // buy its way through a closed gate by detouring until the gate's ETA passes the horizon.
   step.allowed = step.checked ? step.feasible.contains(t_gate) : !step.feasible.empty();
   return step;
+}
+
+bool segments_meet(Vec2 p0, Vec2 p1, Vec2 a, Vec2 b) {
+  const auto straddles = [](double s0, double s1) { return (s0 <= 0.0 && s1 >= 0.0) || (s0 >= 0.0 && s1 <= 0.0); };
+  return straddles(cross(p1 - p0, a - p0), cross(p1 - p0, b - p0)) && straddles(cross(b - a, p0 - a), cross(b - a, p1 - a));
+}
+
+Waypoint crossing_on_leg(const SpeedProfile& profile, const Waypoint& from, Vec2 to, Vec2 a, Vec2 b) {
+  const Vec2 d = to - from.point;
+  const double len = norm(d);
+  Waypoint x{from.point, from.dir, from.eta_s, from.speed};
+  if (!(len > 0.0)) return x;
+  x.dir = d / len;
+  // Parameter of the crossing along the leg, from the gate line's side tests at both ends.
+  const double s0 = cross(b - a, from.point - a);
+  const double s1 = cross(b - a, to - a);
+  const double u = s0 == s1 ? 0.0 : std::clamp(s0 / (s0 - s1), 0.0, 1.0);
+  x.point = from.point + d * u;
+  const double v = std::min(from.speed, profile.corner_speed_between_units(from.dir, x.dir));
+  const StretchTime st = drive_stretch(profile, len * u, v);
+  x.eta_s = from.eta_s + st.time_s;
+  x.speed = st.v_out;
+  return x;
 }
 
 double time_to_goal(const SearchProblem& pb, const Waypoint& from) {
@@ -207,6 +235,26 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
     }
     return false;
   };
+  // Whether [p0, p1] crosses the usable part of every gate entered from node `from` (excluded)
+  // down to node `to` (included).
+  // Whether the straight leg from node `from`'s waypoint to p crosses the usable part of every
+  // gate entered after it, down to node `to`, each at a time it is open (a gate beyond the
+  // horizon: it is open at some time, as when it was entered).
+  const auto in_sight = [&nodes, &pb](int from, int to, Vec2 p) {
+    const Waypoint& w = nodes[static_cast<std::size_t>(from)].at;
+    for (int n = to; n != from && n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
+      const Node& m = nodes[static_cast<std::size_t>(n)];
+      if (!segments_meet(w.point, p, m.usable[0], m.usable[1])) return false;
+      // Nor may it cut into the clearance of the gate's ends between the gates (the chord of a
+      // fan round one pedestrian): it would promise a shorter path than the funnel can keep.
+      for (const Circle& c : m.ends) {
+        if (distance_to_segment(c.center, w.point, p) < c.radius - tol::length_m) return false;
+      }
+      const double t = crossing_on_leg(pb.profile, w, p, m.usable[0], m.usable[1]).eta_s;
+      if (t <= pb.horizon_s && !m.feasible.contains(t)) return false;
+    }
+    return true;
+  };
   std::vector<QueueEntry>& open = workspace.impl_->open;
   open.clear();
   const auto push = [&open](double f_s, int node) {
@@ -216,7 +264,7 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
 
   const Waypoint start{pb.start, pb.heading, 0.0, pb.speed_mps};
   const double f_start = start_loc.face == goal_loc.face ? time_to_goal(pb, start) : lower_bound_to_goal(pb, start);
-  nodes.push_back(Node{start_loc.face, 3, -1, -1, -1, start, f_start, true, {}});
+  nodes.push_back(Node{start_loc.face, 3, -1, -1, -1, start, f_start, true, {}, -1, {}, {}});
   push(nodes[0].f_s, 0);
 
   std::size_t blocked = 0;
@@ -254,9 +302,28 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
         ++blocked;
         continue;
       }
+      // The path so far, pulled taut where a straight line fits (any-angle, as in Theta*): the leg
+      // may start at the waypoint the node's own leg started from, when the straight line from
+      // there crosses every gate in between within its usable part. The funnel pulls the path taut
+      // through the channel, so zigzags between crossing points are not driven and must not be
+      // charged for their corners.
+      // Tried only when the line from there to this crossing point passes the node's own gate part
+      // (a cheap test that the full one, below, implies in all but rare cases).
+      int anchor = top.node;
+      const int back = nodes[static_cast<std::size_t>(top.node)].anchor;
+      const Node& here_node = nodes[static_cast<std::size_t>(top.node)];
+      if (back >= 0 && segments_meet(nodes[static_cast<std::size_t>(back)].at.point, step.at.point, here_node.usable[0],
+                                     here_node.usable[1])) {
+        GateStep direct = cross_gate(pb, nodes[static_cast<std::size_t>(back)].at, left, right);
+        if (direct.allowed && direct.at.eta_s < step.at.eta_s &&
+            in_sight(back, top.node, direct.at.point)) {
+          step = direct;
+          anchor = back;
+        }
+      }
       const double f_s = next == goal_loc.face ? step.at.eta_s + time_to_goal(pb, step.at)  // exact
                                                : step.at.eta_s + lower_bound_to_goal(pb, step.at);
-      Node child{next, slot, top.node, left, right, step.at, f_s, step.checked, std::move(step.feasible)};
+      Node child{next, slot, top.node, left, right, step.at, f_s, step.checked, step.feasible, anchor, step.usable, step.ends};
       nodes.push_back(std::move(child));
       push(nodes.back().f_s, static_cast<int>(nodes.size() - 1));
     }
@@ -269,13 +336,21 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
   }
   result.found = true;
   result.eta_goal_s = nodes[static_cast<std::size_t>(goal_node)].f_s;
+  // A gate that an any-angle leg passes is reported where and when that leg crosses it.
+  int leg_end = goal_node;
   for (int n = goal_node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
     const Node& node = nodes[static_cast<std::size_t>(n)];
     result.faces.push_back(node.face);
-    if (node.parent >= 0) {
-      result.gates.push_back(SearchGate{nodes[static_cast<std::size_t>(node.parent)].face, node.left,
-                                        node.right, node.at.point, node.at.eta_s, node.feasible, node.checked});
+    if (node.parent < 0) break;
+    Waypoint at = node.at;
+    if (n == nodes[static_cast<std::size_t>(leg_end)].anchor) leg_end = n;
+    if (n != leg_end) {
+      const Node& end = nodes[static_cast<std::size_t>(leg_end)];
+      at = crossing_on_leg(pb.profile, nodes[static_cast<std::size_t>(end.anchor)].at, end.at.point, node.usable[0],
+                           node.usable[1]);
     }
+    result.gates.push_back(SearchGate{nodes[static_cast<std::size_t>(node.parent)].face, node.left, node.right,
+                                      at.point, at.eta_s, node.feasible, at.eta_s <= pb.horizon_s});
   }
   std::reverse(result.faces.begin(), result.faces.end());
   std::reverse(result.gates.begin(), result.gates.end());

@@ -3,9 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "dynchan/plan.hpp"
-#include "dynchan/random_scene.hpp"
 #include "testkit/reference_path.hpp"
 #include "testkit/testkit.hpp"
 
@@ -161,29 +162,42 @@ TEST(Plan, WorkspaceCornersAreAnchorsWithNegativeIds) {
   EXPECT_EQ(anchors, 4) << "the workspace encloses everything: no extra frame";
 }
 
-// The goal on the workspace's right edge, a pedestrian's circle bulging 3 mm across that edge just
-// before it, and the top-right corner anchor further up the same edge (case 42 of the static
-// comparison at seed 8): the funnel kept the corner as a turning point, and the path went 12 m up
-// the edge to the corner and back down to the goal (50.75 m against a shortest 26.26 m).
-TEST(Plan, GoalOnAWorkspaceEdgeIsReachedWithoutGoingRoundTheCornerFurtherUp) {
-  CrowdSpec spec;
-  spec.pedestrians = 24;
-  spec.density_per_m2 = 0.04;
-  spec.speed_mps = 0.0;
-  const Scene scene = random_crowd(spec, 8u + 15485863u * 42u);
+// Case k of the static comparison planned with every gate checked, and its length over the
+// brute-force shortest path's.
+double static_comparison_ratio(std::uint64_t seed, int k, PlanResult& r) {
+  const Scene scene = testkit::static_comparison_crowd(seed, k);
   PlannerConfig config;
   config.horizon_s = kInfinity;
   std::vector<Circle> disks;
   for (const Pedestrian& p : scene.pedestrians) disks.push_back({p.position, config.r_base()});
   const double reference = testkit::reference_shortest_path(scene.robot.position, scene.goal, disks);
-  ASSERT_TRUE(std::isfinite(reference));
-  const PlanResult r = plan(scene, config);
-  SCOPED_TRACE(testkit::describe(scene));
+  r = plan(scene, config);
+  EXPECT_EQ(r.status, PlanStatus::ok) << r.reason << "\n" << testkit::describe(scene);
+  return r.path.length_m / reference;
+}
+
+// The goal on the workspace's right edge, a pedestrian's circle bulging 3 mm across that edge just
+// before it, and the top-right corner anchor further up the same edge (case 42 of the static
+// comparison at seed 8): the funnel kept the corner as a turning point, and the path went 12 m up
+// the edge to the corner and back down to the goal (50.75 m against a shortest 26.26 m).
+TEST(Plan, GoalOnAWorkspaceEdgeIsReachedWithoutGoingRoundTheCornerFurtherUp) {
+  PlanResult r;
+  EXPECT_LE(static_comparison_ratio(8, 42, r), 1.05);
+  const Scene scene = testkit::static_comparison_crowd(8, 42);
   expect_valid_path(r, scene);
-  EXPECT_LE(r.path.length_m, 1.05 * reference) << "reference " << reference;
   double highest = -kInfinity;
   for (const Vec2& p : r.path.points) highest = std::max(highest, p.y);
   EXPECT_LE(highest, scene.goal.y + 2.0) << "the path went up towards the corner";
+}
+
+// Channels whose crossing points zigzag (target-attractive points at alternate ends of the gates)
+// were charged for corners the funnel then pulls straight, and lost to a slower channel: 1.126,
+// 1.159, 1.143 and 1.111 times the shortest path before the search's legs went any-angle.
+TEST(Plan, ChannelsWhoseCrossingPointsZigzagAreNotOvercharged) {
+  for (const auto& [seed, k] : {std::pair{42, 649}, std::pair{7, 268}, std::pair{11, 728}, std::pair{5, 1009}}) {
+    PlanResult r;
+    EXPECT_LE(static_comparison_ratio(static_cast<std::uint64_t>(seed), k, r), 1.08) << "seed " << seed << " case " << k;
+  }
 }
 
 }  // namespace

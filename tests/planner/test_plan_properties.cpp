@@ -165,11 +165,7 @@ TEST(PlanProperties, StaticCrowdPathsAreNearTheBruteForceShortestPath) {
   std::vector<double> ratios;
   int skipped = 0;
   for (int k = 0; ratios.size() < static_cast<std::size_t>(count) && k < 20 * count; ++k) {
-    CrowdSpec spec;
-    spec.pedestrians = 4 + k % 22;
-    spec.density_per_m2 = 0.02 + 0.01 * (k % 5);
-    spec.speed_mps = 0.0;
-    const Scene scene = random_crowd(spec, seed + 15485863u * static_cast<std::uint64_t>(k));
+    const Scene scene = testkit::static_comparison_crowd(seed, k);
     std::vector<Circle> disks;
     for (const Pedestrian& p : scene.pedestrians) disks.push_back({p.position, config.r_base()});
     const bool ends_free = std::all_of(disks.begin(), disks.end(), [&](const Circle& c) {

@@ -18,6 +18,14 @@ int test_count(int fallback) {
   return s != nullptr ? std::atoi(s) : fallback;
 }
 
+Scene static_comparison_crowd(std::uint64_t seed, int k) {
+  CrowdSpec spec;
+  spec.pedestrians = 4 + k % 22;
+  spec.density_per_m2 = 0.02 + 0.01 * (k % 5);
+  spec.speed_mps = 0.0;
+  return random_crowd(spec, seed + 15485863u * static_cast<std::uint64_t>(k));
+}
+
 std::string describe(const Scene& s) {
   std::ostringstream out;
   out << std::setprecision(17);

@@ -20,6 +20,10 @@ using dynchan::CrowdSpec;
 using dynchan::Random;
 using dynchan::random_crowd;
 
+/// Case k of the static comparison with the brute-force shortest path: 4 to 25 standing
+/// pedestrians at 0.02 to 0.06 per m^2, start and goal at the midpoints of opposite sides.
+Scene static_comparison_crowd(std::uint64_t seed, int k);
+
 /// The scene as the JSON accepted by `dynchan plan`, for failure messages.
 std::string describe(const Scene& scene);
 
