@@ -95,7 +95,9 @@ TEST(HostileCrowds, TheCollinearSceneThatTookMinutesEndsWithOkOrNoPath) {
   ASSERT_EQ(scene.pedestrians.size(), 10000u);
   const PlanResult r = plan(scene);
   EXPECT_EQ(testkit::hostile::check_result(r), "");
-  if (r.status == PlanStatus::no_path) EXPECT_FALSE(r.reason.empty());
+  if (r.status == PlanStatus::no_path) {
+    EXPECT_FALSE(r.reason.empty());
+  }
   std::printf("case 177993: %s%s%s\n", std::string(to_string(r.status)).c_str(), r.reason.empty() ? "" : ": ",
               r.reason.c_str());
 }
