@@ -79,18 +79,18 @@ dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim
                       src/sim/wait_and_go.cpp src/sim/dc_static.cpp src/sim/orca.cpp src/sim/social_force.cpp
                   DEPS dynchan::core dynchan::datasets Threads::Threads)
 
-# Result files (CSV, JSON with provenance) sit on top of the simulator.
+# Result files (CSV, JSON with provenance) sit on top of the simulator. The commit they name is
+# read at every build (cmake/git_commit.cmake), not when the build tree was configured.
 find_package(Git QUIET)
-set(DYNCHAN_GIT_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE DYNCHAN_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT DYNCHAN_GIT_COMMIT)
-    set(DYNCHAN_GIT_COMMIT "unknown")
-  endif()
-endif()
-dynchan_add_layer(results SOURCES src/io/results.cpp DEPS dynchan::sim nlohmann_json::nlohmann_json)
-target_compile_definitions(dynchan_results PRIVATE DYNCHAN_GIT_COMMIT="${DYNCHAN_GIT_COMMIT}")
+set(DYNCHAN_GIT_COMMIT_SOURCE ${PROJECT_BINARY_DIR}/generated/git_commit.cpp)
+add_custom_target(dynchan_git_commit
+                  COMMAND ${CMAKE_COMMAND} -DGIT=${GIT_EXECUTABLE} -DSRC=${PROJECT_SOURCE_DIR}
+                          -DOUT=${DYNCHAN_GIT_COMMIT_SOURCE} -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+                  BYPRODUCTS ${DYNCHAN_GIT_COMMIT_SOURCE}
+                  COMMENT "Reading the git commit for result provenance" VERBATIM)
+dynchan_add_layer(results SOURCES src/io/results.cpp ${DYNCHAN_GIT_COMMIT_SOURCE}
+                  DEPS dynchan::sim nlohmann_json::nlohmann_json)
+add_dependencies(dynchan_results dynchan_git_commit)
 
 # The paper's experiments (resumable cells, aggregates, report) and the episode viewer.
 dynchan_add_layer(bench SOURCES src/bench/experiments.cpp src/bench/report.cpp src/bench/episode.cpp

@@ -10,11 +10,11 @@
 
 #include "dynchan/version.hpp"
 
-#ifndef DYNCHAN_GIT_COMMIT
-#define DYNCHAN_GIT_COMMIT "unknown"
-#endif
-
 namespace dynchan::io {
+
+namespace detail {
+const char* git_commit();  // generated at build time (cmake/git_commit.cmake)
+}  // namespace detail
 
 const std::vector<std::string>& trial_csv_columns() {
   static const std::vector<std::string> columns{
@@ -69,7 +69,7 @@ nlohmann::json provenance() {
   ::gethostname(host, sizeof host - 1);
   nlohmann::json p;
   p["dynchan_version"] = kVersion;
-  p["git_commit"] = DYNCHAN_GIT_COMMIT;
+  p["git_commit"] = detail::git_commit();
 #if defined(__clang__)
   p["compiler"] = std::string("clang ") + __clang_version__;
 #elif defined(__GNUC__)
