@@ -103,6 +103,11 @@ struct GateStep {
 /// with the gate's ends where they will be at the ETA (one fixed-point refinement), ETA from the speed profile, and the feasibility check.
 GateStep cross_gate(const SearchProblem& problem, const Waypoint& from, int left, int right);
 
+/// The same gate crossed from another waypoint, placed once with the gate where it is at the
+/// ETA of `like` (a crossing of this gate from elsewhere, whose feasible set and clearances it
+/// reuses): the search's any-angle leg, whose ETA is close to that of the ordinary one.
+GateStep recross_gate(const SearchProblem& problem, const Waypoint& from, int left, int right, const GateStep& like);
+
 /// Whether segment [p0, p1] meets segment [a, b] (touching counts).
 bool segments_meet(Vec2 p0, Vec2 p1, Vec2 a, Vec2 b);
 

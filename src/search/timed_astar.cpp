@@ -108,6 +108,33 @@ double clearance_radius(const SearchVertex& self, const SearchVertex& other, con
   return clearance_toward(self, e, norm(e), m);
 }
 
+namespace {
+
+/// Places the crossing point from `from` with the gate's ends where they are at t_gate, with the
+/// clearances in step.ends, and times the leg: sets step.ends' centres, usable and at.
+void place_crossing(const SearchProblem& pb, const Waypoint& from, const SearchVertex& vl, const SearchVertex& vr,
+                    double t_gate, GateStep& step) {
+  step.ends[0].center = at(vl, t_gate);
+  step.ends[1].center = at(vr, t_gate);
+  step.usable = usable_gate(step.ends[0].center, step.ends[1].center, step.ends[0].radius, step.ends[1].radius);
+  step.at.point = best_crossing_point(step.usable[0], step.usable[1], from.point, pb.goal);
+  const StretchTime st = leg(pb, from, step.at.point, &step.at.dir);
+  step.at.eta_s = from.eta_s + st.time_s;
+  step.at.speed = st.v_out;
+}
+
+/// The feasibility check at step.at.eta_s. Beyond the horizon the paper releases the check because
+/// the ETA is too uncertain there: the question "when" is dropped, not "whether" — a gate that is
+/// narrow at every future time (a standing pair, or a group walking side by side) stays closed.
+/// Without this, the search would buy its way through a closed gate by detouring until the gate's
+/// ETA passes the horizon.
+void judge_crossing(const SearchProblem& pb, GateStep& step) {
+  step.checked = step.at.eta_s <= pb.horizon_s;
+  step.allowed = step.checked ? step.feasible.contains(step.at.eta_s) : !step.feasible.empty();
+}
+
+}  // namespace
+
 GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int right) {
   const SearchVertex& vl = pb.vertices[static_cast<std::size_t>(left)];
   const SearchVertex& vr = pb.vertices[static_cast<std::size_t>(right)];
@@ -116,32 +143,26 @@ GateStep cross_gate(const SearchProblem& pb, const Waypoint& from, int left, int
   GateStep step;
   step.feasible = gate_feasible_set(vr.position - vl.position, vr.velocity - vl.velocity,
                                     vl.clearance_m + vr.clearance_m);
-  if (step.feasible.empty()) {  // never wide enough: closed whatever the ETA (see below)
+  if (step.feasible.empty()) {  // never wide enough: closed whatever the ETA
     step.allowed = false;
     return step;
   }
   const Vec2 e = vr.position - vl.position;
   const double len = norm(e);
-  const double clear_l = clearance_toward(vl, e, len, pb.clearance);
-  const double clear_r = clearance_toward(vr, -e, len, pb.clearance);  // the same as clearance_radius(vr, vl)
+  step.ends[0].radius = clearance_toward(vl, e, len, pb.clearance);
+  step.ends[1].radius = clearance_toward(vr, -e, len, pb.clearance);  // the same as clearance_radius(vr, vl)
+  place_crossing(pb, from, vl, vr, from.eta_s, step);
   // A gate whose ends stand still is where it is at any time: one pass gives the fixed point.
-  const bool moving = !(vl.velocity == Vec2{} && vr.velocity == Vec2{});
-  double t_gate = from.eta_s;
-  for (int pass = 0; pass < (moving ? 2 : 1); ++pass) {
-    step.ends = {Circle{at(vl, t_gate), clear_l}, Circle{at(vr, t_gate), clear_r}};
-    step.usable = usable_gate(step.ends[0].center, step.ends[1].center, clear_l, clear_r);
-    step.at.point = best_crossing_point(step.usable[0], step.usable[1], from.point, pb.goal);
-    const StretchTime st = leg(pb, from, step.at.point, &step.at.dir);
-    t_gate = from.eta_s + st.time_s;
-    step.at.speed = st.v_out;
-  }
-  step.at.eta_s = t_gate;
-  step.checked = t_gate <= pb.horizon_s;
-  // Beyond the horizon the paper releases the check because the ETA is too uncertain there: the
-  // question "when" is dropped, not "whether" — a gate that is narrow at every future time (a
-  // standing pair, or a group walking side by side) stays closed. Without this, the search would
-  // buy its way through a closed gate by detouring until the gate's ETA passes the horizon.
-  step.allowed = step.checked ? step.feasible.contains(t_gate) : !step.feasible.empty();
+  if (!(vl.velocity == Vec2{} && vr.velocity == Vec2{})) place_crossing(pb, from, vl, vr, step.at.eta_s, step);
+  judge_crossing(pb, step);
+  return step;
+}
+
+GateStep recross_gate(const SearchProblem& pb, const Waypoint& from, int left, int right, const GateStep& like) {
+  GateStep step = like;
+  place_crossing(pb, from, pb.vertices[static_cast<std::size_t>(left)], pb.vertices[static_cast<std::size_t>(right)],
+                 like.at.eta_s, step);
+  judge_crossing(pb, step);
   return step;
 }
 
@@ -314,7 +335,7 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
       const Node& here_node = nodes[static_cast<std::size_t>(top.node)];
       if (back >= 0 && segments_meet(nodes[static_cast<std::size_t>(back)].at.point, step.at.point, here_node.usable[0],
                                      here_node.usable[1])) {
-        GateStep direct = cross_gate(pb, nodes[static_cast<std::size_t>(back)].at, left, right);
+        GateStep direct = recross_gate(pb, nodes[static_cast<std::size_t>(back)].at, left, right, step);
         if (direct.allowed && direct.at.eta_s < step.at.eta_s &&
             in_sight(back, top.node, direct.at.point)) {
           step = direct;

@@ -306,7 +306,7 @@ Exhaustive exhaustive_search(const Fixture& fx) {
       const GateStep& here = stack.back().step;
       if (back >= 0 &&
           segments_meet(stack[static_cast<std::size_t>(back)].step.at.point, step.at.point, here.usable[0], here.usable[1])) {
-        const GateStep direct = cross_gate(fx.problem, stack[static_cast<std::size_t>(back)].step.at, left, right);
+        const GateStep direct = recross_gate(fx.problem, stack[static_cast<std::size_t>(back)].step.at, left, right, step);
         if (direct.allowed && direct.at.eta_s < step.at.eta_s && leg_in_sight(fx.problem, stack, top, direct.at.point)) {
           step = direct;
           anchor = back;
@@ -327,7 +327,7 @@ Exhaustive exhaustive_search(const Fixture& fx) {
 // one finds closed, and with any-angle legs the cost of what follows depends on where the leg
 // before started. So A* is optimal in the typical case, not always: measured, and bounded here.
 // Measured at DYNCHAN_TEST_COUNT=2000 for seeds 1, 2, 3, 7, 11, 42 and 99: static worst 1.021
-// (one case, seed 42; every other seed exact); moving 99th percentile at most 1.21, worst 1.78.
+// (one case, seed 42; every other seed exact); moving 99th percentile at most 1.16, worst 1.78.
 TEST(TimedAStar, MatchesExhaustiveSearchOnSmallCrowds) {
   const std::uint64_t seed = testkit::test_seed();
   const int count = testkit::test_count(300);
