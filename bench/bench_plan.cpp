@@ -9,8 +9,8 @@
 
 #include <vector>
 
+#include "benchmark_crowds.hpp"
 #include "dynchan/plan.hpp"
-#include "dynchan/random_scene.hpp"
 #include "dynchan/triangulation.hpp"
 
 namespace {
@@ -18,17 +18,7 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Delaunay = CGAL::Delaunay_triangulation_2<Kernel>;
 
-constexpr int kScenes = 16;  // distinct seeded crowds cycled through per size
-
-std::vector<dynchan::Scene> scenes_of(int n) {
-  std::vector<dynchan::Scene> scenes;
-  for (int s = 0; s < kScenes; ++s) {
-    dynchan::CrowdSpec spec;
-    spec.pedestrians = n;
-    scenes.push_back(dynchan::random_crowd(spec, 1000u * static_cast<unsigned>(n) + static_cast<unsigned>(s)));
-  }
-  return scenes;
-}
+std::vector<dynchan::Scene> scenes_of(int n) { return dynchan::bench::benchmark_crowds(n); }
 
 void BM_BareTriangulation(benchmark::State& state) {
   const auto scenes = scenes_of(static_cast<int>(state.range(0)));

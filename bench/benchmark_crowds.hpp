@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: MIT
+// The crowds the planner benchmarks run on: sixteen seeded random crowds per size (0.2 pedestrians
+// per m^2, speeds around 1.3 m/s, the robot at rest on the left edge's midpoint, the goal on the
+// right edge's midpoint, the square as the workspace).
+#pragma once
+
+#include <vector>
+
+#include "dynchan/random_scene.hpp"
+
+namespace dynchan::bench {
+
+inline constexpr int kCrowdsPerSize = 16;  ///< Distinct seeded crowds cycled through per size.
+
+/// The kCrowdsPerSize crowds of n pedestrians.
+inline std::vector<Scene> benchmark_crowds(int n) {
+  std::vector<Scene> scenes;
+  for (int s = 0; s < kCrowdsPerSize; ++s) {
+    CrowdSpec spec;
+    spec.pedestrians = n;
+    scenes.push_back(random_crowd(spec, 1000u * static_cast<unsigned>(n) + static_cast<unsigned>(s)));
+  }
+  return scenes;
+}
+
+}  // namespace dynchan::bench
