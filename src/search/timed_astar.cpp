@@ -256,8 +256,6 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
     }
     return false;
   };
-  // Whether [p0, p1] crosses the usable part of every gate entered from node `from` (excluded)
-  // down to node `to` (included).
   // Whether the straight leg from node `from`'s waypoint to p crosses the usable part of every
   // gate entered after it, down to node `to`, each at a time it is open (a gate beyond the
   // horizon: it is open at some time, as when it was entered).
@@ -325,11 +323,11 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
       }
       // The path so far, pulled taut where a straight line fits (any-angle, as in Theta*): the leg
       // may start at the waypoint the node's own leg started from, when the straight line from
-      // there crosses every gate in between within its usable part. The funnel pulls the path taut
-      // through the channel, so zigzags between crossing points are not driven and must not be
-      // charged for their corners.
-      // Tried only when the line from there to this crossing point passes the node's own gate part
-      // (a cheap test that the full one, below, implies in all but rare cases).
+      // there crosses every gate in between within its usable part (in_sight). The funnel pulls
+      // the path taut through the channel, so zigzags between crossing points are not driven and
+      // must not be charged for their corners. Tried only when the line from there to the ordinary
+      // crossing point already passes the node's own gate part (cheap, and nearly always true when
+      // the full test is).
       int anchor = top.node;
       const int back = nodes[static_cast<std::size_t>(top.node)].anchor;
       const Node& here_node = nodes[static_cast<std::size_t>(top.node)];
