@@ -597,7 +597,7 @@ class Tightener {
   /// Circles from index `real` on are waypoints (pinches) that the path must pass: never dropped.
   Tightener(Vec2 start, Vec2 goal, std::span<const Circle> circles, std::span<const Portal> portals, int real)
       : start_(start), goal_(goal), circles_(circles), real_(real), grid_(circles), best_gap_(circles.size(), 0),
-        portal_list_(portals), portals_(portals.size()), pinches_(circles.size() - static_cast<std::size_t>(real)) {}
+        portal_list_(portals), pinches_(circles.size() - static_cast<std::size_t>(real)) {}
 
   [[nodiscard]] Circle circle(int index) const {
     if (index == kStartIndex) return {start_, 0.0};
@@ -622,7 +622,7 @@ class Tightener {
   /// finite either way.
   bool tighten(std::vector<Wrapped>& path) {
     // A channel of P portals has at most P + 1 distinct gate ends (consecutive portals share one).
-    const std::size_t most_nodes = 2 * (portals_ + pinches_) + 64;
+    const std::size_t most_nodes = 2 * (portal_list_.size() + pinches_) + 64;
     const std::size_t most_work = 16 * most_nodes;
     std::size_t work = 0;
     for (;;) {
@@ -1108,9 +1108,10 @@ class Tightener {
   };
   std::vector<End> ends_;  // Empty until find_ends().
   std::vector<std::size_t> best_gap_;  // Scratch for insert_entered(): 0 = none.
-  std::span<const Portal> portal_list_;
-  std::size_t portals_ = 0;            // Number of portals, and of pinch waypoints (the circles from real_ on):
-  std::size_t pinches_ = 0;            // they bound the nodes a path needs (see tighten()).
+  std::span<const Portal> portal_list_;  // The channel's portals.
+  // Number of pinch waypoints (the circles from real_ on): with the portals, they bound the nodes a
+  // path needs (see tighten()).
+  std::size_t pinches_ = 0;
 };
 
 void check_finite(Vec2 p, const char* what) {
