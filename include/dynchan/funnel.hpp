@@ -3,6 +3,8 @@
 // the funnel algorithm over circles of Demyen & Buro (2006), with circles of unequal radii.
 #pragma once
 
+#include <cstddef>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -68,6 +70,27 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
 /// input, negative radii or a portal index out of range.
 FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
                        std::span<const Portal> portals);
+
+/// A point the path must pass through where it crosses portal `portal` (an index into the
+/// portals), as it passes a pinch.
+struct PortalWaypoint {
+  std::size_t portal = 0;
+  Vec2 point;
+};
+
+/// The same, through the given waypoints (sorted by portal, at most one per portal): the path is
+/// the shortest one that crosses the portals in order and passes each waypoint at its portal. For
+/// a channel the funnel above gets wrong (see first_uncrossed_portal): a waypoint in the gap of a
+/// portal it missed brings the path back through that portal. Throws as above, and for a waypoint
+/// that is not finite or names a portal out of range or out of order.
+FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
+                       std::span<const Portal> portals, std::span<const PortalWaypoint> through);
+
+/// The first portal that the polyline does not cross, in order: walking along it, the first
+/// portal whose segment between its two circles' centres is not met at or after where the
+/// polyline met the one before (ends included). None when every portal is crossed in order.
+std::optional<std::size_t> first_uncrossed_portal(std::span<const Vec2> polyline, std::span<const Circle> circles,
+                                                  std::span<const Portal> portals);
 
 /// Points along the path at most step_m apart (and at most a quarter turn apart along an arc, so
 /// that the polyline keeps every wrapped circle's centre on its side), including both ends and

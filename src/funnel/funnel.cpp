@@ -15,7 +15,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -139,9 +141,15 @@ class Chain {
   [[nodiscard]] const Node& operator[](std::size_t i) const { return items_[begin_ + i]; }
   [[nodiscard]] const Node& front() const { return items_[begin_]; }
   [[nodiscard]] const Node& back() const { return items_.back(); }
-  void push_back(Node n) { items_.push_back(n); }
+  /// The other end of the portal at which the front item was added (-1: not known).
+  [[nodiscard]] int front_partner() const { return partners_[begin_]; }
+  void push_back(Node n, int partner) {
+    items_.push_back(n);
+    partners_.push_back(partner);
+  }
   void pop_back() {
     items_.pop_back();
+    partners_.pop_back();
     if (empty()) clear();
   }
   void pop_front() {
@@ -150,11 +158,13 @@ class Chain {
   }
   void clear() {
     items_.clear();
+    partners_.clear();
     begin_ = 0;
   }
 
  private:
   std::vector<Node> items_;
+  std::vector<int> partners_;  // Parallel to items_.
   std::size_t begin_ = 0;
 };
 
@@ -198,6 +208,7 @@ class Funnel {
   /// Adds a new portal end on side v.side: tightens that side of the funnel, or, when it crosses
   /// the other side, advances the apex along the other side first.
   void add(Node v) {
+    if (v.circle >= 0) (v.side > 0 ? last_left_ : last_right_) = v;
     if (v == apex_) return;
     Chain& own = v.side > 0 ? left_ : right_;
     Chain& other = v.side > 0 ? right_ : left_;
@@ -224,7 +235,16 @@ class Funnel {
         // A turn that looks the wrong way is a wrap of more than half a turn when the direct
         // tangent would pass u's centre on its wrong side before it ends (a goal on the far side
         // of a circle its radius was clamped to): u stays.
-        if (passes_on_wrong_side(tangent_between(pred, v), circle(u.circle), u.side)) break;
+        // So is it when the direct tangent would leave a pinch backwards, through the portal
+        // whose two circles touch there (u one of them, and the channel coming round it), and
+        // when v is the goal and the direct tangent misses the last portal, which u ends, beyond u.
+        const Tangent direct = tangent_between(pred, v);
+        if (passes_on_wrong_side(direct, circle(u.circle), u.side)) break;
+        if (pred.circle == kStartIndex && leaves_backwards(direct)) break;
+        if (v.circle == kGoalIndex && u == (u.side > 0 ? last_left_ : last_right_) &&
+            misses_last_portal(direct, u.side)) {
+          break;
+        }
       } else {
         const Tangent direct = tangent_between(pred, v);
         const Circle cu = circle(u.circle);
@@ -267,6 +287,7 @@ class Funnel {
         advance_apex(own.front());
         own.pop_front();
       }
+      drop_passed_front(other);
     }
 
     Tangent to_v;  // From the apex to v, when to_v_known (for the apex as it is).
@@ -288,20 +309,94 @@ class Funnel {
         to_v_known = true;
         if (to_v.degenerate) break;
         // For v on the left, crossing means its tangent turns clockwise past o's, and does so
-        // before it ends: with circles v may be reached before the line runs into o.
-        if (v.side * cross(to_o.dir, to_v.dir) >= 0.0) break;
-        // Not reaching o, v's tangent can still pass a circle further along the other chain on
-        // its wrong side (o nearly inside the apex's circle: the short tangent to it says little
-        // about the direction of the chain beyond); the apex advances past o all the same.
-        if (!reaches(to_v, circle(o.circle), o.side) && !passes_later_circle(to_v, other)) break;
+        // before it ends: with circles v may be reached before the line runs into o. Where the
+        // directions mislead, v's tangent still crosses when it passes o's centre on its wrong
+        // side (from an apex on o's circle the two tangents can point nearly opposite ways, and
+        // turn either way by rounding), or when it crosses the line of the portal at which o
+        // joined its chain beyond o (the channel going round o from a start on its circle).
+        const bool misses_o_portal = crosses_beyond(to_v, o.circle, other.front_partner());
+        if (v.side * cross(to_o.dir, to_v.dir) >= 0.0 &&
+            !passes_on_wrong_side(to_v, circle(o.circle), o.side) && !misses_o_portal) {
+          break;
+        }
+        // Not reaching o, v is still not reached before it when its tangent passes a circle
+        // further along the other chain on its wrong side (o nearly inside the apex's circle: the
+        // short tangent to it says little about the direction of the chain beyond), when the apex
+        // sees the portal v ends from its far side (the channel winds round an end of it), when
+        // the tangent misses o's portal beyond o, or when v is the goal (or the pinch a part ends
+        // at) and the line to it misses the last portal beyond its end on o's side (the path
+        // would end with o unpassed).
+        if (!reaches(to_v, circle(o.circle), o.side) && !passes_later_circle(to_v, other) &&
+            !sees_portal_from_behind(to_v.from, v, other.back()) && !misses_o_portal &&
+            !(v.circle == kGoalIndex && misses_last_portal(to_v, o.side))) {
+          break;
+        }
         advance_apex(o);
         other.pop_front();
         to_v_known = false;
       }
       if (v == apex_) return;
     }
-    own.push_back(v);
-    if (own.size() == 1) track_apex_turn(to_v_known ? to_v : tangent_between(apex_, v));
+    own.push_back(v, (v.side > 0 ? last_right_ : last_left_).circle);
+    if (own.size() == 1) track_apex_turn(to_v_known ? to_v : tangent_between(apex_, v), v);
+  }
+
+  /// After the apex moved along the other chain's opposite (see add()), the front of `chain` may
+  /// lie behind the new apex: seen from there, it is no turning point on the way to the next
+  /// circle of the chain (the path would turn the wrong way at it). Such a front is dropped, as
+  /// add() drops a chain's outer end, so that what the next ends are tested against is ahead of
+  /// the apex. (Left in place, a circle the apex had passed answered the crossing test for a
+  /// later end, and the channel's turn round the circles beyond it was lost.)
+  void drop_passed_front(Chain& chain) const {
+    while (chain.size() >= 2) {
+      const Node o = chain.front();
+      const Tangent in = tangent_between(apex_, o);
+      const Tangent out = tangent_between(o, chain[1]);
+      if (!in.degenerate && !out.degenerate && o.side * cross(in.dir, out.dir) > 0.0) break;
+      chain.pop_front();
+    }
+  }
+
+  /// Whether tangent t crosses the line through the centres of a portal's ends beyond the end
+  /// `end`, rather than between the two (`other`: the portal's other end; -1: not known).
+  [[nodiscard]] bool crosses_beyond(const Tangent& t, int end, int other) const {
+    if (end < 0 || other < 0 || end == other) return false;
+    const Vec2 e = circle(end).center;
+    const Vec2 f = circle(other).center;
+    const double a = cross(e - f, t.from - f);
+    const double b = cross(e - f, t.to - f);
+    if (!((a < 0.0 && b > 0.0) || (a > 0.0 && b < 0.0))) return false;  // Does not cross its line.
+    const Vec2 x = t.from + (t.to - t.from) * (a / (a - b));
+    return dot(x - f, e - f) > norm_sq(e - f);
+  }
+
+  /// Whether tangent t misses the last portal added beyond its end on side `side` (+1 left).
+  [[nodiscard]] bool misses_last_portal(const Tangent& t, int side) const {
+    return side > 0 ? crosses_beyond(t, last_left_.circle, last_right_.circle)
+                    : crosses_beyond(t, last_right_.circle, last_left_.circle);
+  }
+
+  /// The funnel starts at a pinch, the touching point of the circles of the portal from l to r
+  /// (centres): paths leave it forwards, to the side the channel goes on to.
+  void start_at_pinch(Vec2 l, Vec2 r) {
+    pinch_portal_ = r - l;
+    from_pinch_ = true;
+  }
+
+  /// Whether tangent t, from the start, leaves a pinch start backwards (see start_at_pinch).
+  [[nodiscard]] bool leaves_backwards(const Tangent& t) const {
+    return from_pinch_ && !t.degenerate && cross(pinch_portal_, t.dir) < 0.0;
+  }
+
+  /// Whether the point p lies on the side of the portal between v and its other end `o` that the
+  /// path leaves it to (the portal's left end on the left of the direction of travel), beyond the
+  /// line through their centres by more than rounding (a pinch on that line is on neither side).
+  /// The goal closes the channel as an end of no portal: never.
+  [[nodiscard]] bool sees_portal_from_behind(Vec2 p, Node v, Node o) const {
+    if (v.circle == kGoalIndex || o.circle == kGoalIndex) return false;
+    const Vec2 l = circle(v.side > 0 ? v.circle : o.circle).center;
+    const Vec2 r = circle(v.side > 0 ? o.circle : v.circle).center;
+    return cross(r - l, p - l) > tol::length_m * norm(r - l);
   }
 
   /// Whether tangent t passes the centre of a circle of `other` after its first on that circle's
@@ -396,7 +491,7 @@ class Funnel {
       // At the apex, the turn tracked over the portals seen from it tells a wrap of more than
       // half a turn (a channel fanning round the apex's circle, its raw turn looking the wrong
       // way) from a wrong-way turn.
-      if (at_apex && past_half_turn(at.side * cross(in.dir, out.dir), out.dir)) turn += 2.0 * std::numbers::pi;
+      if (at_apex && turn < 0.0 && past_half_turn(out.dir, next)) turn += 2.0 * std::numbers::pi;
       if (turn >= -kSweepNoiseRad || turn <= -kBacktrackRad) break;
       committed_.pop_back();
       at_apex = false;
@@ -407,44 +502,75 @@ class Funnel {
     apex_in_known_ = false;
   }
 
-  /// Whether a turn at the apex, leaving in direction `dir` with sine `sin` (towards the apex's
-  /// side, from the direction it arrives in), is one of more than half a turn: it continues the
-  /// turn tracked at the apex on that branch (see continue_wrap, whose choice this is, without
-  /// the angles: the tracked turn was past half a turn already, or it was within its upper half
-  /// and turns on, by less than half a turn, past it).
-  [[nodiscard]] bool past_half_turn(double sin, Vec2 dir) const {
-    if (!apex_turn_known_ || sin >= 0.0) return false;
-    return apex_past_half_ || (apex_turn_upper_ && apex_.side * cross(apex_out_dir_, dir) > 0.0);
+  /// The turn at the apex (rad, towards its side, from the tangent arriving at it) to a tangent
+  /// leaving it in direction `dir` towards `to`, continuing the turn tracked over the ends seen
+  /// from it (requires apex_turn_known_). The step from the last tracked tangent is taken on the
+  /// branch nearest the step between the directions from the apex's centre to the two ends'
+  /// centres: those turn by less than half a turn from one portal of a fan to the next (each is
+  /// a triangle's angle), while the tangents to an end near the apex's circle (a goal its radius
+  /// was clamped to) swing by up to a quarter turn more, so that their step alone can look like
+  /// one back rather than on.
+  [[nodiscard]] double tracked_turn(Vec2 dir, Node to) const {
+    constexpr double kPi = std::numbers::pi;
+    double step = std::atan2(apex_.side * cross(apex_out_dir_, dir), dot(apex_out_dir_, dir));
+    const Vec2 ref = circle(to.circle).center - circle(apex_.circle).center;
+    if (norm_sq(ref) > 0.0 && norm_sq(apex_out_ref_) > 0.0) {
+      const double by_centres = std::atan2(apex_.side * cross(apex_out_ref_, ref), dot(apex_out_ref_, ref));
+      if (step - by_centres > kPi) {
+        step -= 2.0 * kPi;
+      } else if (by_centres - step > kPi) {
+        step += 2.0 * kPi;
+      }
+    }
+    return apex_turn_rad_ + step;
   }
 
-  /// Follows the turn at the apex towards the tangent `out` to a new end seen directly from it
+  /// Whether the turn at the apex towards `to`, leaving in direction `dir`, is one of more than half
+  /// a turn, as tracked over the portals seen from the apex (see tracked_turn).
+  [[nodiscard]] bool past_half_turn(Vec2 dir, Node to) const {
+    return apex_turn_known_ && tracked_turn(dir, to) > std::numbers::pi;
+  }
+
+  /// Follows the turn at the apex towards the tangent `out` to a new end v seen directly from it
   /// (the first of its chain): portals that fan round the apex turn the tangent out of it step by
   /// step, and so the turn is known past half a turn.
-  void track_apex_turn(const Tangent& out) {
+  void track_apex_turn(const Tangent& out, Node v) {
     if (committed_.size() < 2) return;
     if (!apex_in_known_) {
       apex_in_ = tangent_between(committed_[committed_.size() - 2], apex_);
       apex_in_known_ = true;
     }
     if (apex_in_.degenerate || out.degenerate) return;
-    const double sin = apex_.side * cross(apex_in_.dir, out.dir);
-    apex_past_half_ = past_half_turn(sin, out.dir);
-    apex_turn_upper_ = sin >= 0.0;
+    if (apex_turn_known_) {
+      apex_turn_rad_ = tracked_turn(out.dir, v);
+    } else {
+      // The first end seen: a turn looking the wrong way by more than advance_apex() takes back
+      // is a wrap of more than half a turn (a start on the apex's circle, the channel fanning
+      // round it from there), as advance_apex() reads it.
+      const double raw = raw_turn(apex_in_, out, apex_.side);
+      apex_turn_rad_ = raw <= -kBacktrackRad ? raw + 2.0 * std::numbers::pi : raw;
+    }
     apex_out_dir_ = out.dir;
+    apex_out_ref_ = circle(v.circle).center - circle(apex_.circle).center;
     apex_turn_known_ = true;
   }
 
   Vec2 start_;
   Vec2 goal_;
   std::span<const Circle> circles_;
+  Node last_left_{-1, 1};    // The ends of the last portal added (circle -1: none yet).
+  Node last_right_{-1, -1};
+  bool from_pinch_ = false;  // See start_at_pinch().
+  Vec2 pinch_portal_;        // From the left to the right centre of the pinch's portal.
   Node apex_{kStartIndex, 1};
   std::vector<Node> committed_{Node{kStartIndex, 1}};  // The path so far: start, ..., apex.
-  // The turn at the apex towards the last end seen directly from it, when known: past half a
-  // turn, in its upper half (sine >= 0), and the direction it leaves in.
+  // The turn at the apex towards the last end seen directly from it, when known (rad, see
+  // tracked_turn), the direction the tangent to that end leaves in, and the direction from the
+  // apex's centre to that end's.
   bool apex_turn_known_ = false;
-  bool apex_past_half_ = false;
-  bool apex_turn_upper_ = false;
+  double apex_turn_rad_ = 0.0;
   Vec2 apex_out_dir_;
+  Vec2 apex_out_ref_;
   Tangent apex_in_;  // The tangent arriving at the apex, when apex_in_known_.
   bool apex_in_known_ = false;
   Chain left_;
@@ -625,13 +751,34 @@ class Tightener {
     const std::size_t most_nodes = 2 * (portal_list_.size() + pinches_) + 64;
     const std::size_t most_work = 16 * most_nodes;
     std::size_t work = 0;
+    // A big circle between two smaller same-side ones it overlaps, each of which the path enters
+    // when the other is wrapped, has the rule "drop the smaller neighbour instead" drop them in
+    // turn, pass after pass: when a pass begins with a path seen before, the rule is off from
+    // then on, and the big circle goes.
+    bool or_its_neighbour = true;
+    std::vector<std::uint64_t> seen;
     for (;;) {
-      drop_wrong_way(path);
+      drop_wrong_way(path, or_its_neighbour);
       for (Wrapped& w : path) w.fresh = false;
+      if (or_its_neighbour) {
+        const std::uint64_t h = signature(path);
+        if (std::find(seen.begin(), seen.end(), h) != seen.end()) or_its_neighbour = false;
+        seen.push_back(h);
+      }
       work += path.size();
       if (path.size() > most_nodes || work > most_work) return false;
       if (!insert_entered(path)) return true;
     }
+  }
+
+  /// A hash of the circles of the path and their sides (FNV-1a).
+  [[nodiscard]] static std::uint64_t signature(const std::vector<Wrapped>& path) {
+    std::uint64_t h = 14695981039346656037ULL;
+    for (const Wrapped& w : path) {
+      h = (h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(w.node.circle))) * 1099511628211ULL;
+      h = (h ^ static_cast<std::uint64_t>(w.node.side > 0 ? 1 : 2)) * 1099511628211ULL;
+    }
+    return h;
   }
 
   /// The pieces of the path: on every circle but the first and last, the arc from where the
@@ -702,8 +849,10 @@ class Tightener {
   }
 
   /// Drops the circles the path turns around the wrong way, and a circle that a same-side
-  /// neighbour contains (it adds nothing), until there are none.
-  void drop_wrong_way(std::vector<Wrapped>& path) const {
+  /// neighbour contains (it adds nothing), until there are none. With `or_its_neighbour`, a
+  /// circle that turns the wrong way because of a smaller same-side neighbour it overlaps has the
+  /// neighbour dropped instead (see below).
+  void drop_wrong_way(std::vector<Wrapped>& path, bool or_its_neighbour) const {
     std::size_t i = 1;
     while (i + 1 < path.size()) {
       std::size_t drop = 0;  // 0: keep.
@@ -730,6 +879,7 @@ class Tightener {
         // out of it where the path runs); dropping the smaller one would have it entered, and
         // inserted, once more.
         for (const std::size_t j : {i - 1, i + 1}) {
+          if (!or_its_neighbour) break;
           if (j == 0 || j + 1 >= path.size() || pinned(path[j]) || path[j].fresh ||
               path[j].node.side != path[i].node.side) {
             continue;
@@ -1462,6 +1612,11 @@ namespace {
 std::vector<Node> funnel_nodes(Vec2 from, Vec2 to, std::span<const Circle> circles, std::span<const Portal> portals,
                                int from_index, int to_index) {
   Funnel funnel(from, to, circles);
+  // After a pinch, the first portal is the pinch's own.
+  if (from_index != kStartIndex && !portals.empty()) {
+    funnel.start_at_pinch(circles[static_cast<std::size_t>(portals.front().left)].center,
+                          circles[static_cast<std::size_t>(portals.front().right)].center);
+  }
   int last_left = -1;
   int last_right = -1;
   for (const Portal& p : portals) {
@@ -1523,7 +1678,20 @@ void append_part(std::vector<Wrapped>& path, const std::vector<Node>& part, std:
 
 FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
                        std::span<const Portal> portals) {
+  return funnel_path(start, goal, circles, portals, {});
+}
+
+FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
+                       std::span<const Portal> portals, std::span<const PortalWaypoint> through) {
   check_inputs(start, goal, circles, portals, /*allow_negative_radius=*/false);
+  for (std::size_t i = 0; i < through.size(); ++i) {
+    check_finite(through[i].point, "waypoint");
+    if (through[i].portal >= portals.size() || (i > 0 && through[i].portal <= through[i - 1].portal)) {
+      throw std::invalid_argument("funnel: waypoint " + std::to_string(i) + " names portal " +
+                                  std::to_string(through[i].portal) + " (out of range or out of order)");
+    }
+  }
+  std::size_t next_waypoint = 0;
   // A portal whose two circles touch leaves one way through: the touching point, a pinch. The
   // path passes every pinch, so the funnel runs from pinch to pinch (each a radius-0 waypoint
   // appended to the circles, that the tightener keeps). Without this the funnel would have to
@@ -1539,8 +1707,13 @@ FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
     const Circle& r = circles[static_cast<std::size_t>(portals[k].right)];
     const double len = distance(l.center, r.center);
     const double sum = l.radius + r.radius;
-    if (!(len > tol::length_m) || !(sum > 0.0) || sum < len * (1.0 - kPinchRelative)) continue;
-    const Vec2 pinch = l.center + (r.center - l.center) * std::min(1.0, l.radius / sum);
+    Vec2 pinch;
+    if (next_waypoint < through.size() && through[next_waypoint].portal == k) {
+      pinch = through[next_waypoint++].point;  // A waypoint is passed as a pinch is.
+    } else {
+      if (!(len > tol::length_m) || !(sum > 0.0) || sum < len * (1.0 - kPinchRelative)) continue;
+      pinch = l.center + (r.center - l.center) * std::min(1.0, l.radius / sum);
+    }
     if (distance(pinch, from) <= tol::length_m) continue;  // The same pinch again (a repeated portal).
     const int index = static_cast<int>(all.size());
     all.push_back({pinch, 0.0});
@@ -1560,6 +1733,38 @@ FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
   FunnelPath out = tightener.emit(path);
   out.settled = settled;
   return out;
+}
+
+std::optional<std::size_t> first_uncrossed_portal(std::span<const Vec2> polyline, std::span<const Circle> circles,
+                                                  std::span<const Portal> portals) {
+  // Where segment [p, q] meets segment [a, b] (ends included), as a fraction along [p, q].
+  const auto meets = [](Vec2 p, Vec2 q, Vec2 a, Vec2 b) -> std::optional<double> {
+    const double d1 = cross(b - a, p - a);
+    const double d2 = cross(b - a, q - a);
+    const double d3 = cross(q - p, a - p);
+    const double d4 = cross(q - p, b - p);
+    const auto straddles = [](double u, double v) { return (u <= 0.0 && v >= 0.0) || (u >= 0.0 && v <= 0.0); };
+    if (!straddles(d1, d2) || !straddles(d3, d4) || (d1 == 0.0 && d2 == 0.0)) return std::nullopt;
+    const double s = d1 / (d1 - d2);
+    return std::isfinite(s) ? s : 0.0;
+  };
+  std::size_t segment = 0;  // The polyline's segment where the portal before was met,
+  double at = 0.0;          // and how far along it.
+  for (std::size_t k = 0; k < portals.size(); ++k) {
+    const Vec2 a = circles[static_cast<std::size_t>(portals[k].left)].center;
+    const Vec2 b = circles[static_cast<std::size_t>(portals[k].right)].center;
+    bool found = false;
+    for (std::size_t i = segment; i + 1 < polyline.size() && !found; ++i) {
+      const std::optional<double> s = meets(polyline[i], polyline[i + 1], a, b);
+      if (s && (i > segment || *s >= at)) {
+        segment = i;
+        at = *s;
+        found = true;
+      }
+    }
+    if (!found) return k;
+  }
+  return std::nullopt;
 }
 
 std::vector<Vec2> sample_path(const FunnelPath& path, double step_m) {

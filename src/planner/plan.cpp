@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -29,6 +30,10 @@ std::string_view to_string(PlanStatus status) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// Most waypoints plan() adds to bring the funnel's path back through gates it missed (see
+/// ChannelPlanner::plan); one has always been enough so far.
+constexpr std::size_t kMaxFunnelWaypoints = 8;
 
 double micros_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
@@ -271,19 +276,51 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     result.timing.funnel_us = micros_since(t_funnel);
     result.timing.total_us = micros_since(t_start);
   };
-  if (!result.funnel.settled) {  // a degenerate channel the funnel gave up on: no path it can vouch for
-    no_path_after_funnel("the funnel did not settle on a path through the channel's " + std::to_string(portals.size()) +
-                         " gates within its work bound");
-    return;
+  // Checks the funnel's path and samples it; false (no_path set) when there is none to return.
+  const auto sample = [&] {
+    if (!result.funnel.settled) {  // a degenerate channel the funnel gave up on: no path it can vouch for
+      no_path_after_funnel("the funnel did not settle on a path through the channel's " + std::to_string(portals.size()) +
+                           " gates within its work bound");
+      return false;
+    }
+    double samples = 1.0;
+    for (const PathPiece& p : result.funnel.pieces) samples += std::ceil(p.length() / config.sample_step_m) + 1.0;
+    if (!(samples <= kMaxPathSamples)) {  // a path of a million kilometres: too many points to return
+      no_path_after_funnel("the path is " + std::to_string(result.funnel.length_m) + " m long: more than 1e6 points at "
+                           "sample_step_m = " + std::to_string(config.sample_step_m) + " m (raise sample_step_m)");
+      return false;
+    }
+    result.path.points = sample_path(result.funnel, config.sample_step_m);
+    return true;
+  };
+  if (!sample()) return;
+  // The funnel's path must cross every gate of the channel in order. In rare channels (about one
+  // random crowd in 100,000, where it winds round a circle the start or goal is on, or by more
+  // than half a turn) the funnel's local tests miss a gate: the path is then planned again through
+  // a waypoint in the middle of the free gap of each gate it missed, and a channel it still
+  // cannot follow gets no path rather than one through a closed gate.
+  std::vector<PortalWaypoint> through;
+  for (std::optional<std::size_t> missed = first_uncrossed_portal(result.path.points, result.circles, portals);
+       missed; missed = first_uncrossed_portal(result.path.points, result.circles, portals)) {
+    const std::size_t k = *missed;
+    if (through.size() >= kMaxFunnelWaypoints ||
+        std::any_of(through.begin(), through.end(), [&](const PortalWaypoint& w) { return w.portal == k; })) {
+      const GateCrossing& g = result.gates[k];
+      no_path_after_funnel("the funnel's path misses gate " + std::to_string(g.a.value) + "-" +
+                           std::to_string(g.b.value) + " (" + std::to_string(k + 1) + " of " +
+                           std::to_string(portals.size()) + ") of the channel");
+      return;
+    }
+    const Circle& l = result.circles[static_cast<std::size_t>(portals[k].left)];
+    const Circle& r = result.circles[static_cast<std::size_t>(portals[k].right)];
+    const double len = distance(l.center, r.center);
+    const double from_left = len > 0.0 ? std::clamp(0.5 * (len + l.radius - r.radius), 0.0, len) / len : 0.5;
+    through.insert(std::upper_bound(through.begin(), through.end(), k,
+                                    [](std::size_t x, const PortalWaypoint& w) { return x < w.portal; }),
+                   PortalWaypoint{k, l.center + (r.center - l.center) * from_left});
+    result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals, through);
+    if (!sample()) return;
   }
-  double samples = 1.0;
-  for (const PathPiece& p : result.funnel.pieces) samples += std::ceil(p.length() / config.sample_step_m) + 1.0;
-  if (!(samples <= kMaxPathSamples)) {  // a path of a million kilometres: too many points to return
-    no_path_after_funnel("the path is " + std::to_string(result.funnel.length_m) + " m long: more than 1e6 points at "
-                         "sample_step_m = " + std::to_string(config.sample_step_m) + " m (raise sample_step_m)");
-    return;
-  }
-  result.path.points = sample_path(result.funnel, config.sample_step_m);
   result.path.times_s = time_stamps(problem.profile, result.path.points, scene.robot.speed_mps, problem.heading);
   result.path.length_m = result.funnel.length_m;
   result.path.duration_s = result.path.times_s.empty() ? 0.0 : result.path.times_s.back();

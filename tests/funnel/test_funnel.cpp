@@ -695,6 +695,49 @@ TEST(FunnelPath, RejectsBadInput) {
   EXPECT_THROW(sample_path(path, 1e-12), std::invalid_argument);
 }
 
+TEST(FunnelPath, PassesThroughWaypointsAtTheirPortals) {
+  // Three gates across a straight corridor: the shortest path runs along y = 0; a waypoint at
+  // (4, 0.6) in the middle gate's gap bends it through that point, and it still keeps its circles.
+  const std::vector<Circle> circles{{{2, 1}, 0.3}, {{2, -1}, 0.3}, {{4, 1}, 0.3},
+                                    {{4, -1}, 0.3}, {{6, 1}, 0.3}, {{6, -1}, 0.3}};
+  const std::vector<Portal> portals{{0, 1}, {2, 3}, {4, 5}};
+  const Vec2 start{0, 0};
+  const Vec2 goal{8, 0};
+  const FunnelPath straight = funnel_path(start, goal, circles, portals);
+  EXPECT_NEAR(straight.length_m, 8.0, 1e-12);
+  const std::vector<PortalWaypoint> through{{1, {4, 0.6}}};
+  const FunnelPath bent = funnel_path(start, goal, circles, portals, through);
+  EXPECT_NEAR(bent.length_m, 2.0 * std::hypot(4.0, 0.6), 1e-9) << describe(bent);
+  bool passes = false;
+  for (const PathPiece& p : bent.pieces) passes = passes || distance(p.to, {4, 0.6}) < 1e-12;
+  EXPECT_TRUE(passes) << describe(bent);
+  EXPECT_THROW(funnel_path(start, goal, circles, portals, std::vector<PortalWaypoint>{{3, {4, 0}}}),
+               std::invalid_argument);
+  EXPECT_THROW(funnel_path(start, goal, circles, portals, std::vector<PortalWaypoint>{{2, {6, 0}}, {1, {4, 0}}}),
+               std::invalid_argument);
+  EXPECT_THROW(funnel_path(start, goal, circles, portals, std::vector<PortalWaypoint>{{1, {std::nan(""), 0}}}),
+               std::invalid_argument);
+}
+
+TEST(FirstUncrossedPortal, FindsTheFirstPortalAPolylineMissesInOrder) {
+  const std::vector<Circle> circles{{{2, 1}, 0.3}, {{2, -1}, 0.3}, {{4, 1}, 0.3},
+                                    {{4, -1}, 0.3}, {{6, 1}, 0.3}, {{6, -1}, 0.3}};
+  const std::vector<Portal> portals{{0, 1}, {2, 3}, {4, 5}};
+  const std::vector<Vec2> straight{{0, 0}, {3, 0}, {8, 0}};
+  EXPECT_EQ(first_uncrossed_portal(straight, circles, portals), std::nullopt);
+  // Round the middle gate's upper end: crosses its line beyond (4, 1), not the gate.
+  const std::vector<Vec2> around{{0, 0}, {3, 0}, {3.5, 2}, {4.5, 2}, {5, 0}, {8, 0}};
+  EXPECT_EQ(first_uncrossed_portal(around, circles, portals), std::optional<std::size_t>{1});
+  // Through an end point counts (a path through a pinch at an anchor).
+  const std::vector<Vec2> via_end{{0, 0}, {4, 1}, {8, 0}};
+  EXPECT_EQ(first_uncrossed_portal(via_end, circles, portals), std::nullopt);
+  // The last gate crossed first (round the others above and back west through it), then the
+  // others, then not again: the last is missed.
+  const std::vector<Vec2> back{{0, 0}, {0, 3}, {7, 3}, {7, 0}, {5, 0}, {5, -3}, {1, -3}, {1, 0}, {4.5, 0}, {4.5, 3}, {8, 3}};
+  EXPECT_EQ(first_uncrossed_portal(back, circles, portals), std::optional<std::size_t>{2});
+  EXPECT_EQ(first_uncrossed_portal(straight, circles, {}), std::nullopt);
+}
+
 TEST(SamplePath, KeepsSamplesOfAnArcWithinAQuarterTurnOfEachOther) {
   // An arc of 1.8 turns clockwise round a circle of radius 1 cm, far shorter than the step: one
   // chord from end to end would pass the centre on the wrong side.
@@ -1502,6 +1545,151 @@ TEST(FunnelPath, KeepsEveryPropertyOnTheRandomChannelThatOnceLooped) {
   for (const PathPiece& p : path.pieces) {
     EXPECT_LT(std::abs(p.sweep_rad), kPi) << "a U-turn round circle " << p.circle << "\n" << describe(path);
   }
+}
+
+TEST(FunnelPath, GoesRoundAGateEndWhenTheApexSeesItsPortalFromBehind) {
+  // Seed 777 case 12961 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000 (circles as plan()
+  // passes them, numbered by first use): the channel winds round circle 1, whose circle touches 2's,
+  // so that the second portal {2, 1} is a pinch seen from its far side from the start. Its left end
+  // 2 looked reachable before 1 (its tangent ends just short of 1), and the path went straight to
+  // the pinch, missing the first gate.
+  const Vec2 start{0.0, 4.4721359549995796};
+  const Vec2 goal{8.9442719099991592, 4.4721359549995796};
+  const std::vector<Circle> circles{
+      {{0.0, 8.9442719099991592}, 0.0},
+      {{1.1470804026707362, 6.8329187648991967}, 0.099292234722652237},
+      {{1.2941734021518023, 6.7085783661084539}, 0.093313282508235673},
+      {{0.0, 0.0}, 0.0},
+      {{2.0734032116712182, 0.73944624536965353}, 0.97220280931057912},
+      {{3.833356633157385, 1.9488978059100623}, 1.1632618059650977},
+      {{8.9442719099991592, 0.0}, 0.0},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}, {2, 4}, {5, 4}, {5, 6}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, WrapsTheCircleTheStartIsOnWhenTheTangentsPointOppositeWays) {
+  // Seed 207 case 5681 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000: the start lies on
+  // circle 1 (its radius clamped to it) and the channel goes round 1 first. From the start, the
+  // tangent round 1 and the tangent to the next left end 2 point almost exactly opposite ways, and
+  // rounding said that 2 did not cross 1: the path went straight to 2 through a closed gate.
+  const Vec2 start{0.0, 2.7735009811261455};
+  const Vec2 goal{5.547001962252291, 2.7735009811261455};
+  const std::vector<Circle> circles{
+      {{0.0, 5.547001962252291}, 0.0},
+      {{0.30494255435859208, 3.8085886663457234}, 1.0790720446531672},
+      {{3.8229979033154202, 3.1438395176081557}, 1.4358721329189514},
+      {{0.5644672401248787, 0.98042961963521247}, 1.2290088898464837},
+      {{5.547001962252291, 0.0}, 0.0},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}, {2, 4}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, WrapsTheCircleTheStartIsOnByMoreThanHalfATurnFirst) {
+  // Seed 210 case 6161 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000: the start lies on
+  // circle 1, which the channel goes round by about 280 degrees before leaving for circle 3. The turn
+  // to the first end seen from 1 already looked the wrong way by more than a quarter turn; tracked
+  // from there, the turn seemed to be a small wrong-way one, circle 1 was taken back off the path,
+  // and the path missed the first gate.
+  const Vec2 start{0.0, 2.7735009811261455};
+  const Vec2 goal{5.547001962252291, 2.7735009811261455};
+  const std::vector<Circle> circles{
+      {{0.0, 5.547001962252291}, 0.0},
+      {{0.63691599150082012, 3.7504545236773259}, 1.166233340516714},
+      {{2.8638480403898723, 5.2524268353420913}, 1.4497510859253517},
+      {{2.3670080762239101, 0.64810988686434334}, 2.2295983504328065},
+      {{0.0, 0.0}, 0.0},
+      {{5.547001962252291, 0.0}, 0.0},
+      {{5.2292635659437856, 3.0259982926389193}, 0.40584797746185647},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {3, 1}, {3, 4}, {3, 5}, {6, 5}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, DoesNotLeaveTheCircleTheStartIsOnBeforeCrossingItsGate) {
+  // Seed 333 case 4162 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000: the start lies on
+  // right circle 1, and the first gate {0, 1} runs north of it. The tangent to the next left end 2
+  // leaves 1 just behind its centre and crosses the line of that gate beyond 1: the path must go
+  // round 1 first.
+  const Vec2 start{0.0, 3.3709993123162105};
+  const Vec2 goal{6.7419986246324211, 3.3709993123162105};
+  const std::vector<Circle> circles{
+      {{0.0, 6.7419986246324211}, 0.0},
+      {{0.15571804283418467, 4.5870740035797661}, 1.2260039818841784},
+      {{3.6010010559163907, 4.2871615918497703}, 1.8443843282508694},
+      {{0.0, 0.0}, 0.0},
+      {{6.7419986246324211, 0.0}, 0.0},
+      {{6.367430885397483, 3.559120009670329}, 0.41915437257479776},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}, {2, 4}, {5, 4}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, SettlesWhereABigCircleOverlapsTwoSmallerSameSideNeighbours) {
+  // Seed 5 case 15308 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000: left circles 0, 3 and
+  // 5 overlap, 3 the biggest. The tightener dropped 0 for 3 and then 5 for 3, each time entering
+  // the one dropped: it cycled until its work bound and plan() returned no_path.
+  const Vec2 start{0.0, 10.522085616183025};
+  const Vec2 goal{21.04417123236605, 10.522085616183025};
+  const std::vector<Circle> circles{
+      {{1.12404661106416, 17.246502251351703}, 2.126169745628304},
+      {{1.7917201328996812, 4.2536541212523744}, 1.4710036085479121},
+      {{2.3081270434439625, 13.61328707987864}, 1.2880535448144983},
+      {{2.2444064738318423, 19.135081112988583}, 2.1564987610965884},
+      {{7.0748061567003582, 20.1395458275097}, 1.6012508117979811},
+      {{4.4237667565503873, 20.611525713091027}, 1.0914754857563911},
+      {{-8, 28.611525713091027}, 0.0},
+      {{29.04417123236605, 28.611525713091027}, 0.0},
+      {{18.283980238898199, 20.08989572473633}, 1.3698462752379021},
+      {{16.727859466338064, 14.161212817981045}, 2.0242111132821514},
+  };
+  const std::vector<Portal> portals{{0, 1}, {0, 2}, {3, 2}, {3, 4}, {5, 4}, {6, 4}, {7, 4}, {7, 8}, {7, 9}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, KeepsAWrapOfMoreThanHalfATurnRoundACircleTheGoalIsOn) {
+  // Seed 100 case 8089 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000: the channel fans
+  // round right circle 7 by about 290 degrees to the goal, which lies on that circle (its radius
+  // clamped to it). The tangent to the goal turned more than half a turn past the last one tracked,
+  // and so looked like a step back: circle 7 was taken off the path, which then missed 4 gates.
+  const Vec2 start{0.0, 7.745966692414834};
+  const Vec2 goal{15.491933384829668, 7.745966692414834};
+  const std::vector<Circle> circles{
+      {{0.35802925366557309, 10.88386332773911}, 1.9281387627016764},
+      {{0.0, 0.0}, 0.0},
+      {{0.48958518169125381, 1.6397651145109668}, 1.4032939509355815},
+      {{8.6223177018278445, 4.8652516623532147}, 1.8320953969747646},
+      {{13.487899049826922, 1.5259084302153421}, 1.3781193676411487},
+      {{14.4533635529646, 4.5982832159119837}, 1.6842460281247411},
+      {{15.491933384829668, 0.0}, 0.0},
+      {{14.89361532027754, 9.4432411526291808}, 1.7996458261739465},
+      {{11.277040859341792, 6.9351531914848472}, 1.6267216557096826},
+      {{7.4317235419768695, 11.675965464409792}, 1.707485604630969},
+      {{15.491933384829668, 15.491933384829668}, 0.0},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {3, 1}, {3, 4}, {5, 4}, {5, 6}, {5, 7}, {8, 7}, {9, 7}, {10, 7}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
+}
+
+TEST(FunnelPath, LeavesAPinchForwardsRoundTheCircleTheChannelGoesOnRound) {
+  // Seed 205 case 11929 of PlanProperties.PathsRun* at DYNCHAN_TEST_COUNT=20000: circles 2 and 4
+  // touch at the pinch of portal {2, 4}; from there the channel goes round 4 by more than half a
+  // turn. The turn at 4 looked the wrong way and the tangent from the pinch to the next right end
+  // ran back through the pinch's portal: 4 was dropped and the path missed the gates round it.
+  const Vec2 start{0.0, 7.745966692414834};
+  const Vec2 goal{15.491933384829668, 7.745966692414834};
+  const std::vector<Circle> circles{
+      {{0.0, 15.491933384829668}, 0.0},
+      {{0.5138052967389205, 10.332420475404788}, 1.9429842097719301},
+      {{5.774148709627914, 13.485752141923081}, 0.86939688018139849},
+      {{5.0486304493673266, 10.422890568867009}, 1.7500704452752809},
+      {{7.2245383262617624, 14.891793042584668}, 1.1506479347602225},
+      {{15.491933384829668, 15.491933384829668}, 0.0},
+      {{12.244537180061162, 2.5736948589974866}, 1.8056659169045124},
+  };
+  const std::vector<Portal> portals{{0, 1}, {2, 1}, {2, 3}, {2, 4}, {0, 4}, {5, 4}, {5, 3}, {5, 6}};
+  expect_consistent_planner_properties(start, goal, circles, portals);
 }
 
 TEST(FunnelPath, EqualsTheBruteForceShortestPathInClosedRandomCorridors) {

@@ -115,16 +115,36 @@ TEST(PlanProperties, PathsRunStartToGoalThroughTheGatesInOrderAndKeepTheirCircle
 // Cases of the test above that failed at DYNCHAN_TEST_COUNT=3000 or 20000 (issue #2): overlapping
 // left and right circles of different gates, a wrap of more than half a turn round nearly
 // concentric circles, a gate end's circle closing another gate's gap out of order, a circle just
-// behind the start, a circle just inserted dropped for a bigger one. The funnel tests keep the
-// circles and gates of each (tests/funnel/test_funnel.cpp), which stay regressions if the search
-// comes to choose other channels for these crowds.
+// behind the start, a circle just inserted dropped for a bigger one; and later a chain
+// circle left behind the apex, portals seen from behind, wraps of more than half a turn round the
+// circle the start or the goal is on, a pinch left backwards, a goal reached with a gate end
+// unpassed, a tightener cycling between two neighbours of a big circle; seeds 241, 242, 259 and
+// 302 are planned again through a waypoint in the gate the funnel missed. The funnel tests keep the
+// circles and gates of most (tests/funnel/test_funnel.cpp), which stay regressions if the search
+// comes to choose other channels for these crowds. Seed 3 case 17417 and seed 203 case 3705 broke
+// only under a first version of one of those fixes (the goal taken for a portal end).
 TEST(PlanProperties, KeepTheirPropertiesOnCrowdsThatOnceBrokeThem) {
   const std::vector<std::pair<std::uint64_t, std::vector<int>>> known{
       {20190520, {1046, 2885, 3539, 4277, 10094, 13379, 14182, 14255}},
+      {0, {12381}},
       {1, {1639, 2255}},
-      {3, {2489, 2801}},
+      {3, {2489, 2801, 17417}},
+      {5, {15308}},
       {42, {904, 1825, 2344, 2429, 5687, 13109}},
       {99, {2192}},
+      {100, {8089}},
+      {203, {3705}},
+      {205, {11929}},
+      {207, {5681}},
+      {210, {6161}},
+      {229, {14882}},
+      {234, {3207, 8121}},
+      {241, {2110}},
+      {242, {7880}},
+      {259, {17603}},
+      {302, {7366}},
+      {333, {4162, 16885}},
+      {777, {12961}},
   };
   int planned = 0;
   for (const auto& [seed, cases] : known) {
