@@ -195,9 +195,49 @@ inline Scene hostile_scene(std::uint64_t seed, std::uint64_t index) {
   return s;
 }
 
+/// The first gate of r's channel that its path does not cross in order (walking along the path
+/// from where it crossed the gate before: the segment between the gate's two ends, ends
+/// included), or -1 when it crosses them all. Written here, not taken from the library, so that
+/// the check does not rest on the code it checks.
+inline long first_gate_missed(const PlanResult& r) {
+  const auto position = [&](PedId id) {
+    for (const ChannelVertex& v : r.vertices) {
+      if (v.id == id) return v.position;
+    }
+    return Vec2{std::nan(""), std::nan("")};
+  };
+  const auto straddle = [](double u, double v) { return (u <= 0.0 && v >= 0.0) || (u >= 0.0 && v <= 0.0); };
+  const std::vector<Vec2>& pts = r.path.points;
+  std::size_t seg = 0;
+  double at = 0.0;
+  for (std::size_t k = 0; k < r.gates.size(); ++k) {
+    const Vec2 a = position(r.gates[k].a);
+    const Vec2 b = position(r.gates[k].b);
+    bool found = false;
+    for (std::size_t i = seg; i + 1 < pts.size() && !found; ++i) {
+      const Vec2 p = pts[i];
+      const Vec2 q = pts[i + 1];
+      const double d1 = cross(b - a, p - a);
+      const double d2 = cross(b - a, q - a);
+      if (!straddle(d1, d2) || !straddle(cross(q - p, a - p), cross(q - p, b - p)) || (d1 == 0.0 && d2 == 0.0)) {
+        continue;
+      }
+      const double s = std::isfinite(d1 / (d1 - d2)) ? d1 / (d1 - d2) : 0.0;
+      if (i > seg || s >= at) {
+        seg = i;
+        at = s;
+        found = true;
+      }
+    }
+    if (!found) return static_cast<long>(k);
+  }
+  return -1;
+}
+
 /// What is wrong with `r` as an answer to `scene`; empty when nothing is: the status is ok or
 /// no_path, no_path has a reason, every number in the result is finite (a feasible interval may
-/// end at +infinity), and an ok path has matching points and non-decreasing times.
+/// end at +infinity), and an ok path has matching points and non-decreasing times and crosses
+/// every gate of its channel, in order.
 inline std::string check_result(const PlanResult& r) {
   std::ostringstream bad;
   const auto fin = [&](double x, const char* what, std::size_t i) {
@@ -250,6 +290,7 @@ inline std::string check_result(const PlanResult& r) {
     if (r.path.points.size() < 2) bad << "ok with fewer than two path points; ";
     if (r.path.points.size() != r.path.times_s.size()) bad << "path points and times differ in number; ";
     if (r.gates.size() + 1 != r.channel.size()) bad << "gates and channel faces do not match; ";
+    if (const long k = first_gate_missed(r); k >= 0) bad << "the path misses gate " << k << " of the channel; ";
   }
   return bad.str();
 }
