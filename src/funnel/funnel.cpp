@@ -138,18 +138,14 @@ class Chain {
  public:
   [[nodiscard]] bool empty() const { return begin_ == items_.size(); }
   [[nodiscard]] std::size_t size() const { return items_.size() - begin_; }
-  [[nodiscard]] const Node& operator[](std::size_t i) const { return items_[begin_ + i]; }
-  [[nodiscard]] const Node& front() const { return items_[begin_]; }
-  [[nodiscard]] const Node& back() const { return items_.back(); }
+  [[nodiscard]] const Node& operator[](std::size_t i) const { return items_[begin_ + i].node; }
+  [[nodiscard]] const Node& front() const { return items_[begin_].node; }
+  [[nodiscard]] const Node& back() const { return items_.back().node; }
   /// The other end of the portal at which the front item was added (-1: not known).
-  [[nodiscard]] int front_partner() const { return partners_[begin_]; }
-  void push_back(Node n, int partner) {
-    items_.push_back(n);
-    partners_.push_back(partner);
-  }
+  [[nodiscard]] int front_partner() const { return items_[begin_].partner; }
+  void push_back(Node n, int partner) { items_.push_back({n, partner}); }
   void pop_back() {
     items_.pop_back();
-    partners_.pop_back();
     if (empty()) clear();
   }
   void pop_front() {
@@ -158,13 +154,15 @@ class Chain {
   }
   void clear() {
     items_.clear();
-    partners_.clear();
     begin_ = 0;
   }
 
  private:
-  std::vector<Node> items_;
-  std::vector<int> partners_;  // Parallel to items_.
+  struct Item {
+    Node node;
+    int partner;
+  };
+  std::vector<Item> items_;
   std::size_t begin_ = 0;
 };
 
@@ -756,11 +754,11 @@ class Tightener {
     // turn, pass after pass: when a pass begins with a path seen before, the rule is off from
     // then on, and the big circle goes.
     bool or_its_neighbour = true;
-    std::vector<std::uint64_t> seen;
-    for (;;) {
+    std::vector<std::uint64_t> seen;  // From the third pass on (most paths settle in one or two).
+    for (int pass = 0;; ++pass) {
       drop_wrong_way(path, or_its_neighbour);
       for (Wrapped& w : path) w.fresh = false;
-      if (or_its_neighbour) {
+      if (or_its_neighbour && pass >= 2) {
         const std::uint64_t h = signature(path);
         if (std::find(seen.begin(), seen.end(), h) != seen.end()) or_its_neighbour = false;
         seen.push_back(h);
