@@ -294,9 +294,9 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     return true;
   };
   if (!sample()) return;
-  // The funnel's path must cross every gate of the channel in order. In rare channels (about one
-  // random crowd in 100,000, where it winds round a circle the start or goal is on, or by more
-  // than half a turn) the funnel's local tests miss a gate: the path is then planned again through
+  // The funnel's path must cross every gate of the channel in order. In rare channels (a few random
+  // crowds in a million, more among degenerate ones, where the channel winds round circles in ways
+  // the funnel's local tests do not foresee) it misses a gate: the path is then planned again through
   // a waypoint in the middle of the free gap of each gate it missed, and a channel it still
   // cannot follow gets no path rather than one through a closed gate.
   std::vector<PortalWaypoint> through;
