@@ -32,7 +32,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// Most waypoints plan() adds to bring the funnel's path back through gates it missed (see
-/// ChannelPlanner::plan); one has always been enough so far.
+/// ChannelPlanner::plan); each costs one more run of the funnel.
 constexpr std::size_t kMaxFunnelWaypoints = 8;
 
 double micros_since(Clock::time_point t0) {
