@@ -145,7 +145,7 @@ struct LoadOptions {
   /// the folder holding the file: one containing "eth_univ" or "seq_eth" is 15, one containing
   /// "hotel" is 25; any other name is an error asking for this option. UCY is always 25. [> 0]
   std::optional<double> fps;
-  /// UCY homography file; by default H.txt beside annotation.vsp.
+  /// UCY homography file; by default H.txt beside annotation.vsp. Given for another format: DatasetError.
   std::optional<std::filesystem::path> homography;
   /// How UCY samples are made.
   UcySampling ucy_sampling = UcySampling::control_points;

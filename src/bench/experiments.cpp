@@ -494,7 +494,10 @@ std::vector<json> write_aggregates(const json& manifest, const fs::path& out) {
 json read_manifest(const fs::path& dir) {
   const fs::path p = dir / "manifest.json";
   std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) throw std::runtime_error("no bench output in '" + dir.string() + "' (manifest.json missing)");
+  if (!fs::is_regular_file(p, ec)) {
+    if (ec && ec != std::errc::no_such_file_or_directory) throw std::runtime_error("cannot read '" + p.string() + "': " + ec.message());
+    throw std::runtime_error("no bench output in '" + dir.string() + "' (manifest.json missing)");
+  }
   try {
     json m = json::parse(read_text(p));
     if (!m.contains("config") || !m.contains("cells")) throw std::runtime_error("no config or cells");

@@ -5,8 +5,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 #include "commands.hpp"
 #include "dynchan/bench/experiments.hpp"
@@ -51,6 +54,13 @@ std::vector<std::string> split_list(const std::vector<std::string>& items) {
   return out;
 }
 
+/// --planners as a list: UsageError when it was given but names no planner (e.g. ",").
+std::vector<std::string> planner_list(const BenchOptions& o) {
+  const std::vector<std::string> planners = split_list(o.planners);
+  if (!o.planners.empty() && planners.empty()) throw UsageError("--planners names no planner");
+  return planners;
+}
+
 std::string default_out(const BenchOptions& o) { return o.out.empty() ? (o.quick ? "out/bench-quick" : "out/bench") : o.out; }
 
 std::string plot_script(const BenchOptions& o) {
@@ -65,9 +75,53 @@ std::string quote(const std::string& s) {
   return out + "'";
 }
 
+bool is_executable_file(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec) && ::access(path.c_str(), X_OK) == 0;
+}
+
+/// Checks the report's options before anything runs, so that a mistake does not surface only
+/// after an hour of trials: a Markdown file in a folder that exists, and a Python and a plotting
+/// script that exist when they were given.
+void check_report_options(const BenchOptions& o, const CLI::App& sub) {
+  if (o.no_report) {
+    for (const char* option : {"--report", "--python", "--plot-script"})
+      reject_if_given(sub, option, "contradicts --no-report (which writes no report and no figures)");
+    return;
+  }
+  if (!o.report.empty()) {
+    const fs::path report(o.report);
+    if (report.extension() != ".md") throw UsageError("--report must name a Markdown file (.md), got '" + o.report + "'");
+    std::error_code ec;
+    if (fs::is_directory(report, ec)) throw UsageError("cannot write '" + o.report + "' (--report): it is a directory");
+    // Its folder is made when missing (as the figures' folder beside it will be), now rather than
+    // after the run.
+    if (report.has_parent_path()) {
+      fs::create_directories(report.parent_path(), ec);
+      if (ec) throw UsageError("cannot write '" + o.report + "' (--report): cannot make its folder: " + ec.message());
+    }
+    check_output_path(o.report, "--report");
+  }
+  if (sub.count("--python") > 0 && !is_executable_file(o.python))
+    throw UsageError("--python: no executable file '" + o.python + "'");
+  std::error_code ec;
+  if (sub.count("--plot-script") > 0 && !fs::is_regular_file(o.plot_script, ec))
+    throw UsageError("--plot-script: no file '" + o.plot_script + "'");
+}
+
+/// Reads back what a run wrote; a file this version did not write (or that was edited) is bad input.
+template <class F>
+auto reading_back(const fs::path& out, F&& f) {
+  try {
+    return f();
+  } catch (const json::exception& e) {
+    throw UsageError("the bench output in '" + out.string() + "' is not what this version writes: " + e.what());
+  }
+}
+
 // Aggregates, figures and the report for the output folder.
 void write_report(const BenchOptions& o, const json& manifest, const fs::path& out) {
-  const std::vector<json> aggregates = bench::write_aggregates(manifest, out);
+  const std::vector<json> aggregates = reading_back(out, [&] { return bench::write_aggregates(manifest, out); });
   if (o.no_report) return;
   const fs::path report = o.report.empty() ? out / "results.md" : fs::path(o.report);
   const fs::path figures = report.parent_path() / report.stem();
@@ -75,20 +129,24 @@ void write_report(const BenchOptions& o, const json& manifest, const fs::path& o
   input.manifest = manifest;
   input.aggregates = aggregates;
   input.figures_dir = report.stem().string();
-  const std::vector<std::string> names = bench::manifest_experiments(manifest);
-  fs::create_directories(figures);
+  const std::vector<std::string> names = reading_back(out, [&] { return bench::manifest_experiments(manifest); });
+  std::error_code ec;
+  fs::create_directories(figures, ec);
+  if (ec) throw UsageError("cannot make the figures folder '" + figures.string() + "': " + ec.message());
   for (const std::string& n : names)
-    for (const char* ext : {".png", ".svg"}) fs::remove(figures / (n + ext));
+    for (const char* ext : {".png", ".svg"}) fs::remove(figures / (n + ext), ec);
   const std::string script = plot_script(o);
   const std::string cmd = quote(o.python) + " " + quote(script) + " " + quote(out.string()) + " --figures " + quote(figures.string());
-  if (!fs::exists(script)) {
+  if (!fs::exists(script, ec)) {
     std::fprintf(stderr, "dynchan bench: no plotting script at %s: the report has no figures\n", script.c_str());
+  } else if (!is_executable_file(o.python)) {
+    std::fprintf(stderr, "dynchan bench: no Python at %s (--python): the report has no figures\n", o.python.c_str());
   } else if (std::system(cmd.c_str()) != 0) {
     std::fprintf(stderr, "dynchan bench: the plotting script failed (%s): the report lists the figures as missing\n", cmd.c_str());
   }
   for (const std::string& n : names)
-    if (fs::exists(figures / (n + ".png")) && fs::exists(figures / (n + ".svg"))) input.figures.push_back(n);
-  write_output(report.string(), bench::report_markdown(input));
+    if (fs::exists(figures / (n + ".png"), ec) && fs::exists(figures / (n + ".svg"), ec)) input.figures.push_back(n);
+  write_output(report.string(), reading_back(out, [&] { return bench::report_markdown(input); }));
   std::fprintf(stderr, "dynchan bench: wrote %s (figures in %s)\n", report.string().c_str(), figures.string().c_str());
 }
 
@@ -101,29 +159,32 @@ bench::BenchConfig make_config(const BenchOptions& o) {
   c.comparison_config.seed = c.observability_config.seed = c.scaling_config.seed = o.seed;
   if (o.quick) c = bench::quick_config(c);
   if (o.trials != "paper") {
-    char* end = nullptr;
-    const long n = std::strtol(o.trials.c_str(), &end, 10);
-    if (o.trials.empty() || *end != '\0' || n < 1 || n > 10000000)
-      throw UsageError("--trials must be 'paper' or a whole number >= 1, got '" + o.trials + "'");
-    c.comparison_config.max_trials = static_cast<int>(n);
+    const std::optional<long long> n = strict_whole(o.trials);
+    if (!n || *n < 1 || *n > static_cast<long long>(sim::kMaxScheduleTrials))
+      throw UsageError("--trials must be 'paper' or a whole number in [1, " + std::to_string(sim::kMaxScheduleTrials) +
+                       "], got '" + o.trials + "'");
+    c.comparison_config.max_trials = static_cast<int>(*n);
   }
-  if (o.start_stride != 0) {
-    if (o.start_stride < 1) throw UsageError("--start-stride must be >= 1");
-    c.comparison_config.start_stride = o.start_stride;
-  }
-  if (o.obs_trials != 0) {
-    if (o.obs_trials < 1) throw UsageError("--observability-trials must be >= 1");
-    c.observability_config.trials = o.obs_trials;
-  }
-  const std::vector<std::string> planners = split_list(o.planners);
+  if (o.start_stride != 0) c.comparison_config.start_stride = o.start_stride;  // 0: not given (the validator refuses 0)
+  if (o.obs_trials != 0) c.observability_config.trials = o.obs_trials;
+  const std::vector<std::string> planners = planner_list(o);
   if (!planners.empty()) {
     if (o.which == "paper" || o.which == "comparison") c.comparison_config.planners = planners;
     if (o.which == "observability") c.observability_config.planners = planners;
     if (o.which == "scaling") c.scaling_config.planners = planners;
   }
   bench::validate(c);
-  if (c.comparison && c.comparison_config.data_dir.empty())
-    throw UsageError("give --data-dir (or set DYNCHAN_DATA) for the real-crowd comparison");
+  if (c.comparison) {
+    const std::string& dir = c.comparison_config.data_dir;
+    if (dir.empty()) throw UsageError("give --data-dir (or set DYNCHAN_DATA) for the real-crowd comparison");
+    // Every data set is looked for before anything is written, so that a missing one leaves no
+    // half-made output folder behind.
+    for (const std::string& name : c.comparison_config.datasets) {
+      std::error_code ec;
+      if (!fs::exists(fs::path(dir) / name, ec))
+        throw UsageError("no data set '" + name + "' under '" + dir + "'" + (ec ? ": " + ec.message() : std::string()));
+    }
+  }
   return c;
 }
 
@@ -133,8 +194,8 @@ std::string command_line(const BenchOptions& o) {
   if (o.trials != "paper") c += " --trials " + o.trials;
   if (o.start_stride) c += " --start-stride " + std::to_string(o.start_stride);
   if (o.obs_trials) c += " --observability-trials " + std::to_string(o.obs_trials);
-  if (!o.planners.empty()) c += " --planners " + split_list(o.planners).front();
-  for (std::size_t i = 1; i < split_list(o.planners).size(); ++i) c += "," + split_list(o.planners)[i];
+  const std::vector<std::string> planners = planner_list(o);
+  for (std::size_t i = 0; i < planners.size(); ++i) c += (i == 0 ? " --planners " : ",") + planners[i];
   if (o.seed != 1) c += " --seed " + std::to_string(o.seed);
   c += " --jobs " + std::to_string(o.jobs);
   if (!o.shard.empty()) c += " --shard " + o.shard;
@@ -142,17 +203,23 @@ std::string command_line(const BenchOptions& o) {
   return c;
 }
 
-int run_bench(const BenchOptions& o) {
+int run_bench(const BenchOptions& o, const CLI::App& sub) {
   if (o.jobs < 1 || o.jobs > 256) throw UsageError("--jobs must be between 1 and 256");
-  int shard_k = 1, shard_n = 1;
+  long long shard_k = 1, shard_n = 1;
   if (!o.shard.empty()) {
-    char slash = 0;
-    std::istringstream s(o.shard);
-    if (!(s >> shard_k >> slash >> shard_n) || slash != '/' || !s.eof() || shard_n < 1 || shard_k < 1 || shard_k > shard_n)
-      throw UsageError("--shard must be K/N with 1 <= K <= N, got '" + o.shard + "'");
+    const std::size_t slash = o.shard.find('/');
+    const std::optional<long long> k = slash == std::string::npos ? std::nullopt : strict_whole(o.shard.substr(0, slash));
+    const std::optional<long long> n = slash == std::string::npos ? std::nullopt : strict_whole(o.shard.substr(slash + 1));
+    if (!k || !n || *n < 1 || *k < 1 || *k > *n || *n > 1000000)
+      throw UsageError("--shard must be K/N with 1 <= K <= N <= 1000000, got '" + o.shard + "'");
+    shard_k = *k;
+    shard_n = *n;
   }
+  check_report_options(o, sub);
   const bench::BenchConfig config = make_config(o);
   const fs::path out = default_out(o);
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw UsageError("--out '" + out.string() + "' is not a folder");
   json manifest = bench::manifest_json(config, command_line(o));
   if (!o.shard.empty()) manifest["shard"] = o.shard;
   try {
@@ -161,7 +228,7 @@ int run_bench(const BenchOptions& o) {
     throw UsageError(e.what());
   }
 
-  const auto cells = bench::shard_cells(bench::all_cells(config), shard_k, shard_n);
+  const auto cells = bench::shard_cells(bench::all_cells(config), static_cast<int>(shard_k), static_cast<int>(shard_n));
   int ran = 0, skipped = 0;
   double wall = 0.0;
   for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -184,13 +251,14 @@ int run_bench(const BenchOptions& o) {
   return kExitOk;
 }
 
-int run_merge(const BenchOptions& o) {
+int run_merge(const BenchOptions& o, const CLI::App& sub) {
   if (o.parts.empty()) throw UsageError("bench merge needs the output folders of the parts");
   if (o.out.empty()) throw UsageError("bench merge needs --out DIR");
+  check_report_options(o, sub);
   std::vector<fs::path> parts(o.parts.begin(), o.parts.end());
   json manifest;
   try {
-    manifest = bench::merge(parts, o.out);
+    manifest = reading_back(o.out, [&] { return bench::merge(parts, o.out); });
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
@@ -198,7 +266,8 @@ int run_merge(const BenchOptions& o) {
   return kExitOk;
 }
 
-int run_report(const BenchOptions& o) {
+int run_report(const BenchOptions& o, const CLI::App& sub) {
+  check_report_options(o, sub);
   const fs::path out = default_out(o);
   json manifest;
   try {
@@ -233,15 +302,19 @@ Command add_bench_command(CLI::App& app) {
     CLI::App* sub = bench->add_subcommand(name, help);
     sub->add_option("--data-dir", o->data_dir, "Folder holding the ETH/UCY sets (default: $DYNCHAN_DATA)");
     sub->add_option("--out", o->out, "Output folder (default: out/bench, with --quick out/bench-quick)");
-    sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")->capture_default_str();
+    sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")
+        ->capture_default_str()
+        ->check(whole_number(1, 256));
     sub->add_option("--planners", o->planners,
                     "Comma-separated planners (paper/comparison default dc,gvo,wait-and-go; observability dc; scaling all)");
     sub->add_flag("--quick", o->quick, "The documented quick subset (under two minutes)");
     sub->add_option("--shard", o->shard, "Run part K of N disjoint parts of the cells, e.g. 1/2");
     sub->add_option("--trials", o->trials, "'paper' (the whole schedule) or N (at most N trials per data set)")->capture_default_str();
-    sub->add_option("--start-stride", o->start_stride, "Keep every K-th start time of the paper's schedule (default 1: all)");
-    sub->add_option("--observability-trials", o->obs_trials, "Trials per sensor range (default 100)");
-    sub->add_option("--seed", o->seed, "Seed of every experiment")->capture_default_str();
+    sub->add_option("--start-stride", o->start_stride, "Keep every K-th start time of the paper's schedule (default 1: all)")
+        ->check(whole_number(1, 1000000));
+    sub->add_option("--observability-trials", o->obs_trials, "Trials per sensor range (default 100)")
+        ->check(whole_number(1, static_cast<long long>(sim::kMaxScheduleTrials)));
+    sub->add_option("--seed", o->seed, "Seed of every experiment")->capture_default_str()->check(seed_number());
     add_report_options(sub, *o);
     runs.push_back(sub);
   }
@@ -256,10 +329,10 @@ Command add_bench_command(CLI::App& app) {
             for (CLI::App* r : runs)
               if (r->parsed()) {
                 o->which = r->get_name();
-                return run_bench(*o);
+                return run_bench(*o, *r);
               }
-            if (merge->parsed()) return run_merge(*o);
-            if (report->parsed()) return run_report(*o);
+            if (merge->parsed()) return run_merge(*o, *merge);
+            if (report->parsed()) return run_report(*o, *report);
             throw UsageError("bench needs one of paper, comparison, observability, scaling, merge, report");
           }};
 }

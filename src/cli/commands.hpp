@@ -6,14 +6,17 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
-#include <utility>
-#include <vector>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "dynchan/datasets.hpp"
+#include "dynchan/sim/trial.hpp"
+#include "dynchan/io/atomic_file.hpp"
 
 namespace dynchan::cli {
 
@@ -35,11 +38,59 @@ struct Command {
   std::function<int()> run;  ///< Returns the exit code; throws on errors (see main.cpp).
 };
 
-/// Reads a whole file, or standard input when path is "-". Throws UsageError when unreadable.
+/// Largest input file read_input() accepts (bytes): a scene of a million pedestrians is about 100 MB.
+inline constexpr std::size_t kMaxInputBytes = std::size_t{256} << 20;
+
+/// Reads a whole file, or standard input when path is "-". Throws UsageError when unreadable or
+/// larger than kMaxInputBytes.
 std::string read_input(const std::string& path);
 
-/// Writes text to standard output, or to `path` atomically (a temporary file in the same
-/// directory, then renamed) so that the file is either complete or absent. Throws UsageError.
+// --- Arguments (args.cpp) ---
+
+/// A number written as the whole text, with no blanks around it; nullopt otherwise.
+std::optional<double> strict_real(const std::string& text);
+/// A whole number written as the whole text (optional sign, digits only), within long long.
+std::optional<long long> strict_whole(const std::string& text);
+
+/// CLI11 validators, checked on the text before CLI11 converts it, with messages that say what
+/// was expected: a seed (a whole number in [0, 2^64 - 1]), a whole number in [lo, hi], a number.
+CLI::Validator seed_number();
+CLI::Validator whole_number(long long lo, long long hi);
+CLI::Validator real_number();
+
+/// "--name" (or "-n") of an option.
+std::string option_name(const CLI::Option& option);
+/// Throws UsageError naming the first option of the parsed command line given an empty value,
+/// which CLI11 would otherwise read as 0 or as "use the default".
+void reject_empty_values(const CLI::App& app);
+/// Throws UsageError("OPTION WHY") when `option` was given on `sub`'s command line.
+void reject_if_given(const CLI::App& sub, const std::string& option, const std::string& why);
+/// When the command line names a subcommand that does not exist, the message that says so; else empty.
+std::string unknown_subcommand(CLI::App& app, int argc, char** argv);
+
+// --- Outputs (args.cpp) ---
+
+/// Checks before a long run that `path` (given as `option`) can be written: not a folder, in an
+/// existing folder we may write to ("-", a device or a pipe always can). Throws UsageError.
+void check_output_path(const std::string& path, const std::string& option);
+/// True when two output paths name the same file (or both are "-").
+bool same_output(const std::string& a, const std::string& b);
+
+/// A command's outputs, written together: add() writes each file under a temporary name beside it
+/// (io::StagedFile), commit() renames them all into place, then writes what goes to standard
+/// output ("-") or to a device or pipe (/dev/stdout, a FIFO), which cannot be staged. An output
+/// that fails before commit() leaves none of the files behind. Throws UsageError.
+class Outputs {
+ public:
+  void add(const std::string& path, std::string text);
+  void commit();
+
+ private:
+  std::vector<io::StagedFile> staged_;
+  std::vector<std::pair<std::string, std::string>> direct_;  // path ("-": standard output) and text
+};
+
+/// Writes one output: Outputs with this file alone ("" or "-": standard output).
 void write_output(const std::string& path, const std::string& text);
 
 /// `dynchan plan SCENE.json`: plans once and prints the result as JSON.
@@ -66,11 +117,16 @@ struct DataOptions {
   std::string data_dir = default_data_dir(); ///< Folder holding the data sets.
   std::string format = "auto";               ///< auto, biwi, ucy or txt.
   std::string homography;                    ///< UCY homography file (default: H.txt beside the .vsp).
+  std::string fps;                           ///< ETH frame rate (default: from the folder name).
   std::vector<std::string> params;           ///< NAME=VALUE planner overrides.
 };
 
-/// Declares --data, --data-dir, --format, --homography and --param on a subcommand.
+/// Declares --data, --data-dir, --format, --homography, --fps and --param on a subcommand.
 void add_data_options(CLI::App* sub, DataOptions& options);
+
+/// Throws UsageError("OPTION WHY") for the first of --data-dir, --format, --homography and --fps
+/// given on `sub`'s command line (for a mode that reads no data set).
+void reject_data_options(const CLI::App& sub, const std::string& why);
 
 /// Loads the data set the options name; throws UsageError or DatasetError.
 Dataset load_data(const DataOptions& options);
@@ -81,8 +137,13 @@ std::filesystem::path resolve_dataset(const std::string& data, const std::string
 /// "auto", "biwi", "ucy" or "txt" as a dataset format; throws UsageError otherwise.
 DatasetFormat parse_format(const std::string& name);
 
-/// Planner parameter overrides given as NAME=VALUE.
+/// Planner parameter overrides given as NAME=VALUE (each name once).
 std::vector<std::pair<std::string, double>> parse_params(const std::vector<std::string>& items);
+
+/// The first `max_trials` trials of the paper schedule of `crowd`; UsageError naming the crowd when
+/// the interval is bad or the schedule too large (sim::kMaxScheduleTrials).
+std::vector<sim::TrialSpec> paper_trials(const sim::CrowdSource& crowd, double interval_s, std::uint64_t seed,
+                                         std::size_t max_trials);
 
 /// A progress bar with an ETA on standard error, drawn only when it is a terminal.
 class ProgressBar {

@@ -6,14 +6,12 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <new>
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include "commands.hpp"
-#include "dynchan/io/atomic_file.hpp"
 #include "dynchan/version.hpp"
 
 namespace dynchan::cli {
@@ -26,44 +24,18 @@ std::string read_input(const std::string& path) {
   std::string text;
   char buf[1 << 16];
   std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, file)) > 0) text.append(buf, n);
+  while ((n = std::fread(buf, 1, sizeof buf, file)) > 0) {
+    if (text.size() + n > kMaxInputBytes) {
+      if (!use_stdin) std::fclose(file);
+      throw UsageError(name + " is larger than " + std::to_string(kMaxInputBytes >> 20) + " MiB: not an input file");
+    }
+    text.append(buf, n);
+  }
   const int err = errno;
   const bool failed = std::ferror(file) != 0;
   if (!use_stdin) std::fclose(file);
   if (failed) throw UsageError("cannot read " + name + ": " + std::strerror(err));
   return text;
-}
-
-namespace {
-
-/// Writes all of text to fd; false on failure (errno set).
-bool write_all(int fd, const std::string& text) {
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-}  // namespace
-
-void write_output(const std::string& path, const std::string& text) {
-  if (path.empty() || path == "-") {
-    std::fflush(stdout);
-    if (!write_all(STDOUT_FILENO, text))
-      throw UsageError(std::string("cannot write standard output: ") + std::strerror(errno));
-    return;
-  }
-  try {
-    io::write_file_atomically(path, text);
-  } catch (const std::runtime_error& e) {  // names the path and the system's reason
-    throw UsageError(e.what());
-  }
 }
 
 namespace {
@@ -99,11 +71,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {  // --help, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    report("error", std::string(e.what()) + " (run with --help for usage)");
+    const std::string unknown = unknown_subcommand(app, argc, argv);
+    report("error", (unknown.empty() ? std::string(e.what()) : unknown) + " (run with --help for usage)");
     return kExitUsage;
   }
 
   try {
+    reject_empty_values(app);
     for (const Command& command : commands)
       if (command.app->parsed()) return command.run();
     report("error", "no subcommand given (run with --help for usage)");
@@ -115,6 +89,9 @@ int main(int argc, char** argv) {
     report("error", e.what());
     return kExitUsage;
   } catch (const dynchan::DatasetError& e) {  // bad trajectory data: names file and line
+    report("error", e.what());
+    return kExitUsage;
+  } catch (const std::filesystem::filesystem_error& e) {  // a path given that cannot be looked at: names it
     report("error", e.what());
     return kExitUsage;
   } catch (const std::bad_alloc&) {

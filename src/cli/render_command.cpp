@@ -38,7 +38,7 @@ int render_scene_file(const RenderOptions& o) {
 int render_trial_moment(const RenderOptions& o) {
   if (!(o.time_s >= 0.0) || !std::isfinite(o.time_s)) throw UsageError("--time must be a finite number >= 0");
   const sim::DatasetCrowd crowd(load_data(o.source));
-  const auto specs = sim::paper_schedule(crowd);
+  const auto specs = paper_trials(crowd, 3.0, 1, static_cast<std::size_t>(o.trial) + 1);
   if (o.trial < 0 || static_cast<std::size_t>(o.trial) >= specs.size()) {
     throw UsageError("--trial must be in [0, " + std::to_string(specs.size() - 1) + "] for " + crowd.name());
   }
@@ -78,16 +78,26 @@ Command add_render_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("render", "Draw one planning cycle as an SVG: a scene file, or a moment of a trial");
   sub->add_option("SCENE", o->scene, "Scene file (JSON) to plan and draw");
   add_data_options(sub, o->source);
-  sub->add_option("--trial", o->trial, "Trial index in the paper schedule")->capture_default_str();
-  sub->add_option("--time", o->time_s, "Seconds into the trial")->capture_default_str();
-  sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range (0: unlimited)")->capture_default_str();
+  sub->add_option("--trial", o->trial, "Trial index in the paper schedule")
+      ->capture_default_str()
+      ->check(whole_number(0, static_cast<long long>(sim::kMaxScheduleTrials) - 1));
+  sub->add_option("--time", o->time_s, "Seconds into the trial")->capture_default_str()->check(real_number());
+  sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range (0: unlimited)")
+      ->capture_default_str()
+      ->check(real_number());
   sub->add_option("-o,--output", o->out, "SVG file to write")->capture_default_str();
-  return {sub, [o] {
+  return {sub, [o, sub] {
             if (o->out.empty()) throw UsageError("--output must not be empty (use - for standard output)");
             if (!(o->sensor_range_m >= 0.0) || !std::isfinite(o->sensor_range_m))
               throw UsageError("--sensor-range-m must be a finite number >= 0 (0: unlimited)");
             if (!o->scene.empty() && !o->source.data.empty()) throw UsageError("give a SCENE file or --data, not both");
-            if (!o->scene.empty()) return render_scene_file(*o);
+            if (!o->scene.empty()) {
+              const std::string why = "applies only with --data (a SCENE file is drawn as it is)";
+              reject_data_options(*sub, why);
+              for (const char* option : {"--trial", "--time", "--sensor-range-m"}) reject_if_given(*sub, option, why);
+              reject_if_given(*sub, "--param", "applies only with --data (a SCENE file sets its parameters in \"params\")");
+              return render_scene_file(*o);
+            }
             if (!o->source.data.empty()) return render_trial_moment(*o);
             throw UsageError("give a SCENE file or --data with --trial and --time");
           }};

@@ -22,10 +22,14 @@ struct ReplayOptions {
   std::string json_out;
 };
 
-int run_replay(const ReplayOptions& o) {
+int run_replay(const ReplayOptions& o, const CLI::App& sub) {
   if (o.synthetic == !o.source.data.empty()) throw UsageError("give --data NAME or --synthetic (one of them)");
-  if (o.trial < 0) throw UsageError("--trial must be >= 0");
+  if (o.synthetic) reject_data_options(sub, "applies only with --data");
   if (!(o.sensor_range_m >= 0.0) || !std::isfinite(o.sensor_range_m)) throw UsageError("--sensor-range-m must be >= 0");
+  if (o.out.empty()) throw UsageError("--output must not be empty (use - for standard output)");
+  if (!o.json_out.empty() && same_output(o.out, o.json_out)) throw UsageError("--output and --json name the same file");
+  check_output_path(o.out, "--output");
+  if (!o.json_out.empty()) check_output_path(o.json_out, "--json");
   sim::SimConfig config;
   if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
   const auto planner = sim::make_planner(o.planner, parse_params(o.source.params));
@@ -36,23 +40,24 @@ int run_replay(const ReplayOptions& o) {
     sim::SyntheticCrowdConfig cc;
     const double warmup_s = 30.0, limit_s = 120.0;  // as `dynchan sim --synthetic` and the observability experiment
     cc.duration_s = warmup_s + limit_s + 1.0;
-    const auto specs = sim::synthetic_schedule(cc, o.trial + 1, o.seed, warmup_s, limit_s);
-    spec = specs.back();
+    spec = sim::synthetic_trial(cc, o.trial, o.seed, warmup_s, limit_s);
     crowd = std::make_shared<sim::SyntheticCrowdSource>(cc, spec.seed);
   } else {
     auto dataset = std::make_shared<sim::DatasetCrowd>(load_data(o.source));
-    const auto specs = sim::paper_schedule(*dataset, 3.0, o.seed);
+    const auto specs = paper_trials(*dataset, 3.0, o.seed, static_cast<std::size_t>(o.trial) + 1);
     if (static_cast<std::size_t>(o.trial) >= specs.size())
       throw UsageError("--trial must be in [0, " + std::to_string(specs.size() - 1) + "] for " + dataset->name());
     spec = specs[static_cast<std::size_t>(o.trial)];
     crowd = dataset;
   }
   const bench::Episode episode = bench::record_episode(*crowd, *planner, spec, config);
-  write_output(o.out, bench::episode_html(episode));
-  if (!o.json_out.empty()) write_output(o.json_out, bench::episode_json(episode).dump() + "\n");
+  Outputs outputs;
+  outputs.add(o.out, bench::episode_html(episode));
+  if (!o.json_out.empty()) outputs.add(o.json_out, bench::episode_json(episode).dump() + "\n");
+  outputs.commit();
   std::fprintf(stderr, "dynchan replay: %s trial %d with %s: %s after %.1f s (%zu cycles); wrote %s\n", episode.crowd.c_str(),
                spec.index, o.planner.c_str(), std::string(sim::to_string(episode.result.outcome)).c_str(),
-               episode.result.travel_time_s, episode.frames.size(), o.out.c_str());
+               episode.result.travel_time_s, episode.frames.size(), o.out == "-" ? "standard output" : o.out.c_str());
   return kExitOk;
 }
 
@@ -63,13 +68,19 @@ Command add_replay_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("replay", "Write one trial as a self-contained HTML episode viewer");
   add_data_options(sub, o->source);
   sub->add_flag("--synthetic", o->synthetic, "Use the synthetic crowd of the observability experiment");
-  sub->add_option("--seed", o->seed, "Seed (synthetic crowd: trial K uses crowd seed SEED + K)")->capture_default_str();
-  sub->add_option("--trial", o->trial, "Trial index (paper schedule, or synthetic schedule)")->capture_default_str();
+  sub->add_option("--seed", o->seed, "Seed (synthetic crowd: trial K uses crowd seed SEED + K)")
+      ->capture_default_str()
+      ->check(seed_number());
+  sub->add_option("--trial", o->trial, "Trial index (paper schedule, or synthetic schedule)")
+      ->capture_default_str()
+      ->check(whole_number(0, static_cast<long long>(sim::kMaxScheduleTrials) - 1));
   sub->add_option("--planner", o->planner, "Planner name")->capture_default_str();
-  sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")->capture_default_str();
-  sub->add_option("-o,--output", o->out, "HTML file to write")->capture_default_str();
+  sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")
+      ->capture_default_str()
+      ->check(real_number());
+  sub->add_option("-o,--output", o->out, "HTML file to write (- for standard output)")->capture_default_str();
   sub->add_option("--json", o->json_out, "Also write the recorded episode as JSON here");
-  return {sub, [o] { return run_replay(*o); }};
+  return {sub, [o, sub] { return run_replay(*o, *sub); }};
 }
 
 }  // namespace dynchan::cli

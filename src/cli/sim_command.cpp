@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <unistd.h>
@@ -24,8 +26,14 @@ std::string default_data_dir() {
 }
 
 fs::path resolve_dataset(const std::string& data, const std::string& data_dir) {
-  if (fs::exists(data)) return data;
-  if (!data_dir.empty() && fs::exists(fs::path(data_dir) / data)) return fs::path(data_dir) / data;
+  std::error_code ec;
+  if (fs::exists(data, ec)) return data;
+  if (ec) throw UsageError("cannot look at data set '" + data + "': " + ec.message());
+  if (!data_dir.empty()) {
+    const fs::path under = fs::path(data_dir) / data;
+    if (fs::exists(under, ec)) return under;
+    if (ec) throw UsageError("cannot look for data set '" + data + "' under '" + data_dir + "': " + ec.message());
+  }
   throw UsageError("no data set '" + data + "'" +
                    (data_dir.empty() ? std::string(" (set --data-dir or DYNCHAN_DATA to look it up by name)")
                                      : " here or under '" + data_dir + "'"));
@@ -44,13 +52,15 @@ std::vector<sim::NamedParam> parse_params(const std::vector<std::string>& items)
   for (const std::string& item : items) {
     const auto eq = item.find('=');
     if (eq == std::string::npos || eq == 0) throw UsageError("--param expects NAME=VALUE, got '" + item + "'");
+    const std::string name = item.substr(0, eq);
     const std::string value = item.substr(eq + 1);
-    char* end = nullptr;
-    const double v = std::strtod(value.c_str(), &end);
-    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(v)) {
-      throw UsageError("--param " + item.substr(0, eq) + ": expected a finite number, got '" + value + "'");
+    const std::optional<double> v = strict_real(value);
+    if (!v || !std::isfinite(*v)) {
+      throw UsageError("--param " + name + ": expected a finite number, got '" + value + "'");
     }
-    out.emplace_back(item.substr(0, eq), v);
+    for (const auto& [seen, ignored] : out)
+      if (seen == name) throw UsageError("--param " + name + " is given twice");
+    out.emplace_back(name, *v);
   }
   return out;
 }
@@ -60,14 +70,34 @@ void add_data_options(CLI::App* sub, DataOptions& o) {
   sub->add_option("--data-dir", o.data_dir, "Folder holding the data sets (default: $DYNCHAN_DATA)");
   sub->add_option("--format", o.format, "auto, biwi, ucy or txt")->capture_default_str();
   sub->add_option("--homography", o.homography, "UCY homography file (default: H.txt beside the .vsp)");
+  sub->add_option("--fps", o.fps, "Video frame rate of an ETH obsmat.txt (default: from the folder name)")
+      ->check(real_number());
   sub->add_option("--param", o.params, "Planner parameter override NAME=VALUE (repeatable)");
+}
+
+void reject_data_options(const CLI::App& sub, const std::string& why) {
+  for (const char* option : {"--data-dir", "--format", "--homography", "--fps"}) reject_if_given(sub, option, why);
 }
 
 Dataset load_data(const DataOptions& o) {
   LoadOptions load;
   load.format = parse_format(o.format);
   if (!o.homography.empty()) load.homography = o.homography;
+  if (!o.fps.empty()) {
+    const std::optional<double> fps = strict_real(o.fps);
+    if (!fps || !std::isfinite(*fps) || !(*fps > 0.0)) throw UsageError("--fps must be a finite number > 0, got '" + o.fps + "'");
+    load.fps = *fps;
+  }
   return load_dataset(resolve_dataset(o.data, o.data_dir), load);
+}
+
+std::vector<sim::TrialSpec> paper_trials(const sim::CrowdSource& crowd, double interval_s, std::uint64_t seed,
+                                         std::size_t max_trials) {
+  try {
+    return sim::paper_schedule(crowd, interval_s, seed, max_trials);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(crowd.name() + ": " + e.what());
+  }
 }
 
 ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), enabled_(::isatty(STDERR_FILENO) != 0) {}
@@ -102,18 +132,29 @@ struct SimOptions {
 };
 
 int parse_trial_count(const std::string& text) {
-  char* end = nullptr;
-  const long n = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || end != text.c_str() + text.size() || n < 1 || n > 10000000) {
-    throw UsageError("--trials must be 'paper' or a whole number >= 1, got '" + text + "'");
+  const std::optional<long long> n = strict_whole(text);
+  if (!n || *n < 1 || *n > static_cast<long long>(sim::kMaxScheduleTrials)) {
+    throw UsageError("--trials must be 'paper' or a whole number in [1, " + std::to_string(sim::kMaxScheduleTrials) +
+                     "], got '" + text + "'");
   }
-  return static_cast<int>(n);
+  return static_cast<int>(*n);
 }
 
-int run_sim(const SimOptions& o) {
+int run_sim(const SimOptions& o, const CLI::App& sub) {
   if (!o.synthetic && o.source.data.empty()) throw UsageError("give --data PATH (or --synthetic)");
+  if (o.synthetic && !o.source.data.empty()) throw UsageError("give --data PATH or --synthetic, not both");
+  if (o.synthetic) {
+    reject_data_options(sub, "applies only with --data");
+    reject_if_given(sub, "--start-interval-s", "applies only with --data (the synthetic trials all start after 30 s)");
+  }
   if (o.jobs < 1 || o.jobs > 256) throw UsageError("--jobs must be between 1 and 256");
   if (!(o.sensor_range_m >= 0.0) || !std::isfinite(o.sensor_range_m)) throw UsageError("--sensor-range-m must be >= 0");
+  if (!o.out.empty() && !o.summary.empty() && same_output(o.out, o.summary))
+    throw UsageError("--out and --summary name the same file");
+  if (o.out == "-" && o.summary.empty())
+    throw UsageError("--out - needs --summary FILE: the summary goes to standard output otherwise");
+  if (!o.out.empty()) check_output_path(o.out, "--out");
+  if (!o.summary.empty()) check_output_path(o.summary, "--summary");
   const std::vector<sim::NamedParam> params = parse_params(o.source.params);
   sim::SimConfig config;
   config.control_hz = o.control_hz;
@@ -134,12 +175,10 @@ int run_sim(const SimOptions& o) {
     crowds = [cc](const sim::TrialSpec& s) { return std::make_shared<sim::SyntheticCrowdSource>(cc, s.seed); };
     name = "synthetic";
   } else {
+    const std::size_t wanted = o.trials == "paper" ? std::numeric_limits<std::size_t>::max()  // all of it
+                                                   : static_cast<std::size_t>(parse_trial_count(o.trials));
     auto crowd = std::make_shared<sim::DatasetCrowd>(load_data(o.source));
-    specs = sim::paper_schedule(*crowd, o.start_interval_s, o.seed);
-    if (o.trials != "paper") {
-      const auto n = static_cast<std::size_t>(parse_trial_count(o.trials));
-      if (n < specs.size()) specs.resize(n);
-    }
+    specs = paper_trials(*crowd, o.start_interval_s, o.seed, wanted);
     crowds = [crowd](const sim::TrialSpec&) { return crowd; };
     name = crowd->name();
   }
@@ -151,10 +190,10 @@ int run_sim(const SimOptions& o) {
       [&bar](int done, int total) { bar.update(done, total); });
 
   const nlohmann::json summary = io::summary_json(name, *probe, config, results, o.seed);
-  if (!o.out.empty()) write_output(o.out, io::trials_csv(results));
-  const std::string summary_text = summary.dump(2) + "\n";
-  if (!o.summary.empty()) write_output(o.summary, summary_text);
-  if (o.summary.empty()) write_output("-", summary_text);
+  Outputs outputs;
+  if (!o.out.empty()) outputs.add(o.out, io::trials_csv(results));
+  outputs.add(o.summary.empty() ? std::string("-") : o.summary, summary.dump(2) + "\n");
+  outputs.commit();
   const sim::Summary s = sim::summarize(results);
   std::fprintf(stderr, "dynchan sim: %s, %s: %d trials, success %.1f%%, collision %.1f%%, timeout %.1f%%, "
                "travel %.1f +- %.1f s, plan %.0f us/cycle\n",
@@ -171,20 +210,21 @@ Command add_sim_command(CLI::App& app) {
   add_data_options(sub, o->source);
   sub->add_option("--planner", o->planner, "Planner name")->capture_default_str();
   sub->add_option("--trials", o->trials, "'paper' (the whole schedule) or N (the first N trials)")->capture_default_str();
-  sub->add_option("--start-interval-s", o->start_interval_s, "Seconds between trial start times")->capture_default_str();
-  sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")->capture_default_str();
-  sub->add_option("--control-hz", o->control_hz, "Control and replanning rate")->capture_default_str();
+  sub->add_option("--start-interval-s", o->start_interval_s, "Seconds between trial start times")
+      ->capture_default_str()
+      ->check(real_number());
+  sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")
+      ->capture_default_str()
+      ->check(real_number());
+  sub->add_option("--control-hz", o->control_hz, "Control and replanning rate")->capture_default_str()->check(real_number());
   sub->add_flag("--synthetic", o->synthetic, "Use the synthetic crowd of the observability experiment");
-  sub->add_option("--seed", o->seed, "Seed")->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")->capture_default_str();
+  sub->add_option("--seed", o->seed, "Seed")->capture_default_str()->check(seed_number());
+  sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")
+      ->capture_default_str()
+      ->check(whole_number(1, 256));
   sub->add_option("--out", o->out, "Write the per-trial CSV here");
   sub->add_option("--summary", o->summary, "Write the summary JSON here (default: standard output)");
-  return {sub, [o, sub] {
-            for (const auto& [name, value] : {std::pair{"--out", &o->out}, std::pair{"--summary", &o->summary}}) {
-              if (sub->count(name) > 0 && value->empty()) throw UsageError(std::string(name) + " must not be empty");
-            }
-            return run_sim(*o);
-          }};
+  return {sub, [o, sub] { return run_sim(*o, *sub); }};
 }
 
 }  // namespace dynchan::cli

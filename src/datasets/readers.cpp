@@ -386,6 +386,11 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
     }
   }
 
+  if (options.homography && format != DatasetFormat::ucy) {
+    throw DatasetError(file.string(), std::nullopt, "a homography applies only to UCY data (annotation.vsp), not to this " +
+                                                        std::string(format == DatasetFormat::biwi ? "ETH obsmat" : "plain text") +
+                                                        " data");
+  }
   std::string name;
   if (options.name) {
     name = *options.name;
@@ -411,7 +416,7 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
         } else {
           throw DatasetError(file.string(), std::nullopt,
                              "cannot infer the video frame rate from the folder name " + in_quotes(folder) +
-                                 " (eth_univ/seq_eth: 15 fps, *hotel*: 25 fps); set LoadOptions::fps");
+                                 " (eth_univ/seq_eth: 15 fps, *hotel*: 25 fps); give it (LoadOptions::fps, dynchan --fps)");
         }
       }
       return read_biwi(file, fps, std::move(name));

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -13,29 +14,53 @@
 
 namespace dynchan::io {
 
+namespace fs = std::filesystem;
+
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what, int err) {
+[[noreturn]] void fail(const fs::path& path, const std::string& what, int err) {
   throw std::runtime_error("cannot write '" + path.string() + "': " + what + ": " + std::strerror(err));
+}
+
+/// The file a write to `path` replaces: `path` itself, or the end of its chain of symbolic links
+/// (made absolute relative to each link's folder), so that the link is kept and its target replaced.
+fs::path replaced_file(const fs::path& path) {
+  fs::path p = path;
+  for (int depth = 0; depth < 40; ++depth) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) return p;
+    const fs::path to = fs::read_symlink(p, ec);
+    if (ec) fail(path, "cannot read the symbolic link", ec.value());
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  fail(path, "cannot follow the symbolic link", ELOOP);
 }
 
 }  // namespace
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+StagedFile::StagedFile(const fs::path& path, std::string_view content) : path_(path) {
   if (path.empty() || !path.has_filename()) {
     throw std::runtime_error("cannot write '" + path.string() + "': not a file name");
   }
+  const fs::path target = replaced_file(path);
+  std::error_code ec;
+  const fs::file_status status = fs::status(target, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    throw std::runtime_error("cannot write '" + path.string() + "': " +
+                             (fs::is_directory(status) ? "it is a directory" : "not a regular file"));
+  }
+  target_ = target.string();
   // The temporary file sits beside the target so that rename() stays within one file system;
   // mkstemp makes its name unique among concurrent writers.
-  std::string name = path.filename().string();
+  std::string name = target.filename().string();
   name.insert(name.begin(), '.');  // (not "." + name: GCC 12 warns falsely on that, -Wrestrict)
   name += ".tmp.XXXXXX";
-  std::string tmp = (path.parent_path() / name).string();
+  std::string tmp = (target.parent_path() / name).string();
   const int fd = ::mkstemp(tmp.data());
   if (fd < 0) fail(path, "cannot create a temporary file", errno);
   // mkstemp creates 0600; keep the mode of a file being replaced, else make it readable by all.
   struct stat old {};
-  ::fchmod(fd, ::stat(path.c_str(), &old) == 0 ? (old.st_mode & 07777) : 0644);
+  ::fchmod(fd, ::stat(target_.c_str(), &old) == 0 ? (old.st_mode & 07777) : 0644);
 
   auto abandon = [&](const std::string& what, int err) {
     ::close(fd);
@@ -57,11 +82,27 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     ::unlink(tmp.c_str());
     fail(path, "close failed", err);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    fail(path, "rename failed", err);
-  }
+  tmp_ = std::move(tmp);
 }
+
+StagedFile::~StagedFile() {
+  if (!tmp_.empty()) ::unlink(tmp_.c_str());
+}
+
+StagedFile::StagedFile(StagedFile&& other) noexcept
+    : path_(std::move(other.path_)), target_(std::move(other.target_)), tmp_(std::exchange(other.tmp_, {})) {}
+
+void StagedFile::commit() {
+  if (tmp_.empty()) throw std::logic_error("StagedFile::commit: nothing staged");
+  if (std::rename(tmp_.c_str(), target_.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp_.c_str());
+    tmp_.clear();
+    fail(path_, "rename failed", err);
+  }
+  tmp_.clear();
+}
+
+void write_file_atomically(const fs::path& path, std::string_view content) { StagedFile(path, content).commit(); }
 
 }  // namespace dynchan::io

@@ -122,7 +122,8 @@ nlohmann::json summary_json(const std::string& dataset, const sim::Planner& plan
   j["travel_time_mean_s"] = finite_or_zero(s.travel_time_mean_s);
   j["travel_time_std_s"] = finite_or_zero(s.travel_time_std_s);
   j["spl_mean"] = s.spl_mean;
-  j["min_distance_mean_m"] = s.min_distance_mean_m;
+  // null when no trial saw anyone (every trial ended in an error before its first cycle, say).
+  j["min_distance_mean_m"] = std::isfinite(s.min_distance_mean_m) ? nlohmann::json(s.min_distance_mean_m) : nlohmann::json(nullptr);
   j["personal_space_mean_s"] = s.personal_space_mean_s;
   j["plan_time_mean_us"] = s.plan_time_mean_us;
   j["plan_time_std_us"] = s.plan_time_std_us;

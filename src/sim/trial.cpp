@@ -5,13 +5,25 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace dynchan::sim {
 
-DatasetCrowd::DatasetCrowd(Dataset dataset) : dataset_(std::move(dataset)) {}
+DatasetCrowd::DatasetCrowd(Dataset dataset) : dataset_(std::move(dataset)) {
+  const Workspace& b = dataset_.bbox();
+  const double reach = std::max({std::abs(b.min.x), std::abs(b.min.y), std::abs(b.max.x), std::abs(b.max.y)});
+  if (!(reach <= kMaxSceneValue)) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%g", reach);
+    throw std::invalid_argument("data set " + dataset_.name() + ": positions reach " + text +
+                                " m from the origin, beyond the planners' +-1e9 m");
+  }
+}
 
 void DatasetCrowd::observe(double t_s, std::vector<Pedestrian>& out) const {
   dataset_.observe(wrap_time(dataset_, t_s), out);
@@ -24,9 +36,32 @@ void SyntheticCrowdSource::observe(double t_s, std::vector<Pedestrian>& out) con
   out = crowd_.observe(std::clamp(t_s, 0.0, crowd_.config().duration_s));
 }
 
-std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_s, std::uint64_t seed) {
+namespace {
+
+void check_interval(double interval_s) {
   if (!(interval_s > 0.0) || !std::isfinite(interval_s)) {
     throw std::invalid_argument("start interval must be a finite number > 0");
+  }
+}
+
+}  // namespace
+
+double paper_schedule_size(const CrowdSource& crowd, double interval_s) {
+  check_interval(interval_s);
+  const double span = crowd.t_last_s() - crowd.t_first_s();
+  // Start times t_first + k * interval for every k with t < t_last, and always k = 0.
+  return 4.0 * std::max(1.0, std::ceil(span / interval_s));
+}
+
+std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_s, std::uint64_t seed,
+                                      std::size_t max_trials) {
+  check_interval(interval_s);
+  const double size = std::min(paper_schedule_size(crowd, interval_s), static_cast<double>(max_trials));
+  if (size > static_cast<double>(kMaxScheduleTrials)) {
+    char text[160];
+    std::snprintf(text, sizeof text, "the schedule would have %.4g trials (a start every %g s over %g s): more than %zu",
+                  size, interval_s, crowd.t_last_s() - crowd.t_first_s(), kMaxScheduleTrials);
+    throw std::invalid_argument(text);
   }
   const Workspace w = crowd.workspace();
   const Vec2 mid = (w.min + w.max) * 0.5;
@@ -37,10 +72,11 @@ std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_
                                                     {{mid.x, w.max.y}, {mid.x, w.min.y}}}};
   const double span = crowd.t_last_s() - crowd.t_first_s();
   std::vector<TrialSpec> specs;
-  for (int k = 0;; ++k) {
+  for (int k = 0; specs.size() < max_trials; ++k) {
     const double t = crowd.t_first_s() + k * interval_s;
     if (t >= crowd.t_last_s() && k > 0) break;
     for (const auto& [start, goal] : tasks) {
+      if (specs.size() == max_trials) break;
       TrialSpec s;
       s.index = static_cast<int>(specs.size());
       s.start_time_s = t;
@@ -56,26 +92,34 @@ std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_
   return specs;
 }
 
+TrialSpec synthetic_trial(const SyntheticCrowdConfig& config, int index, std::uint64_t seed, double warmup_s,
+                          double time_limit_s) {
+  if (index < 0 || static_cast<std::size_t>(index) >= kMaxScheduleTrials) {
+    throw std::invalid_argument("trial index must be in [0, " + std::to_string(kMaxScheduleTrials - 1) + "]");
+  }
+  SyntheticCrowdConfig geometry_only = config;  // the task depends on the geometry alone
+  geometry_only.duration_s = 0.0;
+  const SyntheticCrowd probe(geometry_only, seed);
+  const CrowdTask task = probe.task(index % 2 == 0 ? CrowdTaskDirection::lower_right_to_upper_left
+                                                   : CrowdTaskDirection::upper_left_to_lower_right);
+  TrialSpec s;
+  s.index = index;
+  s.start_time_s = warmup_s;
+  s.start = task.start;
+  s.goal = task.goal;
+  s.heading_rad = task.heading_rad;
+  s.time_limit_s = time_limit_s;
+  s.seed = seed + static_cast<std::uint64_t>(index);
+  return s;
+}
+
 std::vector<TrialSpec> synthetic_schedule(const SyntheticCrowdConfig& config, int count, std::uint64_t seed,
                                           double warmup_s, double time_limit_s) {
-  if (count < 0) throw std::invalid_argument("trial count must be >= 0");
-  std::vector<TrialSpec> specs;
-  for (int i = 0; i < count; ++i) {
-    SyntheticCrowdConfig geometry_only = config;  // the task depends on the geometry alone
-    geometry_only.duration_s = 0.0;
-    const SyntheticCrowd probe(geometry_only, seed);
-    const CrowdTask task = probe.task(i % 2 == 0 ? CrowdTaskDirection::lower_right_to_upper_left
-                                                 : CrowdTaskDirection::upper_left_to_lower_right);
-    TrialSpec s;
-    s.index = i;
-    s.start_time_s = warmup_s;
-    s.start = task.start;
-    s.goal = task.goal;
-    s.heading_rad = task.heading_rad;
-    s.time_limit_s = time_limit_s;
-    s.seed = seed + static_cast<std::uint64_t>(i);
-    specs.push_back(s);
+  if (count < 0 || static_cast<std::size_t>(count) > kMaxScheduleTrials) {
+    throw std::invalid_argument("trial count must be in [0, " + std::to_string(kMaxScheduleTrials) + "]");
   }
+  std::vector<TrialSpec> specs;
+  for (int i = 0; i < count; ++i) specs.push_back(synthetic_trial(config, i, seed, warmup_s, time_limit_s));
   return specs;
 }
 
@@ -83,7 +127,9 @@ void validate(const SimConfig& c) {
   const auto check = [](bool ok, const char* what) {
     if (!ok) throw std::invalid_argument(std::string("simulation parameter ") + what);
   };
-  check(std::isfinite(c.control_hz) && c.control_hz > 0.0 && c.control_hz <= 1000.0, "control_hz must be in (0, 1000]");
+  // A control step is at most 10,000 s long (RobotState's step), so the rate is at least 1e-4 Hz.
+  check(std::isfinite(c.control_hz) && c.control_hz >= 1e-4 && c.control_hz <= 1000.0,
+        "control_hz must be in [0.0001, 1000] Hz");
   check(std::isfinite(c.goal_tolerance_m) && c.goal_tolerance_m > 0.0, "goal_tolerance_m must be > 0");
   check(std::isfinite(c.collision_distance_m) && c.collision_distance_m > 0.0, "collision_distance_m must be > 0");
   check(std::isfinite(c.personal_space_m) && c.personal_space_m > 0.0, "personal_space_m must be > 0");
@@ -301,7 +347,7 @@ Summary summarize(const std::vector<TrialResult>& results) {
         break;
     }
     spl.add(r.spl);
-    if (r.min_distance_m >= 0.0) min_d.add(r.min_distance_m);
+    if (std::isfinite(r.min_distance_m)) min_d.add(r.min_distance_m);  // infinite: nobody was ever seen
     personal.add(r.personal_space_s);
     for (double us : r.plan_times_us) {
       plan.add(us);
@@ -317,7 +363,7 @@ Summary summarize(const std::vector<TrialResult>& results) {
   s.travel_time_mean_s = travel.mean();
   s.travel_time_std_s = travel.std();
   s.spl_mean = spl.mean();
-  s.min_distance_mean_m = min_d.mean();
+  s.min_distance_mean_m = min_d.n > 0 ? min_d.mean() : std::numeric_limits<double>::quiet_NaN();
   s.personal_space_mean_s = personal.mean();
   s.plan_time_mean_us = plan.mean();
   s.plan_time_std_us = plan.std();

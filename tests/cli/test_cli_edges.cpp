@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Every option of `dynchan plan`, `dynchan sim` and `dynchan render` at its edges: negative, NaN,
-// huge and empty values, missing files, directories given as files and unwritable outputs each give
-// exit code 2 and one line on stderr naming what is wrong; an output that cannot be written leaves
-// nothing behind (no partial file, no temporary file).
+// Every option of every subcommand at its edges: negative, NaN, huge and empty values, missing
+// files, directories given as files, unwritable outputs, options that do not apply, two outputs
+// naming one file, and requests too large to carry out each give exit code 2 and one line on stderr
+// naming what is wrong, before any work is done; an output that cannot be written leaves nothing
+// behind (no partial file, no temporary file, no other output of the same command).
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -164,6 +165,181 @@ TEST_F(CliEdges, RenderRejectsEveryBadValueWithOneLine) {
     expect_error(c.args, c.expected);
   }
   expect_directory_holds_only({"a_dir", "tracks.txt"});
+}
+
+TEST_F(CliEdges, ReplayRejectsEveryBadValueWithOneLine) {
+  const std::string html = shell_quote((dir_ / "e.html").string());
+  for (const Case& c : std::vector<Case>{
+           {"replay --synthetic -o ''", "--output must not be empty"},
+           {"replay --synthetic --seed -1 -o " + html, "--seed"},
+           {"replay --synthetic --seed 18446744073709551616 -o " + html, "--seed"},
+           {"replay --synthetic --seed '' -o " + html, "--seed"},
+           {"replay --synthetic --trial '' -o " + html, "--trial"},
+           {"replay --synthetic --trial -1 -o " + html, "--trial"},
+           {"replay --synthetic --trial 2147483647 -o " + html, "--trial"},
+           {"replay --synthetic --trial 100000000 -o " + html, "--trial"},
+           {"replay --synthetic --sensor-range-m nan -o " + html, "--sensor-range-m"},
+           {"replay --synthetic --data " + data_ + " -o " + html, "one of them"},
+           {"replay --synthetic --format txt -o " + html, "--format applies only with --data"},
+           {"replay --synthetic --data-dir /x -o " + html, "--data-dir applies only with --data"},
+           {"replay --data " + data_ + " --format txt --trial 999999 -o " + html, "--trial must be in [0, "},
+           {"replay --synthetic -o " + html + " --json " + html, "name the same file"},
+           {"replay --synthetic -o " + html + " --json " + shell_quote((dir_ / "nope" / "e.json").string()),
+            "cannot write '"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
+  expect_directory_holds_only({"tracks.txt"});
+}
+
+TEST_F(CliEdges, BenchRejectsEveryBadValueBeforeWritingAnything) {
+  testkit::write_file(dir_ / "a_file", "x");
+  const std::string out = " --out " + shell_quote((dir_ / "out").string());
+  const std::string scaling = "bench scaling --quick --no-report" + out + " ";
+  const std::string observability = "bench observability --quick" + out + " ";
+  for (const Case& c : std::vector<Case>{
+           {scaling + "--planners ,", "--planners names no planner"},
+           {scaling + "--planners ''", "--planners must not be empty"},
+           {scaling + "--seed -1", "--seed"},
+           {scaling + "--seed ''", "--seed"},
+           {scaling + "--start-stride 0", "--start-stride"},
+           {scaling + "--observability-trials 0", "--observability-trials"},
+           {scaling + "--jobs 0", "--jobs"},
+           {scaling + "--shard ''", "--shard must not be empty"},
+           {scaling + "--shard '1 /2'", "--shard"},
+           {scaling + "--shard 3/2", "--shard"},
+           {scaling + "--trials ' 1'", "--trials"},
+           {"bench scaling --quick --no-report --out ''", "--out must not be empty"},
+           {"bench scaling --quick --no-report --out " + shell_quote((dir_ / "a_file").string()), "not a folder"},
+           {scaling + "--report " + shell_quote((dir_ / "r.md").string()), "contradicts --no-report"},
+           {observability + "--report " + shell_quote((dir_ / "r.txt").string()), "Markdown"},
+           {observability + "--report " + shell_quote((dir_ / "rdir/").string()), "Markdown"},
+           {observability + "--report " + shell_quote((dir_ / "a_file" / "r.md").string()), "cannot make its folder"},
+           {observability + "--python /nonexistent/python", "--python"},
+           {observability + "--plot-script /nonexistent.py", "--plot-script"},
+           {"bench comparison --trials 1 --planners dc --no-report --data-dir " + shell_quote(dir_.string()) + out,
+            "no data set 'eth_hotel'"},
+           {"bench bogus", "unknown subcommand 'bogus' of 'dynchan bench'"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
+  expect_directory_holds_only({"a_file", "tracks.txt"});
+}
+
+TEST_F(CliEdges, OptionsThatDoNotApplyAreRefused) {
+  const std::string svg = " -o " + shell_quote((dir_ / "x.svg").string());
+  for (const Case& c : std::vector<Case>{
+           {"render " + scene_ + " --time 3" + svg, "--time applies only with --data"},
+           {"render " + scene_ + " --trial 2" + svg, "--trial applies only with --data"},
+           {"render " + scene_ + " --sensor-range-m 5" + svg, "--sensor-range-m applies only with --data"},
+           {"render " + scene_ + " --param bogus=1" + svg, "--param applies only with --data"},
+           {"render " + scene_ + " --format txt" + svg, "--format applies only with --data"},
+           {"sim --synthetic --trials 1 --format bogus", "--format applies only with --data"},
+           {"sim --synthetic --trials 1 --homography /nonexist", "--homography applies only with --data"},
+           {"sim --synthetic --trials 1 --fps 25", "--fps applies only with --data"},
+           {"sim --synthetic --trials 1 --start-interval-s -5", "--start-interval-s applies only with --data"},
+           {"sim --synthetic --trials 1 --data-dir /x", "--data-dir applies only with --data"},
+           {"sim --synthetic --trials 1 --data " + data_, "not both"},
+           {"sim --data " + data_ + " --trials 1 --homography " + scene_, "applies only to UCY data"},
+           {"sim --data " + data_ + " --format biwi --trials 1", "--fps"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
+  expect_directory_holds_only({"tracks.txt"});
+}
+
+TEST_F(CliEdges, NumbersAreWholeTextsWithoutBlanks) {
+  const std::string base = "sim --data " + data_ + " --format txt ";
+  for (const Case& c : std::vector<Case>{
+           {base + "--trials ' 1'", "--trials"},
+           {base + "--trials '1 '", "--trials"},
+           {base + "--trials 1 --param 'r_obs= 1'", "--param r_obs"},
+           {base + "--trials 1 --param 'r_obs=1 '", "--param r_obs"},
+           {base + "--trials 1 --param r_obs=1.5 --param r_obs=2", "given twice"},
+           {base + "--trials 1 --sensor-range-m ''", "--sensor-range-m"},
+           {base + "--trials 1 --control-hz ' 10'", "--control-hz"},
+           {base + "--trials 1 --control-hz 1e-300", "control_hz"},
+           {base + "--trials 1 --seed 18446744073709551616", "--seed"},
+           {base + "--trials 1 --fps 0", "--fps"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
+  expect_directory_holds_only({"tracks.txt"});
+}
+
+TEST_F(CliEdges, TwoOutputsNeverNameOneFile) {
+  fs::copy_file(example("corridor.json"), dir_ / "scene.json");
+  const std::string scene = shell_quote((dir_ / "scene.json").string());
+  const std::string x = shell_quote((dir_ / "x").string());
+  for (const Case& c : std::vector<Case>{
+           {"plan " + scene + " -o " + scene, "the scene file itself"},
+           {"sim --synthetic --trials 1 --out " + x + " --summary " + x, "name the same file"},
+           {"sim --synthetic --trials 1 --out - --summary -", "name the same file"},
+           {"sim --synthetic --trials 1 --out -", "--out - needs --summary"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
+  EXPECT_EQ(testkit::read_file(dir_ / "scene.json"), testkit::read_file(example("corridor.json")));
+  expect_directory_holds_only({"scene.json", "tracks.txt"});
+}
+
+TEST_F(CliEdges, AnOutputThatCannotBeWrittenLeavesNoneOfTheCommandsOutputs) {
+  // The summary's folder exists but no file can be made there after the run: the trials' CSV,
+  // written first, is not left behind either.
+  const RunResult r = run("sim --data " + data_ + " --format txt --trials 1 --out " +
+                          shell_quote((dir_ / "t.csv").string()) + " --summary /proc/dynchan_no_such_file.json");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write '/proc/dynchan_no_such_file.json'"), std::string::npos) << r.err;
+  expect_directory_holds_only({"tracks.txt"});
+}
+
+TEST_F(CliEdges, OutputsToDevicesAndLinksGoThroughThem) {
+  const RunResult to_null = run("plan " + scene_ + " -o /dev/null");
+  EXPECT_EQ(to_null.exit_code, 0) << to_null.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  const RunResult to_stdout = run("plan " + scene_ + " -o /dev/stdout");
+  EXPECT_EQ(to_stdout.exit_code, 0) << to_stdout.err;
+  EXPECT_EQ(to_stdout.out.rfind("{\"status\":", 0), 0u) << to_stdout.out.substr(0, 80);
+  testkit::write_file(dir_ / "real.json", "old");
+  fs::create_symlink("real.json", dir_ / "link.json");
+  const RunResult to_link = run("plan " + scene_ + " -o " + shell_quote((dir_ / "link.json").string()));
+  EXPECT_EQ(to_link.exit_code, 0) << to_link.err;
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.json"));
+  EXPECT_EQ(testkit::read_file(dir_ / "real.json").rfind("{\"status\":", 0), 0u);
+  expect_directory_holds_only({"link.json", "real.json", "tracks.txt"});
+}
+
+TEST_F(CliEdges, RequestsTooLargeToCarryOutAreRefused) {
+  // A timeline of 31 years: the paper's schedule would have over a billion trials.
+  testkit::write_file(dir_ / "long.txt", "0 1 0 0\n1e9 1 1 1\n0 2 0.5 0.5\n1e9 2 0.6 0.6\n");
+  const std::string long_set = shell_quote((dir_ / "long.txt").string());
+  // Positions beyond the planners' +-1e9 m.
+  testkit::write_file(dir_ / "far.txt", "0 1 0 0\n1 1 1e300 1\n");
+  for (const Case& c : std::vector<Case>{
+           {"sim --data " + data_ + " --format txt --trials paper --start-interval-s 1e-7", "more than 10000000"},
+           {"sim --data " + long_set + " --trials paper", "more than 10000000"},
+           {"replay --synthetic --trial 100000000", "--trial"},
+           {"plan /dev/zero", "larger than 256 MiB"},
+           {"sim --data " + shell_quote((dir_ / "far.txt").string()) + " --trials 1", "beyond the planners' +-1e9 m"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
+  // The first trials of an absurd schedule are fine: only those are built.
+  const RunResult first = run("sim --data " + data_ + " --format txt --trials 1 --start-interval-s 1e-7");
+  EXPECT_EQ(first.exit_code, 0) << first.err;
+  expect_directory_holds_only({"far.txt", "long.txt", "tracks.txt"});
+}
+
+TEST_F(CliEdges, UnknownSubcommandsAndPathsThatCannotBeLookedAtAreNamed) {
+  const std::string long_name(5000, 'a');
+  for (const Case& c : std::vector<Case>{
+           {"bogus", "unknown subcommand 'bogus' of 'dynchan' (expected one of: plan, sim"},
+           {"bench bogus", "unknown subcommand 'bogus' of 'dynchan bench'"},
+           {"sim --trials 1 --data " + long_name, "cannot look at data set"},
+           {"sim --trials 1 --data eth_hotel --data-dir " + long_name, "cannot look for data set 'eth_hotel'"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
 }
 
 }  // namespace

@@ -605,6 +605,54 @@ TEST(WriteFileAtomically, ThrowsNamingThePathWhenTheDirectoryIsMissing) {
   std::filesystem::remove_all(dir);
 }
 
+int count_entries(const std::filesystem::path& dir) {
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
+  return entries;
+}
+
+TEST(StagedFile, AFileNotCommittedLeavesNothingAndTheOldContentStays) {
+  const auto dir = fresh_dir("staged");
+  const auto file = dir / "out.csv";
+  io::write_file_atomically(file, "old");
+  {
+    const io::StagedFile staged(file, "new");
+    EXPECT_EQ(read_all(file), "old") << "staged, not yet committed";
+    EXPECT_EQ(count_entries(dir), 2) << "the target and its temporary file";
+  }
+  EXPECT_EQ(read_all(file), "old");
+  EXPECT_EQ(count_entries(dir), 1) << "the temporary file is removed";
+  // Two outputs of one command: the second cannot be written, so the first is never committed.
+  std::vector<io::StagedFile> staged;
+  staged.emplace_back(dir / "a.csv", "a");
+  EXPECT_THROW(staged.emplace_back(dir / "no_such_dir" / "b.json", "b"), std::runtime_error);
+  staged.clear();
+  EXPECT_FALSE(std::filesystem::exists(dir / "a.csv"));
+  EXPECT_EQ(count_entries(dir), 1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StagedFile, ASymbolicLinkIsFollowedAndKept) {
+  const auto dir = fresh_dir("link");
+  io::write_file_atomically(dir / "real.json", "old");
+  std::filesystem::create_symlink("real.json", dir / "link.json");
+  io::write_file_atomically(dir / "link.json", "new");
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.json"));
+  EXPECT_EQ(read_all(dir / "real.json"), "new");
+  // A dangling link: the file it names is created.
+  std::filesystem::create_symlink("later.json", dir / "dangling.json");
+  io::write_file_atomically(dir / "dangling.json", "made");
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "dangling.json"));
+  EXPECT_EQ(read_all(dir / "later.json"), "made");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StagedFile, ADeviceIsNeverReplaced) {
+  // Renaming a temporary file over /dev/null would replace the device by a regular file (as root).
+  EXPECT_THROW(io::StagedFile("/dev/null", "x"), std::runtime_error);
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+}
+
 // ---------------------------------------------------------------------------------------------
 // The example scenes: each renders to a well-formed document; with DYNCHAN_RENDER_OUT set, the
 // SVGs are written there for a look.

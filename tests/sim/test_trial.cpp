@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -127,6 +128,27 @@ TEST(Schedule, PaperScheduleHasFourTrialsEveryIntervalFromBoundaryMidpoints) {
   EXPECT_THROW(paper_schedule(crowd, 0.0), std::invalid_argument);
 }
 
+TEST(Schedule, OnlyTheTrialsAskedForAreBuiltAndAnAbsurdScheduleIsRefused) {
+  const LinearCrowd crowd({}, {{0, 0}, {20, 10}}, 100.0);
+  EXPECT_DOUBLE_EQ(paper_schedule_size(crowd, 3.0), 4.0 * 34.0);
+  const auto all = paper_schedule(crowd, 3.0, 7);
+  const auto first = paper_schedule(crowd, 3.0, 7, 6);
+  ASSERT_EQ(first.size(), 6u);
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_EQ(first[i].start, all[i].start);
+    EXPECT_EQ(first[i].start_time_s, all[i].start_time_s);
+    EXPECT_EQ(first[i].seed, all[i].seed);
+  }
+  // A start every microsecond over 100 s: 4e8 trials, refused before any is built; the first few
+  // of it are fine.
+  EXPECT_DOUBLE_EQ(paper_schedule_size(crowd, 1e-6), 4e8);
+  EXPECT_THROW(paper_schedule(crowd, 1e-6), std::invalid_argument);
+  EXPECT_EQ(paper_schedule(crowd, 1e-6, 1, 3).size(), 3u);
+  const LinearCrowd instant({}, {{0, 0}, {20, 10}}, 0.0);  // a single frame: one start time
+  EXPECT_DOUBLE_EQ(paper_schedule_size(instant, 3.0), 4.0);
+  EXPECT_EQ(paper_schedule(instant, 3.0).size(), 4u);
+}
+
 std::filesystem::path data_dir() {
   if (const char* d = std::getenv("DYNCHAN_DATA")) return d;
   const char* src = std::getenv("DYNCHAN_SOURCE_DIR");
@@ -181,6 +203,31 @@ TEST(Trials, SyntheticTrialsAreSeededAndDeterministic) {
     EXPECT_EQ(a[i].outcome, b[i].outcome);
     EXPECT_EQ(a[i].path_length_m, b[i].path_length_m);
   }
+}
+
+TEST(Trials, ASyntheticTrialBuiltAloneIsThatTrialOfTheSchedule) {
+  SyntheticCrowdConfig cc;
+  const auto specs = synthetic_schedule(cc, 5, 42);
+  for (int i = 0; i < 5; ++i) {
+    const TrialSpec one = synthetic_trial(cc, i, 42);
+    EXPECT_EQ(one.index, i);
+    EXPECT_EQ(one.start, specs[static_cast<std::size_t>(i)].start);
+    EXPECT_EQ(one.goal, specs[static_cast<std::size_t>(i)].goal);
+    EXPECT_EQ(one.seed, specs[static_cast<std::size_t>(i)].seed);
+  }
+  EXPECT_THROW(synthetic_trial(cc, -1, 42), std::invalid_argument);
+  EXPECT_THROW(synthetic_trial(cc, static_cast<int>(kMaxScheduleTrials), 42), std::invalid_argument);
+  EXPECT_THROW(synthetic_schedule(cc, static_cast<int>(kMaxScheduleTrials) + 1, 42), std::invalid_argument);
+}
+
+TEST(Summary, TheMeanClosestDistanceIsOverTrialsThatSawSomeoneAndNaNWhenNoneDid) {
+  std::vector<TrialResult> rs(3);
+  rs[0].min_distance_m = 2.0;
+  rs[1].min_distance_m = 4.0;  // rs[2] never saw anyone: infinite
+  EXPECT_DOUBLE_EQ(summarize(rs).min_distance_mean_m, 3.0);
+  std::vector<TrialResult> errors(2);
+  for (TrialResult& r : errors) r.outcome = Outcome::error;
+  EXPECT_TRUE(std::isnan(summarize(errors).min_distance_mean_m)) << "not 0, which reads as a collision";
 }
 
 TEST(Summary, RatesAndMeansOverTrials) {

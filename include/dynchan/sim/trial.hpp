@@ -39,6 +39,7 @@ class CrowdSource {
 /// A recorded data set replayed on a cyclic timeline (the first frame follows the last).
 class DatasetCrowd final : public CrowdSource {
  public:
+  /// Throws std::invalid_argument when a position lies beyond the planners' +-kMaxSceneValue.
   explicit DatasetCrowd(Dataset dataset);
   [[nodiscard]] std::string name() const override { return dataset_.name(); }
   [[nodiscard]] Workspace workspace() const override { return dataset_.bbox(); }
@@ -77,14 +78,24 @@ struct TrialSpec {
   std::uint64_t seed = 0;     ///< Seed for randomised planners (and the synthetic crowd).
 };
 
+/// Most trials a schedule may hold: paper_schedule() and synthetic_schedule() refuse to build more.
+inline constexpr std::size_t kMaxScheduleTrials = 10'000'000;
+
 /// The paper's schedule: start times every interval_s over the crowd's timeline, and at each four
 /// trials, from the four midpoints of the workspace boundary to the antipodal midpoint. The time
-/// limit is one whole cycle of the timeline.
-std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_s = 3.0, std::uint64_t seed = 1);
+/// limit is one whole cycle of the timeline. Only the first `max_trials` trials are built; throws
+/// std::invalid_argument for a bad interval, or when more than kMaxScheduleTrials would be built
+/// (a tiny interval or a timeline of years).
+std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_s = 3.0, std::uint64_t seed = 1,
+                                      std::size_t max_trials = std::numeric_limits<std::size_t>::max());
+
+/// How many trials the whole paper schedule of `crowd` has (4 per start time), computed without
+/// building it: a double, since an absurd one can exceed every integer type.
+double paper_schedule_size(const CrowdSource& crowd, double interval_s = 3.0);
 
 /// Simulation parameters, shared by every planner.
 struct SimConfig {
-  double control_hz = 10.0;           ///< Replanning and control rate (Hz). [Limit: > 0, <= 1000]
+  double control_hz = 10.0;           ///< Replanning and control rate (Hz). [Limit: >= 1e-4 (a step of at most 10,000 s), <= 1000]
   double goal_tolerance_m = 0.5;      ///< Success when the robot is this close to the goal (m). [Limit: > 0]
   double collision_distance_m = 1.0;  ///< Collision when a pedestrian centre is closer (m), as in the paper. [Limit: > 0]
   double personal_space_m = 1.2;      ///< Time spent closer than this to someone is reported (m). [Limit: > 0]
@@ -157,7 +168,7 @@ struct Summary {
   double travel_time_mean_s = 0.0;  ///< Over successful trials.
   double travel_time_std_s = 0.0;   ///< Over successful trials (population std).
   double spl_mean = 0.0;
-  double min_distance_mean_m = 0.0;
+  double min_distance_mean_m = 0.0;  ///< Over trials that saw someone; NaN when none did.
   double personal_space_mean_s = 0.0;
   double plan_time_mean_us = 0.0;   ///< Over all cycles of all trials.
   double plan_time_std_us = 0.0;
@@ -171,8 +182,13 @@ Summary summarize(const std::vector<TrialResult>& results);
 
 /// Synthetic-crowd trials for the observability experiment: `count` seeded trials alternating the
 /// two diagonals, each in its own crowd (seed + index), starting after `warmup_s` so the scene is
-/// populated, with time limit `time_limit_s`.
+/// populated, with time limit `time_limit_s`. Throws std::invalid_argument unless 0 <= count <=
+/// kMaxScheduleTrials.
 std::vector<TrialSpec> synthetic_schedule(const SyntheticCrowdConfig& config, int count, std::uint64_t seed,
                                           double warmup_s = 30.0, double time_limit_s = 120.0);
+
+/// Trial `index` of synthetic_schedule(config, index + 1, seed, ...), built alone.
+TrialSpec synthetic_trial(const SyntheticCrowdConfig& config, int index, std::uint64_t seed, double warmup_s = 30.0,
+                          double time_limit_s = 120.0);
 
 }  // namespace dynchan::sim
