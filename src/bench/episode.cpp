@@ -368,7 +368,7 @@ void replace_once(std::string& s, const std::string& what, const std::string& wi
 }  // namespace
 
 std::string episode_html(const Episode& e) {
-  std::string data = episode_json(e).dump();
+  std::string data = episode_json(e).dump(-1, ' ', false, json::error_handler_t::replace);
   // Inside <script>, "</" could end the element: "<\/" is the same JSON string.
   for (std::size_t at = data.find("</"); at != std::string::npos; at = data.find("</", at + 3)) data.replace(at, 2, "<\\/");
   std::string page = kPage;

@@ -232,6 +232,10 @@ BenchConfig quick_config(BenchConfig b) {
   return b;
 }
 
+void load_comparison_datasets(const ComparisonConfig& c) {
+  for (const std::string& name : c.datasets) load_crowd(c.data_dir, name);
+}
+
 void validate(const BenchConfig& b) {
   check(b.comparison || b.observability || b.scaling, "choose at least one experiment");
   sim::validate(b.sim);
@@ -431,7 +435,7 @@ double run_cell(const BenchConfig& b, const Cell& cell, const fs::path& out, int
   }
   summary["cell_params"] = cell_params(b, cell);
   summary["wall_time_s"] = wall();
-  write_text(out / cell.summary_path(), summary.dump(2) + "\n");  // last: marks the cell complete
+  write_text(out / cell.summary_path(), summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");  // last: marks the cell complete
   return summary["wall_time_s"].get<double>();
 }
 
@@ -485,7 +489,7 @@ std::vector<json> write_aggregates(const json& manifest, const fs::path& out) {
   std::vector<json> all;
   for (const std::string& e : manifest_experiments(manifest)) {
     json a = aggregate(manifest, e, out);
-    write_text(out / (e + ".json"), a.dump(2) + "\n");
+    write_text(out / (e + ".json"), a.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
     all.push_back(std::move(a));
   }
   return all;
@@ -501,6 +505,14 @@ json read_manifest(const fs::path& dir) {
   try {
     json m = json::parse(read_text(p));
     if (!m.contains("config") || !m.contains("cells")) throw std::runtime_error("no config or cells");
+    // A cell's names become folder and file names: plain names only, never a way out of the folder.
+    for (const json& c : m.at("cells")) {
+      for (const char* key : {"experiment", "group", "planner"}) {
+        const std::string name = c.at(key).get<std::string>();
+        if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos)
+          throw std::runtime_error("a cell's " + std::string(key) + " is '" + name + "', not a plain name");
+      }
+    }
     return m;
   } catch (const std::exception& e) {
     throw std::runtime_error("'" + p.string() + "' is not a bench manifest: " + e.what());
@@ -562,6 +574,9 @@ json merge(const std::vector<fs::path>& parts, const fs::path& out) {
       throw std::runtime_error("'" + parts[i].string() + "' was made with another configuration than '" + parts[0].string() + "'");
     }
   }
+  // First choose a part for every cell (and find any that differ), then write: a merge that fails
+  // writes nothing, and never into one of its parts.
+  std::vector<std::pair<Cell, std::size_t>> chosen_cells;
   for (const json& c : first.at("cells")) {
     const Cell cell{c.at("experiment"), c.at("group"), c.at("planner")};
     std::optional<std::size_t> chosen;
@@ -579,8 +594,10 @@ json merge(const std::vector<fs::path>& parts, const fs::path& out) {
                                  parts[i].string() + "'");
       }
     }
-    if (!chosen) continue;
-    const fs::path from = parts[*chosen];
+    if (chosen) chosen_cells.emplace_back(cell, *chosen);
+  }
+  for (const auto& [cell, chosen] : chosen_cells) {
+    const fs::path& from = parts[chosen];
     std::error_code ec;
     if (fs::equivalent(from, out, ec)) continue;
     write_text(out / cell.csv_path(), read_text(from / cell.csv_path()));
@@ -594,7 +611,7 @@ json merge(const std::vector<fs::path>& parts, const fs::path& out) {
     if (!c.empty() && command.find(c) == std::string::npos) command += (command.empty() ? "" : " && ") + c;
   }
   manifest["command"] = command;
-  write_text(out / "manifest.json", manifest.dump(2) + "\n");
+  write_text(out / "manifest.json", manifest.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   write_aggregates(manifest, out);
   return manifest;
 }

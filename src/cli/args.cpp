@@ -9,7 +9,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -158,11 +160,32 @@ void check_output_path(const std::string& path, const std::string& option) {
   if (::access(parent.c_str(), W_OK) != 0) throw UsageError(what + ": " + std::strerror(errno));
 }
 
+namespace {
+
+/// Device and inode of what `path` names ("-": standard output), following links; nullopt if none.
+std::optional<std::pair<dev_t, ino_t>> file_identity(const std::string& path) {
+  struct stat st {};
+  if (path == "-" ? ::fstat(STDOUT_FILENO, &st) != 0 : ::stat(path.c_str(), &st) != 0) return std::nullopt;
+  return std::pair{st.st_dev, st.st_ino};
+}
+
+}  // namespace
+
 bool same_output(const std::string& a, const std::string& b) {
-  if (a == "-" || b == "-") return a == b;
-  std::error_code ea, eb;
-  if (fs::exists(a, ea) && fs::exists(b, eb)) return fs::equivalent(a, b, ea) && !ea;
-  return fs::weakly_canonical(a, ea) == fs::weakly_canonical(b, eb) && !ea && !eb;
+  if (a == b) return true;
+  // An existing file (or standard output, or /dev/stdout) is the same as another name for it.
+  const auto ia = file_identity(a), ib = file_identity(b);
+  if (ia && ib) return *ia == *ib;
+  if (a == "-" || b == "-") return false;
+  // Files still to be made: the same once links (dangling ones too) are followed.
+  try {
+    std::error_code ea, eb;
+    const fs::path ta = fs::weakly_canonical(io::replaced_file(a), ea);
+    const fs::path tb = fs::weakly_canonical(io::replaced_file(b), eb);
+    return !ea && !eb && ta == tb;
+  } catch (const io::WriteError&) {
+    return false;  // a link that cannot be followed: writing it will say so
+  }
 }
 
 void Outputs::add(const std::string& path, std::string text) {
@@ -178,12 +201,8 @@ void Outputs::add(const std::string& path, std::string text) {
 }
 
 void Outputs::commit() {
-  try {
-    for (io::StagedFile& f : staged_) f.commit();
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
-  staged_.clear();
+  // Standard output and devices first: when one of them fails (a full disk behind a redirection),
+  // the staged files are dropped with their temporaries and nothing is left behind.
   for (const auto& [path, text] : direct_) {
     if (path == "-") {
       std::fflush(stdout);
@@ -199,6 +218,12 @@ void Outputs::commit() {
     if (!ok) throw UsageError("cannot write '" + path + "': " + std::strerror(err));
   }
   direct_.clear();
+  try {
+    for (io::StagedFile& f : staged_) f.commit();
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  staged_.clear();
 }
 
 void write_output(const std::string& path, const std::string& text) {

@@ -89,10 +89,14 @@ void check_report_options(const BenchOptions& o, const CLI::App& sub) {
       reject_if_given(sub, option, "contradicts --no-report (which writes no report and no figures)");
     return;
   }
+  const fs::path report_path = o.report.empty() ? fs::path(default_out(o)) / "results.md" : fs::path(o.report);
+  std::error_code ec;
+  const fs::path figures = report_path.parent_path() / report_path.stem();
+  if (fs::exists(figures, ec) && !fs::is_directory(figures, ec))
+    throw UsageError("the report's figures go in '" + figures.string() + "', which is a file");
   if (!o.report.empty()) {
     const fs::path report(o.report);
     if (report.extension() != ".md") throw UsageError("--report must name a Markdown file (.md), got '" + o.report + "'");
-    std::error_code ec;
     if (fs::is_directory(report, ec)) throw UsageError("cannot write '" + o.report + "' (--report): it is a directory");
     // Its folder is made when missing (as the figures' folder beside it will be), now rather than
     // after the run.
@@ -104,7 +108,6 @@ void check_report_options(const BenchOptions& o, const CLI::App& sub) {
   }
   if (sub.count("--python") > 0 && !is_executable_file(o.python))
     throw UsageError("--python: no executable file '" + o.python + "'");
-  std::error_code ec;
   if (sub.count("--plot-script") > 0 && !fs::is_regular_file(o.plot_script, ec))
     throw UsageError("--plot-script: no file '" + o.plot_script + "'");
 }
@@ -177,13 +180,14 @@ bench::BenchConfig make_config(const BenchOptions& o) {
   if (c.comparison) {
     const std::string& dir = c.comparison_config.data_dir;
     if (dir.empty()) throw UsageError("give --data-dir (or set DYNCHAN_DATA) for the real-crowd comparison");
-    // Every data set is looked for before anything is written, so that a missing one leaves no
-    // half-made output folder behind.
+    // Every data set is loaded before anything is written, so that a missing or broken one leaves
+    // no half-made output folder behind.
     for (const std::string& name : c.comparison_config.datasets) {
       std::error_code ec;
       if (!fs::exists(fs::path(dir) / name, ec))
         throw UsageError("no data set '" + name + "' under '" + dir + "'" + (ec ? ": " + ec.message() : std::string()));
     }
+    bench::load_comparison_datasets(c.comparison_config);
   }
   return c;
 }
@@ -215,15 +219,22 @@ int run_bench(const BenchOptions& o, const CLI::App& sub) {
     shard_k = *k;
     shard_n = *n;
   }
+  // Options of another experiment are refused, not ignored (and not written into the manifest).
+  const bool comparison = o.which == "paper" || o.which == "comparison";
+  const std::string why = "does not apply to bench " + o.which;
+  if (!comparison) {
+    for (const char* option : {"--trials", "--start-stride", "--data-dir"}) reject_if_given(sub, option, why);
+  }
+  if (o.which == "comparison" || o.which == "scaling") reject_if_given(sub, "--observability-trials", why);
+  const bench::BenchConfig config = make_config(o);  // before anything is made on disk
   check_report_options(o, sub);
-  const bench::BenchConfig config = make_config(o);
   const fs::path out = default_out(o);
   std::error_code ec;
   if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw UsageError("--out '" + out.string() + "' is not a folder");
   json manifest = bench::manifest_json(config, command_line(o));
   if (!o.shard.empty()) manifest["shard"] = o.shard;
   try {
-    bench::write_text(out / "manifest.json", manifest.dump(2) + "\n");
+    bench::write_text(out / "manifest.json", manifest.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   } catch (const std::exception& e) {
     throw UsageError(e.what());
   }

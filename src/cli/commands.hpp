@@ -73,13 +73,14 @@ std::string unknown_subcommand(CLI::App& app, int argc, char** argv);
 /// Checks before a long run that `path` (given as `option`) can be written: not a folder, in an
 /// existing folder we may write to ("-", a device or a pipe always can). Throws UsageError.
 void check_output_path(const std::string& path, const std::string& option);
-/// True when two output paths name the same file (or both are "-").
+/// True when two output paths name the same file: the same existing file (or standard output,
+/// "-" or /dev/stdout), or the same file to be made once symbolic links are followed.
 bool same_output(const std::string& a, const std::string& b);
 
 /// A command's outputs, written together: add() writes each file under a temporary name beside it
-/// (io::StagedFile), commit() renames them all into place, then writes what goes to standard
-/// output ("-") or to a device or pipe (/dev/stdout, a FIFO), which cannot be staged. An output
-/// that fails before commit() leaves none of the files behind. Throws UsageError.
+/// (io::StagedFile); commit() first writes what goes to standard output ("-") or to a device or
+/// pipe (/dev/stdout, a FIFO), which cannot be staged, then renames the files into place. An output
+/// that fails before the renames leaves none of the files behind. Throws UsageError.
 class Outputs {
  public:
   void add(const std::string& path, std::string text);

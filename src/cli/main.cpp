@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "dynchan/text.hpp"
 #include "dynchan/version.hpp"
 
 namespace dynchan::cli {
@@ -40,11 +41,24 @@ std::string read_input(const std::string& path) {
 
 namespace {
 
-/// Prints "dynchan: <kind>: message" as exactly one line (control characters become spaces).
+/// Prints "dynchan: <kind>: message" as exactly one line: control characters, and the Unicode line
+/// breaks NEL (U+0085), LINE and PARAGRAPH SEPARATOR (U+2028, U+2029), become spaces.
 void report(const char* kind, const std::string& message) {
-  std::string line = message;
-  for (char& c : line)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  const std::string text = dynchan::valid_utf8(message);
+  std::string line;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const std::string_view rest = std::string_view(text).substr(i);
+    if (rest.starts_with("\xC2\x85")) {
+      line += ' ';
+      i += 1;
+    } else if (rest.starts_with("\xE2\x80\xA8") || rest.starts_with("\xE2\x80\xA9")) {
+      line += ' ';
+      i += 2;
+    } else {
+      const auto c = static_cast<unsigned char>(text[i]);
+      line += c < 0x20 || c == 0x7f ? ' ' : text[i];
+    }
+  }
   std::fprintf(stderr, "dynchan: %s: %s\n", kind, line.c_str());
   std::fflush(stderr);
 }
@@ -89,6 +103,9 @@ int main(int argc, char** argv) {
     report("error", e.what());
     return kExitUsage;
   } catch (const dynchan::DatasetError& e) {  // bad trajectory data: names file and line
+    report("error", e.what());
+    return kExitUsage;
+  } catch (const dynchan::io::WriteError& e) {  // an output the user named cannot be written (bench's cells too)
     report("error", e.what());
     return kExitUsage;
   } catch (const std::filesystem::filesystem_error& e) {  // a path given that cannot be looked at: names it

@@ -53,7 +53,7 @@ int run_replay(const ReplayOptions& o, const CLI::App& sub) {
   const bench::Episode episode = bench::record_episode(*crowd, *planner, spec, config);
   Outputs outputs;
   outputs.add(o.out, bench::episode_html(episode));
-  if (!o.json_out.empty()) outputs.add(o.json_out, bench::episode_json(episode).dump() + "\n");
+  if (!o.json_out.empty()) outputs.add(o.json_out, bench::episode_json(episode).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   outputs.commit();
   std::fprintf(stderr, "dynchan replay: %s trial %d with %s: %s after %.1f s (%zu cycles); wrote %s\n", episode.crowd.c_str(),
                spec.index, o.planner.c_str(), std::string(sim::to_string(episode.result.outcome)).c_str(),

@@ -79,7 +79,31 @@ void reject_data_options(const CLI::App& sub, const std::string& why) {
   for (const char* option : {"--data-dir", "--format", "--homography", "--fps"}) reject_if_given(sub, option, why);
 }
 
+namespace {
+
+/// A data file is read whole into memory: it must be a regular file of at most kMaxInputBytes
+/// (/dev/zero, or a file of gigabytes, would use memory without bound).
+void check_data_file(const fs::path& file) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(file, ec);
+  if (!fs::exists(st)) return;  // the reader says what is missing
+  if (!fs::is_regular_file(st)) throw UsageError("'" + file.string() + "' is not a regular file: not a data file");
+  const auto size = fs::file_size(file, ec);
+  if (!ec && size > kMaxInputBytes)
+    throw UsageError("'" + file.string() + "' is larger than " + std::to_string(kMaxInputBytes >> 20) + " MiB: not a data file");
+}
+
+}  // namespace
+
 Dataset load_data(const DataOptions& o) {
+  const fs::path path = resolve_dataset(o.data, o.data_dir);
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    for (const char* name : {"obsmat.txt", "annotation.vsp", "H.txt"}) check_data_file(path / name);
+  } else {
+    check_data_file(path);
+  }
+  if (!o.homography.empty()) check_data_file(o.homography);
   LoadOptions load;
   load.format = parse_format(o.format);
   if (!o.homography.empty()) load.homography = o.homography;
@@ -88,7 +112,7 @@ Dataset load_data(const DataOptions& o) {
     if (!fps || !std::isfinite(*fps) || !(*fps > 0.0)) throw UsageError("--fps must be a finite number > 0, got '" + o.fps + "'");
     load.fps = *fps;
   }
-  return load_dataset(resolve_dataset(o.data, o.data_dir), load);
+  return load_dataset(path, load);
 }
 
 std::vector<sim::TrialSpec> paper_trials(const sim::CrowdSource& crowd, double interval_s, std::uint64_t seed,
@@ -151,8 +175,8 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
   if (!(o.sensor_range_m >= 0.0) || !std::isfinite(o.sensor_range_m)) throw UsageError("--sensor-range-m must be >= 0");
   if (!o.out.empty() && !o.summary.empty() && same_output(o.out, o.summary))
     throw UsageError("--out and --summary name the same file");
-  if (o.out == "-" && o.summary.empty())
-    throw UsageError("--out - needs --summary FILE: the summary goes to standard output otherwise");
+  if (!o.out.empty() && o.summary.empty() && same_output(o.out, "-"))
+    throw UsageError("--out " + o.out + " needs --summary FILE: the summary goes to standard output otherwise");
   if (!o.out.empty()) check_output_path(o.out, "--out");
   if (!o.summary.empty()) check_output_path(o.summary, "--summary");
   const std::vector<sim::NamedParam> params = parse_params(o.source.params);
@@ -183,6 +207,10 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
     name = crowd->name();
   }
 
+  if (!specs.empty() && !(std::ceil(specs.front().time_limit_s * config.control_hz) <= sim::kMaxTrialCycles)) {
+    throw UsageError(name + ": a trial of " + std::to_string(specs.front().time_limit_s) + " s (one cycle of the timeline) at " +
+                     std::to_string(config.control_hz) + " Hz would run more than 1e9 control cycles");
+  }
   ProgressBar bar("sim " + name + " " + o.planner);
   const std::string planner_name = o.planner;
   const auto results = sim::run_trials(
@@ -192,13 +220,13 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
   const nlohmann::json summary = io::summary_json(name, *probe, config, results, o.seed);
   Outputs outputs;
   if (!o.out.empty()) outputs.add(o.out, io::trials_csv(results));
-  outputs.add(o.summary.empty() ? std::string("-") : o.summary, summary.dump(2) + "\n");
+  outputs.add(o.summary.empty() ? std::string("-") : o.summary, summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   outputs.commit();
   const sim::Summary s = sim::summarize(results);
-  std::fprintf(stderr, "dynchan sim: %s, %s: %d trials, success %.1f%%, collision %.1f%%, timeout %.1f%%, "
+  std::fprintf(stderr, "dynchan sim: %s, %s: %d trials, success %.1f%%, collision %.1f%%, timeout %.1f%%, error %.1f%%, "
                "travel %.1f +- %.1f s, plan %.0f us/cycle\n",
                name.c_str(), o.planner.c_str(), s.trials, 100 * s.success_rate, 100 * s.collision_rate,
-               100 * s.timeout_rate, s.travel_time_mean_s, s.travel_time_std_s, s.plan_time_mean_us);
+               100 * s.timeout_rate, 100 * s.error_rate, s.travel_time_mean_s, s.travel_time_std_s, s.plan_time_mean_us);
   return kExitOk;
 }
 

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "dynchan/datasets.hpp"
+#include "dynchan/text.hpp"
 
 namespace dynchan {
 
@@ -400,6 +401,7 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
     name = folder_name(file);
     if (name.empty()) name = file.stem().string();
   }
+  name = valid_utf8(name);  // it goes into JSON and SVG, which must be UTF-8, whatever the file system's bytes
 
   switch (format) {
     case DatasetFormat::biwi: {

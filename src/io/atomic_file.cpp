@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "dynchan/io/atomic_file.hpp"
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -19,11 +20,13 @@ namespace fs = std::filesystem;
 namespace {
 
 [[noreturn]] void fail(const fs::path& path, const std::string& what, int err) {
-  throw std::runtime_error("cannot write '" + path.string() + "': " + what + ": " + std::strerror(err));
+  throw WriteError("cannot write '" + path.string() + "': " + what + ": " + std::strerror(err));
 }
 
-/// The file a write to `path` replaces: `path` itself, or the end of its chain of symbolic links
-/// (made absolute relative to each link's folder), so that the link is kept and its target replaced.
+}  // namespace
+
+// Relative link targets are taken relative to each link's folder, so that the link is kept and
+// its target replaced.
 fs::path replaced_file(const fs::path& path) {
   fs::path p = path;
   for (int depth = 0; depth < 40; ++depth) {
@@ -36,31 +39,34 @@ fs::path replaced_file(const fs::path& path) {
   fail(path, "cannot follow the symbolic link", ELOOP);
 }
 
-}  // namespace
-
 StagedFile::StagedFile(const fs::path& path, std::string_view content) : path_(path) {
   if (path.empty() || !path.has_filename()) {
-    throw std::runtime_error("cannot write '" + path.string() + "': not a file name");
+    throw WriteError("cannot write '" + path.string() + "': not a file name");
   }
   const fs::path target = replaced_file(path);
   std::error_code ec;
   const fs::file_status status = fs::status(target, ec);
   if (fs::exists(status) && !fs::is_regular_file(status)) {
-    throw std::runtime_error("cannot write '" + path.string() + "': " +
+    throw WriteError("cannot write '" + path.string() + "': " +
                              (fs::is_directory(status) ? "it is a directory" : "not a regular file"));
   }
   target_ = target.string();
-  // The temporary file sits beside the target so that rename() stays within one file system;
-  // mkstemp makes its name unique among concurrent writers.
+  // The temporary file sits beside the target so that rename() stays within one file system; its
+  // name (process id and a counter) is unique among concurrent writers, and O_EXCL makes sure.
+  // Created with mode 0666 the process's umask applies, as it would to the file written directly;
+  // a file being replaced keeps its mode.
+  static std::atomic<unsigned> counter{0};
   std::string name = target.filename().string();
   name.insert(name.begin(), '.');  // (not "." + name: GCC 12 warns falsely on that, -Wrestrict)
-  name += ".tmp.XXXXXX";
-  std::string tmp = (target.parent_path() / name).string();
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) fail(path, "cannot create a temporary file", errno);
-  // mkstemp creates 0600; keep the mode of a file being replaced, else make it readable by all.
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; fd < 0; ++attempt) {
+    tmp = (target.parent_path() / (name + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++))).string();
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && (errno != EEXIST || attempt >= 100)) fail(path, "cannot create a temporary file", errno);
+  }
   struct stat old {};
-  ::fchmod(fd, ::stat(target_.c_str(), &old) == 0 ? (old.st_mode & 07777) : 0644);
+  if (::stat(target_.c_str(), &old) == 0) ::fchmod(fd, old.st_mode & 07777);
 
   auto abandon = [&](const std::string& what, int err) {
     ::close(fd);

@@ -3,6 +3,7 @@
 // to SVG user units (pixels, y down) by View::to_px; lines and polygons are clipped to the view so
 // that every printed coordinate lies inside the viewBox.
 #include "dynchan/render/svg.hpp"
+#include "dynchan/text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -296,7 +297,8 @@ std::pair<std::int64_t, std::int64_t> edge_key(PedId a, PedId b) {
 
 }  // namespace
 
-std::string escape_xml(std::string_view text) {
+std::string escape_xml(std::string_view raw) {
+  const std::string text = valid_utf8(raw);  // an SVG is UTF-8: a Latin-1 file name in a title would break it
   std::string s;
   s.reserve(text.size() + 8);
   for (const char c : text) {

@@ -15,13 +15,26 @@
 namespace dynchan::sim {
 
 DatasetCrowd::DatasetCrowd(Dataset dataset) : dataset_(std::move(dataset)) {
+  // What every planner refuses in a scene is refused here once, not trial by trial.
+  const auto refuse = [&](const char* what, double value) {
+    char text[160];
+    std::snprintf(text, sizeof text, what, value);
+    throw std::invalid_argument("data set " + dataset_.name() + ": " + text);
+  };
   const Workspace& b = dataset_.bbox();
   const double reach = std::max({std::abs(b.min.x), std::abs(b.min.y), std::abs(b.max.x), std::abs(b.max.y)});
-  if (!(reach <= kMaxSceneValue)) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%g", reach);
-    throw std::invalid_argument("data set " + dataset_.name() + ": positions reach " + text +
-                                " m from the origin, beyond the planners' +-1e9 m");
+  if (!(reach <= kMaxSceneValue)) refuse("positions reach %g m from the origin, beyond the planners' +-1e9 m", reach);
+  // The paper's trials run between midpoints of the workspace's sides: a workspace of no width or
+  // no height gives trials whose start is their goal.
+  if (!(b.max.x > b.min.x)) refuse("every position has the same x (%g): the workspace has no width", b.min.x);
+  if (!(b.max.y > b.min.y)) refuse("every position has the same y (%g): the workspace has no height", b.min.y);
+  for (const Track& track : dataset_.tracks()) {
+    for (std::size_t i = 1; i < track.samples.size(); ++i) {
+      const TrackSample& a = track.samples[i - 1];
+      const TrackSample& c = track.samples[i];
+      const double speed = distance(a.position, c.position) / (c.t_s - a.t_s);
+      if (!(speed <= kMaxSceneValue)) refuse("a pedestrian moves at %g m/s, beyond the planners' +-1e9 m/s", speed);
+    }
   }
 }
 
@@ -174,7 +187,12 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
   r.spec = spec;
   planner.reset(spec.seed);
   const double dt = 1.0 / config.control_hz;
-  const int max_cycles = static_cast<int>(std::ceil(spec.time_limit_s / dt));
+  const double cycles = std::ceil(spec.time_limit_s / dt);
+  if (!(cycles >= 0.0 && cycles <= kMaxTrialCycles)) {
+    throw std::invalid_argument("a trial of " + std::to_string(spec.time_limit_s) + " s at " + std::to_string(config.control_hz) +
+                                " Hz would run more than 1e9 control cycles");
+  }
+  const int max_cycles = static_cast<int>(cycles);
   CarState state;
   state.position = spec.start;
   state.heading_rad = spec.heading_rad;

@@ -316,8 +316,8 @@ TEST_F(CliEdges, RequestsTooLargeToCarryOutAreRefused) {
   // Positions beyond the planners' +-1e9 m.
   testkit::write_file(dir_ / "far.txt", "0 1 0 0\n1 1 1e300 1\n");
   for (const Case& c : std::vector<Case>{
-           {"sim --data " + data_ + " --format txt --trials paper --start-interval-s 1e-7", "more than 10000000"},
-           {"sim --data " + long_set + " --trials paper", "more than 10000000"},
+           {"sim --data " + data_ + " --format txt --trials paper --start-interval-s 1e-7", "more than 1000000"},
+           {"sim --data " + long_set + " --trials paper", "more than 1000000"},
            {"replay --synthetic --trial 100000000", "--trial"},
            {"plan /dev/zero", "larger than 256 MiB"},
            {"sim --data " + shell_quote((dir_ / "far.txt").string()) + " --trials 1", "beyond the planners' +-1e9 m"},
@@ -340,6 +340,77 @@ TEST_F(CliEdges, UnknownSubcommandsAndPathsThatCannotBeLookedAtAreNamed) {
        }) {
     expect_error(c.args, c.expected);
   }
+}
+
+TEST_F(CliEdges, DataEveryPlannerWouldRefuseIsRefusedWhenLoaded) {
+  testkit::write_file(dir_ / "fast.txt", "0 1 0 0\n1e-9 1 10 10\n0 2 5 5\n1 2 6 6\n");
+  testkit::write_file(dir_ / "line.txt", "0 1 0 0\n1 1 0 5\n0 2 0 3\n1 2 0 1\n");
+  testkit::write_file(dir_ / "long.txt", "0 1 0 0\n1e9 1 1 1\n0 2 0.5 0.5\n1e9 2 0.6 0.6\n");
+  const auto data = [&](const char* name) { return shell_quote((dir_ / name).string()); };
+  for (const Case& c : std::vector<Case>{
+           {"sim --trials 1 --data " + data("fast.txt"), "m/s, beyond the planners' +-1e9 m/s"},
+           {"sim --trials 1 --data " + data("line.txt"), "no width"},
+           {"sim --trials 1 --data /dev/zero --format txt", "not a regular file"},
+           {"sim --trials 1 --data " + data("long.txt") + " --start-interval-s 1e8", "more than 1e9 control cycles"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
+}
+
+TEST_F(CliEdges, OutputsNamingOneFileThroughLinksOrStandardOutputAreRefused) {
+  fs::create_symlink("s.json", dir_ / "link.csv");
+  const std::string link = shell_quote((dir_ / "link.csv").string());
+  const std::string summary = shell_quote((dir_ / "s.json").string());
+  for (const Case& c : std::vector<Case>{
+           {"sim --synthetic --trials 1 --out " + link + " --summary " + summary, "name the same file"},
+           {"sim --synthetic --trials 1 --out /dev/stdout", "needs --summary"},
+           {"sim --synthetic --trials 1 --out - --summary /dev/stdout", "name the same file"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
+  expect_directory_holds_only({"link.csv", "tracks.txt"});
+}
+
+TEST_F(CliEdges, BenchChecksItsOutputsAndOptionsBeforeMakingAnything) {
+  const std::string out = shell_quote((dir_ / "out").string());
+  for (const Case& c : std::vector<Case>{
+           {"bench scaling --quick --trials 3 --out " + out, "--trials does not apply to bench scaling"},
+           {"bench observability --quick --start-stride 2 --out " + out, "--start-stride does not apply"},
+           {"bench scaling --quick --observability-trials 5 --out " + out, "--observability-trials does not apply"},
+           {"bench scaling --quick --planners bogus --report " + shell_quote((dir_ / "newdir" / "r.md").string()) +
+                " --out " + out,
+            "bogus"},
+       }) {
+    expect_error(c.args, c.expected);
+  }
+  expect_directory_holds_only({"tracks.txt"});  // no output folder, no report folder
+  // A cell's output that cannot be written is bad input (exit 2), not an internal error.
+  fs::create_directories(dir_ / "out" / "scaling" / "n_10" / "dc.json");
+  const RunResult r = run("bench scaling --quick --planners dc --no-report --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write '"), std::string::npos) << r.err;
+  // The report's figures folder taken by a file.
+  fs::remove_all(dir_ / "out");
+  fs::create_directories(dir_ / "b");
+  testkit::write_file(dir_ / "b" / "figs", "x");
+  expect_error("bench scaling --quick --planners dc --out " + shell_quote((dir_ / "b").string()) + " --report " +
+                   shell_quote((dir_ / "b" / "figs.md").string()),
+               "which is a file");
+}
+
+TEST_F(CliEdges, NamesThatAreNotUtf8OrHoldLineBreaksStayOneLineAndValidText) {
+  // A Latin-1 file name: the data set's name in the JSON summary becomes valid UTF-8.
+  const fs::path latin1 = dir_ / "cr\xff.txt";
+  fs::copy_file(dir_ / "tracks.txt", latin1);
+  const RunResult r = run("sim --data " + shell_quote(latin1.string()) + " --format txt --trials 1");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"dataset\": \"cr\xEF\xBF\xBD\""), std::string::npos) << r.out.substr(0, 200);
+  // U+2028 and U+0085 in a message are line breaks to some readers: they become spaces.
+  const RunResult e = run("plan " + shell_quote("x\u2028y\u0085z"));
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_EQ(e.err.find("\u2028"), std::string::npos);
+  EXPECT_EQ(e.err.find("\u0085"), std::string::npos);
+  EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
 }
 
 }  // namespace

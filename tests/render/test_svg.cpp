@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "dynchan/io/atomic_file.hpp"
@@ -644,6 +645,20 @@ TEST(StagedFile, ASymbolicLinkIsFollowedAndKept) {
   io::write_file_atomically(dir / "dangling.json", "made");
   EXPECT_TRUE(std::filesystem::is_symlink(dir / "dangling.json"));
   EXPECT_EQ(read_all(dir / "later.json"), "made");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StagedFile, ANewFileFollowsTheUmaskAndAReplacedFileKeepsItsMode) {
+  const auto dir = fresh_dir("umask");
+  const ::mode_t before = ::umask(077);
+  io::write_file_atomically(dir / "private.json", "x");
+  ::umask(before);
+  EXPECT_EQ(std::filesystem::status(dir / "private.json").permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  std::filesystem::permissions(dir / "private.json", std::filesystem::perms::owner_all | std::filesystem::perms::group_read);
+  io::write_file_atomically(dir / "private.json", "y");
+  EXPECT_EQ(std::filesystem::status(dir / "private.json").permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_all | std::filesystem::perms::group_read);
   std::filesystem::remove_all(dir);
 }
 

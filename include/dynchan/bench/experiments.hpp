@@ -70,6 +70,11 @@ BenchConfig quick_config(BenchConfig base);
 /// Throws std::invalid_argument naming the first field out of range (or an unknown planner).
 void validate(const BenchConfig& config);
 
+/// Loads every data set of the comparison from c.data_dir (they stay cached for the run), so that
+/// a missing or broken one is reported before any cell runs. Throws std::invalid_argument or
+/// DatasetError naming the set.
+void load_comparison_datasets(const ComparisonConfig& c);
+
 /// Every parameter that defines the results (not data_dir), as JSON; equal JSON means equal results.
 nlohmann::json config_json(const BenchConfig& config);
 

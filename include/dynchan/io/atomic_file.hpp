@@ -3,17 +3,24 @@
 #pragma once
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
 namespace dynchan::io {
 
+/// A file that cannot be written (a missing folder, a folder in its place, no permission, a full
+/// disk): names the path and the system's reason.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A file's new content, written and flushed to a temporary file beside the file, which commit()
 /// renames over it (atomic on one file system). Destroyed without commit(), it removes the
 /// temporary file and leaves the file untouched: several outputs can be staged first and committed
 /// together, so that a failure to write one leaves none of them behind. A symbolic link is
-/// followed: the file it points to is replaced, the link stays. Errors throw std::runtime_error
-/// naming the path and the system's reason.
+/// followed: the file it points to is replaced, the link stays. Errors throw WriteError.
 class StagedFile {
  public:
   StagedFile(const std::filesystem::path& path, std::string_view content);
@@ -32,8 +39,12 @@ class StagedFile {
   std::string tmp_;             // empty once committed or moved from
 };
 
-/// StagedFile(path, content).commit(): on failure the temporary file is removed and `path` is left
-/// untouched.
+/// The file a write to `path` replaces: `path` itself, or the end of its chain of symbolic links
+/// (which need not exist yet). Throws WriteError for a link that cannot be read or loops.
+std::filesystem::path replaced_file(const std::filesystem::path& path);
+
+/// StagedFile(path, content).commit(): on failure (WriteError) the temporary file is removed and
+/// `path` is left untouched.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 }  // namespace dynchan::io

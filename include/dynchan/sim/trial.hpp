@@ -39,7 +39,8 @@ class CrowdSource {
 /// A recorded data set replayed on a cyclic timeline (the first frame follows the last).
 class DatasetCrowd final : public CrowdSource {
  public:
-  /// Throws std::invalid_argument when a position lies beyond the planners' +-kMaxSceneValue.
+  /// Throws std::invalid_argument for data every planner would refuse in each trial: a position or
+  /// a speed (between two samples) beyond kMaxSceneValue, or a workspace of no width or no height.
   explicit DatasetCrowd(Dataset dataset);
   [[nodiscard]] std::string name() const override { return dataset_.name(); }
   [[nodiscard]] Workspace workspace() const override { return dataset_.bbox(); }
@@ -78,8 +79,13 @@ struct TrialSpec {
   std::uint64_t seed = 0;     ///< Seed for randomised planners (and the synthetic crowd).
 };
 
-/// Most trials a schedule may hold: paper_schedule() and synthetic_schedule() refuse to build more.
-inline constexpr std::size_t kMaxScheduleTrials = 10'000'000;
+/// Most trials a schedule may hold: paper_schedule() and synthetic_schedule() refuse to build more
+/// (a trial's result holds a few kilobytes of per-cycle records: a million is gigabytes).
+inline constexpr std::size_t kMaxScheduleTrials = 1'000'000;
+
+/// Most control cycles one trial may run (its time limit times the control rate): run_trial()
+/// refuses a longer trial.
+inline constexpr double kMaxTrialCycles = 1e9;
 
 /// The paper's schedule: start times every interval_s over the crowd's timeline, and at each four
 /// trials, from the four midpoints of the workspace boundary to the antipodal midpoint. The time
@@ -143,7 +149,8 @@ struct StepRecord {
 using StepObserver = std::function<void(const StepRecord&)>;
 
 /// Runs one trial. The planner is reset with spec.seed first. A planner that throws ends the trial
-/// with Outcome::error and the exception's message as reason.
+/// with Outcome::error and the exception's message as reason. Throws std::invalid_argument for a
+/// bad config, or a trial longer than kMaxTrialCycles control cycles.
 TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
                       const StepObserver& observer = {});
 
