@@ -486,6 +486,13 @@ json aggregate(const json& manifest, const std::string& experiment, const fs::pa
 }
 
 std::vector<json> write_aggregates(const json& manifest, const fs::path& out) {
+  // An aggregate of an experiment this manifest does not run (the folder held another run before)
+  // would pass for one of this run's results: it goes.
+  const std::vector<std::string> experiments = manifest_experiments(manifest);
+  for (const char* e : {"comparison", "observability", "scaling"}) {
+    std::error_code ec;
+    if (std::find(experiments.begin(), experiments.end(), e) == experiments.end()) fs::remove(out / (std::string(e) + ".json"), ec);
+  }
   std::vector<json> all;
   for (const std::string& e : manifest_experiments(manifest)) {
     json a = aggregate(manifest, e, out);

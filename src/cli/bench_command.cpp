@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `dynchan bench`: the paper's experiments (src/bench/), resumable and shardable, with aggregate
 // JSON, figures (scripts/plot_results.py) and the Markdown report. This file only wires flags.
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "commands.hpp"
@@ -125,6 +127,13 @@ auto reading_back(const fs::path& out, F&& f) {
 // Aggregates, figures and the report for the output folder.
 void write_report(const BenchOptions& o, const json& manifest, const fs::path& out) {
   const std::vector<json> aggregates = reading_back(out, [&] { return bench::write_aggregates(manifest, out); });
+  std::size_t missing = 0;
+  for (const json& a : aggregates)
+    if (a.contains("missing") && a["missing"].is_array()) missing += a["missing"].size();
+  if (missing > 0) {
+    std::fprintf(stderr, "dynchan bench: %zu cell(s) in '%s' have no complete result (\"complete\": false in the aggregates)\n",
+                 missing, out.string().c_str());
+  }
   if (o.no_report) return;
   const fs::path report = o.report.empty() ? out / "results.md" : fs::path(o.report);
   const fs::path figures = report.parent_path() / report.stem();
@@ -136,15 +145,25 @@ void write_report(const BenchOptions& o, const json& manifest, const fs::path& o
   std::error_code ec;
   fs::create_directories(figures, ec);
   if (ec) throw UsageError("cannot make the figures folder '" + figures.string() + "': " + ec.message());
-  for (const std::string& n : names)
-    for (const char* ext : {".png", ".svg"}) fs::remove(figures / (n + ext), ec);
+  // The old figures are removed only when no new ones replace them (a figure left from an earlier
+  // run must not pass for this one's); an interrupted plot leaves them, and the run stops there.
+  const auto remove_figures = [&] {
+    for (const std::string& n : names)
+      for (const char* ext : {".png", ".svg"}) fs::remove(figures / (n + ext), ec);
+  };
   const std::string script = plot_script(o);
   const std::string cmd = quote(o.python) + " " + quote(script) + " " + quote(out.string()) + " --figures " + quote(figures.string());
   if (!fs::exists(script, ec)) {
+    remove_figures();
     std::fprintf(stderr, "dynchan bench: no plotting script at %s: the report has no figures\n", script.c_str());
   } else if (!is_executable_file(o.python)) {
+    remove_figures();
     std::fprintf(stderr, "dynchan bench: no Python at %s (--python): the report has no figures\n", o.python.c_str());
-  } else if (std::system(cmd.c_str()) != 0) {
+  } else if (const int status = std::system(cmd.c_str()); status != 0) {
+    // std::system ignores SIGINT and SIGQUIT while the script runs: a Ctrl-C that killed it is
+    // passed on to this process (which then dies of it, leaving no temporary file).
+    if (status != -1 && WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGQUIT)) std::raise(WTERMSIG(status));
+    remove_figures();
     std::fprintf(stderr, "dynchan bench: the plotting script failed (%s): the report lists the figures as missing\n", cmd.c_str());
   }
   for (const std::string& n : names)
@@ -265,10 +284,11 @@ int run_bench(const BenchOptions& o, const CLI::App& sub) {
 int run_merge(const BenchOptions& o, const CLI::App& sub) {
   if (o.parts.empty()) throw UsageError("bench merge needs the output folders of the parts");
   if (o.out.empty()) throw UsageError("bench merge needs --out DIR");
-  check_report_options(o, sub);
   std::vector<fs::path> parts(o.parts.begin(), o.parts.end());
   json manifest;
   try {
+    for (const fs::path& part : parts) bench::read_manifest(part);  // every part readable before anything is made
+    check_report_options(o, sub);
     manifest = reading_back(o.out, [&] { return bench::merge(parts, o.out); });
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
@@ -278,7 +298,6 @@ int run_merge(const BenchOptions& o, const CLI::App& sub) {
 }
 
 int run_report(const BenchOptions& o, const CLI::App& sub) {
-  check_report_options(o, sub);
   const fs::path out = default_out(o);
   json manifest;
   try {
@@ -286,6 +305,7 @@ int run_report(const BenchOptions& o, const CLI::App& sub) {
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
+  check_report_options(o, sub);
   write_report(o, manifest, out);
   return kExitOk;
 }

@@ -3,6 +3,7 @@
 // every error into one line on stderr and an exit code. To add a subcommand, write
 // src/cli/<name>_command.cpp with an add_<name>_command(CLI::App&) and list it in main() below.
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -63,11 +64,20 @@ void report(const char* kind, const std::string& message) {
   std::fflush(stderr);
 }
 
+/// SIGINT, SIGTERM, SIGHUP: remove the temporary files of outputs not yet in place, then die of
+/// the signal as usual (exit status 128 + signal to the shell).
+extern "C" void on_interrupt(int sig) {
+  dynchan::io::remove_staged_files();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
 }  // namespace
 }  // namespace dynchan::cli
 
 int main(int argc, char** argv) {
   using namespace dynchan::cli;
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_interrupt);
   CLI::App app{"dynchan: Dynamic Channel crowd-navigation planner", "dynchan"};
   app.set_version_flag("--version", std::string("dynchan ") + dynchan::kVersion);
   app.require_subcommand(1);

@@ -19,6 +19,33 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The temporary files of live StagedFiles, for remove_staged_files() in a signal handler: fixed
+// storage, claimed and released with atomics (no allocation, no lock).
+constexpr int kSlots = 64;
+constexpr std::size_t kSlotPath = 4096;
+struct Slot {
+  std::atomic<int> state{0};  // 0 free, 1 being filled, 2 holds a path
+  char path[kSlotPath];
+};
+Slot g_slots[kSlots];
+
+int claim_slot(const std::string& path) {
+  if (path.size() >= kSlotPath) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    int expected = 0;
+    if (g_slots[i].state.compare_exchange_strong(expected, 1)) {
+      std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
+      g_slots[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;  // more than kSlots at once: not tracked
+}
+
+void release_slot(int slot) {
+  if (slot >= 0) g_slots[slot].state.store(0);
+}
+
 [[noreturn]] void fail(const fs::path& path, const std::string& what, int err) {
   throw WriteError("cannot write '" + path.string() + "': " + what + ": " + std::strerror(err));
 }
@@ -65,12 +92,14 @@ StagedFile::StagedFile(const fs::path& path, std::string_view content) : path_(p
     fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0 && (errno != EEXIST || attempt >= 100)) fail(path, "cannot create a temporary file", errno);
   }
+  slot_ = claim_slot(tmp);
   struct stat old {};
   if (::stat(target_.c_str(), &old) == 0) ::fchmod(fd, old.st_mode & 07777);
 
   auto abandon = [&](const std::string& what, int err) {
     ::close(fd);
     ::unlink(tmp.c_str());
+    release_slot(std::exchange(slot_, -1));
     fail(path, what, err);
   };
   std::size_t done = 0;
@@ -86,6 +115,7 @@ StagedFile::StagedFile(const fs::path& path, std::string_view content) : path_(p
   if (::close(fd) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
+    release_slot(std::exchange(slot_, -1));
     fail(path, "close failed", err);
   }
   tmp_ = std::move(tmp);
@@ -93,20 +123,29 @@ StagedFile::StagedFile(const fs::path& path, std::string_view content) : path_(p
 
 StagedFile::~StagedFile() {
   if (!tmp_.empty()) ::unlink(tmp_.c_str());
+  release_slot(slot_);
 }
 
 StagedFile::StagedFile(StagedFile&& other) noexcept
-    : path_(std::move(other.path_)), target_(std::move(other.target_)), tmp_(std::exchange(other.tmp_, {})) {}
+    : path_(std::move(other.path_)),
+      target_(std::move(other.target_)),
+      tmp_(std::exchange(other.tmp_, {})),
+      slot_(std::exchange(other.slot_, -1)) {}
 
 void StagedFile::commit() {
   if (tmp_.empty()) throw std::logic_error("StagedFile::commit: nothing staged");
-  if (std::rename(tmp_.c_str(), target_.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp_.c_str());
-    tmp_.clear();
-    fail(path_, "rename failed", err);
-  }
+  const bool renamed = std::rename(tmp_.c_str(), target_.c_str()) == 0;
+  const int err = errno;
+  if (!renamed) ::unlink(tmp_.c_str());
   tmp_.clear();
+  release_slot(std::exchange(slot_, -1));
+  if (!renamed) fail(path_, "rename failed", err);
+}
+
+void remove_staged_files() noexcept {
+  for (Slot& slot : g_slots) {
+    if (slot.state.load() == 2) ::unlink(slot.path);
+  }
 }
 
 void write_file_atomically(const fs::path& path, std::string_view content) { StagedFile(path, content).commit(); }

@@ -158,7 +158,7 @@ TEST_F(BenchCli, ReplayOfADataSetTrialWithABaseline) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("ucy_zara01 trial 2 with gvo"), std::string::npos) << r.err;
   EXPECT_NE(read_file(html).find("\"planner\":\"gvo\""), std::string::npos);
-  const RunResult bad = run("replay --data ucy_zara01 --data-dir " + shell_quote(data_dir()) + " --trial 100000 -o x.html");
+  const RunResult bad = run("replay --data ucy_zara01 --data-dir " + shell_quote(data_dir()) + " --trial 99999 -o x.html");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--trial must be in"), std::string::npos) << bad.err;
   EXPECT_EQ(run("replay -o x.html").exit_code, 2);

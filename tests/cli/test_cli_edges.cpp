@@ -182,7 +182,7 @@ TEST_F(CliEdges, ReplayRejectsEveryBadValueWithOneLine) {
            {"replay --synthetic --data " + data_ + " -o " + html, "one of them"},
            {"replay --synthetic --format txt -o " + html, "--format applies only with --data"},
            {"replay --synthetic --data-dir /x -o " + html, "--data-dir applies only with --data"},
-           {"replay --data " + data_ + " --format txt --trial 999999 -o " + html, "--trial must be in [0, "},
+           {"replay --data " + data_ + " --format txt --trial 99999 -o " + html, "--trial must be in [0, "},
            {"replay --synthetic -o " + html + " --json " + html, "name the same file"},
            {"replay --synthetic -o " + html + " --json " + shell_quote((dir_ / "nope" / "e.json").string()),
             "cannot write '"},
@@ -316,8 +316,8 @@ TEST_F(CliEdges, RequestsTooLargeToCarryOutAreRefused) {
   // Positions beyond the planners' +-1e9 m.
   testkit::write_file(dir_ / "far.txt", "0 1 0 0\n1 1 1e300 1\n");
   for (const Case& c : std::vector<Case>{
-           {"sim --data " + data_ + " --format txt --trials paper --start-interval-s 1e-7", "more than 1000000"},
-           {"sim --data " + long_set + " --trials paper", "more than 1000000"},
+           {"sim --data " + data_ + " --format txt --trials paper --start-interval-s 1e-7", "more than 100000"},
+           {"sim --data " + long_set + " --trials paper", "more than 100000"},
            {"replay --synthetic --trial 100000000", "--trial"},
            {"plan /dev/zero", "larger than 256 MiB"},
            {"sim --data " + shell_quote((dir_ / "far.txt").string()) + " --trials 1", "beyond the planners' +-1e9 m"},

@@ -662,6 +662,23 @@ TEST(StagedFile, ANewFileFollowsTheUmaskAndAReplacedFileKeepsItsMode) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(StagedFile, RemoveStagedFilesDeletesTheTemporariesOfEveryLiveOne) {
+  // What the CLI's SIGINT/SIGTERM handler calls before dying of the signal.
+  const auto dir = fresh_dir("signal");
+  {
+    const io::StagedFile a(dir / "a.csv", "a");
+    const io::StagedFile b(dir / "b.json", "b");
+    EXPECT_EQ(count_entries(dir), 2);
+    io::remove_staged_files();
+    EXPECT_EQ(count_entries(dir), 0) << "both temporary files removed, no target made";
+  }
+  io::StagedFile c(dir / "c.json", "c");
+  c.commit();
+  io::remove_staged_files();  // a committed file is not touched
+  EXPECT_EQ(read_all(dir / "c.json"), "c");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(StagedFile, ADeviceIsNeverReplaced) {
   // Renaming a temporary file over /dev/null would replace the device by a regular file (as root).
   EXPECT_THROW(io::StagedFile("/dev/null", "x"), std::runtime_error);

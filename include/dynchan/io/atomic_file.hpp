@@ -37,7 +37,13 @@ class StagedFile {
   std::filesystem::path path_;  // as given, for messages
   std::string target_;          // the file replaced: path_, or where its symbolic link points
   std::string tmp_;             // empty once committed or moved from
+  int slot_ = -1;               // its entry for remove_staged_files(), -1 if none
 };
+
+/// Removes the temporary file of every StagedFile not yet committed or destroyed (up to 64 at once
+/// are tracked). Async-signal-safe: a program calls it from its SIGINT and SIGTERM handlers so that
+/// an interrupted run leaves no temporary files behind.
+void remove_staged_files() noexcept;
 
 /// The file a write to `path` replaces: `path` itself, or the end of its chain of symbolic links
 /// (which need not exist yet). Throws WriteError for a link that cannot be read or loops.

@@ -79,9 +79,10 @@ struct TrialSpec {
   std::uint64_t seed = 0;     ///< Seed for randomised planners (and the synthetic crowd).
 };
 
-/// Most trials a schedule may hold: paper_schedule() and synthetic_schedule() refuse to build more
-/// (a trial's result holds a few kilobytes of per-cycle records: a million is gigabytes).
-inline constexpr std::size_t kMaxScheduleTrials = 1'000'000;
+/// Most trials a schedule may hold: paper_schedule() and synthetic_schedule() refuse to build more.
+/// A trial's result keeps per-cycle records (about 14 kB for a two-minute trial at 10 Hz), so this
+/// bounds a run's results to about 1.5 GB; the paper's schedules have about 1,000 trials a set.
+inline constexpr std::size_t kMaxScheduleTrials = 100'000;
 
 /// Most control cycles one trial may run (its time limit times the control rate): run_trial()
 /// refuses a longer trial.
