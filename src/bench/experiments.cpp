@@ -314,6 +314,33 @@ std::vector<Cell> shard_cells(const std::vector<Cell>& cells, int k, int n) {
   return out;
 }
 
+namespace {
+
+/// What a comparison cell's results rest on besides the config: the data set's content (its
+/// sample count, time span and an FNV-1a hash of every sample), so that a rerun on other or edited
+/// data (another --data-dir) recomputes instead of reusing the cells of the old data.
+json dataset_fingerprint(const Dataset& d) {
+  std::uint64_t h = 14695981039346656037ull;
+  const auto mix = [&h](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  for (const Track& t : d.tracks()) {
+    mix(&t.id.value, sizeof t.id.value);
+    for (const TrackSample& s : t.samples) {
+      mix(&s.t_s, sizeof s.t_s);
+      mix(&s.position.x, sizeof s.position.x);
+      mix(&s.position.y, sizeof s.position.y);
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return {{"tracks", d.tracks().size()}, {"samples", d.n_samples()}, {"t_first_s", d.t_first_s()},
+          {"t_last_s", d.t_last_s()}, {"fnv1a", hex}};
+}
+
+}  // namespace
+
 json cell_params(const BenchConfig& b, const Cell& cell) {
   // The build is part of a cell's identity: a rerun after a new commit recomputes, and shards made
   // by different builds do not merge.
@@ -325,6 +352,7 @@ json cell_params(const BenchConfig& b, const Cell& cell) {
   if (cell.experiment == "comparison") {
     const ComparisonConfig& c = b.comparison_config;
     j["dataset"] = cell.group;
+    if (!c.data_dir.empty()) j["data"] = dataset_fingerprint(load_crowd(c.data_dir, cell.group)->dataset());
     j["start_interval_s"] = c.start_interval_s;
     j["start_stride"] = c.start_stride;
     j["max_trials"] = c.max_trials;
