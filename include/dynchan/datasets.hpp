@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -155,8 +156,13 @@ struct LoadOptions {
   std::optional<std::string> name;
 };
 
+/// Largest data file load_dataset() reads (bytes); it reads each file whole.
+inline constexpr std::uintmax_t kMaxDataFileBytes = std::uintmax_t{256} << 20;
+
 /// Loads a data set from a folder (holding obsmat.txt or annotation.vsp) or from a file.
-/// Throws DatasetError naming the file and line for missing files and any bad data.
+/// Throws DatasetError naming the file and line for missing files and any bad data, for a file
+/// that is not a regular file or is larger than kMaxDataFileBytes, and for a frame rate or a
+/// homography given for a format that has none; std::invalid_argument for options out of range.
 [[nodiscard]] Dataset load_dataset(const std::filesystem::path& path, const LoadOptions& options = {});
 /// Same with only the format chosen.
 [[nodiscard]] Dataset load_dataset(const std::filesystem::path& path, DatasetFormat format);

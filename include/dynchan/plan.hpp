@@ -92,7 +92,8 @@ PlanResult plan(const Scene& scene, const PlannerConfig& config = {});
 /// plan() for a robot that replans at a high rate: one config, and the working memory
 /// (triangulation, vertex arrays, search nodes) kept from call to call, so that a warmed-up call
 /// allocates little beyond the triangulation's own blocks. Results equal plan()'s. Not thread-safe:
-/// one ChannelPlanner per thread. A moved-from planner may only be assigned to or destroyed.
+/// one ChannelPlanner per thread. A moved-from planner may only be assigned to or destroyed (plan()
+/// on it throws std::logic_error).
 class ChannelPlanner {
  public:
   /// Throws std::invalid_argument when the config is out of range.

@@ -369,8 +369,12 @@ void replace_once(std::string& s, const std::string& what, const std::string& wi
 
 std::string episode_html(const Episode& e) {
   std::string data = episode_json(e).dump(-1, ' ', false, json::error_handler_t::replace);
-  // Inside <script>, "</" could end the element: "<\/" is the same JSON string.
-  for (std::size_t at = data.find("</"); at != std::string::npos; at = data.find("</", at + 3)) data.replace(at, 2, "<\\/");
+  // Inside <script>, "</script" ends the element and "<!--" changes how the rest is parsed: every
+  // '<' (which JSON has only inside strings) is written as the same string's escape "\u003c".
+  std::string safe;
+  safe.reserve(data.size());
+  for (const char c : data) safe += c == '<' ? std::string("\\u003c") : std::string(1, c);
+  data = std::move(safe);
   std::string page = kPage;
   replace_once(page, "@TITLE@", html_escape(e.crowd + " trial " + std::to_string(e.result.spec.index) + " (" + e.planner + ")"));
   replace_once(page, "@DATA@", data);

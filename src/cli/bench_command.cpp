@@ -238,13 +238,6 @@ int run_bench(const BenchOptions& o, const CLI::App& sub) {
     shard_k = *k;
     shard_n = *n;
   }
-  // Options of another experiment are refused, not ignored (and not written into the manifest).
-  const bool comparison = o.which == "paper" || o.which == "comparison";
-  const std::string why = "does not apply to bench " + o.which;
-  if (!comparison) {
-    for (const char* option : {"--trials", "--start-stride", "--data-dir"}) reject_if_given(sub, option, why);
-  }
-  if (o.which == "comparison" || o.which == "scaling") reject_if_given(sub, "--observability-trials", why);
   const bench::BenchConfig config = make_config(o);  // before anything is made on disk
   check_report_options(o, sub);
   const fs::path out = default_out(o);
@@ -331,7 +324,11 @@ Command add_bench_command(CLI::App& app) {
       {"scaling", "Experiment 3: planning time against crowd size, every planner"}};
   for (const auto& [name, help] : kinds) {
     CLI::App* sub = bench->add_subcommand(name, help);
-    sub->add_option("--data-dir", o->data_dir, "Folder holding the ETH/UCY sets (default: $DYNCHAN_DATA)");
+    // Each experiment has only the options that apply to it (--help lists exactly those).
+    const std::string kind = name;
+    const bool comparison = kind == "paper" || kind == "comparison";
+    const bool observability = kind == "paper" || kind == "observability";
+    if (comparison) sub->add_option("--data-dir", o->data_dir, "Folder holding the ETH/UCY sets (default: $DYNCHAN_DATA)");
     sub->add_option("--out", o->out, "Output folder (default: out/bench, with --quick out/bench-quick)");
     sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")
         ->capture_default_str()
@@ -340,11 +337,16 @@ Command add_bench_command(CLI::App& app) {
                     "Comma-separated planners (paper/comparison default dc,gvo,wait-and-go; observability dc; scaling all)");
     sub->add_flag("--quick", o->quick, "The documented quick subset (under two minutes)");
     sub->add_option("--shard", o->shard, "Run part K of N disjoint parts of the cells, e.g. 1/2");
-    sub->add_option("--trials", o->trials, "'paper' (the whole schedule) or N (at most N trials per data set)")->capture_default_str();
-    sub->add_option("--start-stride", o->start_stride, "Keep every K-th start time of the paper's schedule (default 1: all)")
-        ->check(whole_number(1, 1000000));
-    sub->add_option("--observability-trials", o->obs_trials, "Trials per sensor range (default 100)")
-        ->check(whole_number(1, static_cast<long long>(sim::kMaxScheduleTrials)));
+    if (comparison) {
+      sub->add_option("--trials", o->trials, "'paper' (the whole schedule) or N (at most N trials per data set)")
+          ->capture_default_str();
+      sub->add_option("--start-stride", o->start_stride, "Keep every K-th start time of the paper's schedule (default 1: all)")
+          ->check(whole_number(1, 1000000));
+    }
+    if (observability) {
+      sub->add_option("--observability-trials", o->obs_trials, "Trials per sensor range (default 100)")
+          ->check(whole_number(1, static_cast<long long>(sim::kMaxScheduleTrials)));
+    }
     sub->add_option("--seed", o->seed, "Seed of every experiment")->capture_default_str()->check(seed_number());
     add_report_options(sub, *o);
     runs.push_back(sub);

@@ -79,31 +79,8 @@ void reject_data_options(const CLI::App& sub, const std::string& why) {
   for (const char* option : {"--data-dir", "--format", "--homography", "--fps"}) reject_if_given(sub, option, why);
 }
 
-namespace {
-
-/// A data file is read whole into memory: it must be a regular file of at most kMaxInputBytes
-/// (/dev/zero, or a file of gigabytes, would use memory without bound).
-void check_data_file(const fs::path& file) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(file, ec);
-  if (!fs::exists(st)) return;  // the reader says what is missing
-  if (!fs::is_regular_file(st)) throw UsageError("'" + file.string() + "' is not a regular file: not a data file");
-  const auto size = fs::file_size(file, ec);
-  if (!ec && size > kMaxInputBytes)
-    throw UsageError("'" + file.string() + "' is larger than " + std::to_string(kMaxInputBytes >> 20) + " MiB: not a data file");
-}
-
-}  // namespace
-
 Dataset load_data(const DataOptions& o) {
   const fs::path path = resolve_dataset(o.data, o.data_dir);
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    for (const char* name : {"obsmat.txt", "annotation.vsp", "H.txt"}) check_data_file(path / name);
-  } else {
-    check_data_file(path);
-  }
-  if (!o.homography.empty()) check_data_file(o.homography);
   LoadOptions load;
   load.format = parse_format(o.format);
   if (!o.homography.empty()) load.homography = o.homography;

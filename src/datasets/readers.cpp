@@ -387,6 +387,25 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
     }
   }
 
+  if (options.fps && format != DatasetFormat::biwi) {
+    throw DatasetError(file.string(), std::nullopt, "a frame rate applies only to ETH data (obsmat.txt), not to this " +
+                                                        std::string(format == DatasetFormat::ucy ? "UCY" : "plain text") +
+                                                        " data (UCY is always 25 fps; plain text is in seconds)");
+  }
+  // Every file is read whole: a device, a pipe or a file of gigabytes would use memory without bound.
+  const fs::path h_file = options.homography ? *options.homography
+                        : format == DatasetFormat::ucy ? file.parent_path() / "H.txt"
+                                                       : fs::path();
+  for (const fs::path& f : {file, h_file}) {
+    if (f.empty()) continue;
+    std::error_code ec;
+    const fs::file_status st = fs::status(f, ec);
+    if (!fs::exists(st)) continue;  // the reader names what is missing
+    if (!fs::is_regular_file(st)) throw DatasetError(f.string(), std::nullopt, "not a regular file");
+    if (const auto size = fs::file_size(f, ec); !ec && size > kMaxDataFileBytes) {
+      throw DatasetError(f.string(), std::nullopt, "larger than " + std::to_string(kMaxDataFileBytes >> 20) + " MiB");
+    }
+  }
   if (options.homography && format != DatasetFormat::ucy) {
     throw DatasetError(file.string(), std::nullopt, "a homography applies only to UCY data (annotation.vsp), not to this " +
                                                         std::string(format == DatasetFormat::biwi ? "ETH obsmat" : "plain text") +
@@ -424,7 +443,6 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
       return read_biwi(file, fps, std::move(name));
     }
     case DatasetFormat::ucy: {
-      const fs::path h_file = options.homography ? *options.homography : file.parent_path() / "H.txt";
       Dataset set = read_ucy(file, read_homography(h_file), std::move(name));
       if (options.ucy_sampling == UcySampling::frame_grid) return resample_on_frames(set, ucy_fps, options.ucy_step_frames);
       return set;

@@ -273,6 +273,10 @@ class PathTrackingSax final : public nlohmann::json_sax<json> {
 }  // namespace
 
 json parse_json_text(std::string_view text) {
+  // nlohmann's parser takes a NUL byte for the end of the input and ignores what follows it.
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    fail("", "invalid JSON: a NUL byte at offset " + std::to_string(nul));
+  }
   PathTrackingSax sax;
   const bool ok = json::sax_parse(text.begin(), text.end(), &sax, json::input_format_t::json,
                                   /*strict=*/true, /*ignore_comments=*/false);

@@ -204,6 +204,7 @@ PlanResult ChannelPlanner::plan(const Scene& scene) {
 PlanResult plan(const Scene& scene, const PlannerConfig& config) { return ChannelPlanner(config).plan(scene); }
 
 void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
+  if (!ws_) throw std::logic_error("ChannelPlanner::plan: the planner was moved from");
   const auto t_start = Clock::now();
   const PlannerConfig& config = config_;
   Workspace& ws = *ws_;
@@ -273,6 +274,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     result.status = PlanStatus::no_path;
     result.reason = std::move(reason);
     result.funnel = {};
+    result.path.points.clear();  // a path sampled before it was refused is not returned either
     result.timing.funnel_us = micros_since(t_funnel);
     result.timing.total_us = micros_since(t_start);
   };

@@ -129,6 +129,13 @@ void place_crossing(const SearchProblem& pb, const Waypoint& from, const SearchV
 /// Without this, the search would buy its way through a closed gate by detouring until the gate's
 /// ETA passes the horizon.
 void judge_crossing(const SearchProblem& pb, GateStep& step) {
+  // Ends moving near 1e9 m/s, placed at ever later ETAs, can leave the range of doubles after a
+  // few gates (found by a library review): such a crossing is not one the robot can make.
+  if (!is_finite(step.at.point) || !std::isfinite(step.at.eta_s) || !std::isfinite(step.at.speed)) {
+    step.checked = true;
+    step.allowed = false;
+    return;
+  }
   step.checked = step.at.eta_s <= pb.horizon_s;
   step.allowed = step.checked ? step.feasible.contains(step.at.eta_s) : !step.feasible.empty();
 }

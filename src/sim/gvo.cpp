@@ -14,7 +14,7 @@ std::span<const ConfigField<GvoConfig>> GvoConfig::fields() {
   static const std::array<ConfigField<GvoConfig>, 8> f{{
       {"samples", &GvoConfig::samples, "1", 1, false, 10000, "controls sampled per decision"},
       {"horizon_s", &GvoConfig::horizon_s, "s", 0, true, 60, "rollout horizon"},
-      {"check_hz", &GvoConfig::check_hz, "Hz", 0, true, 1000, "collision-check rate along the rollout"},
+      {"check_hz", &GvoConfig::check_hz, "Hz", 1e-4, false, 1000, "collision-check rate along the rollout (a step of at most 10,000 s)"},
       {"radius_m", &GvoConfig::radius_m, "m", 0, true, 1e3, "collision radius, centre to centre"},
       {"margin_m", &GvoConfig::margin_m, "m", 0, false, 1e3, "margin added to radius_m"},
       {"speed_weight", &GvoConfig::speed_weight, "1", 0, false, 1e6, "weight of the speed term of the cost"},

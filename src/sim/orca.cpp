@@ -20,7 +20,7 @@ std::span<const ConfigField<OrcaConfig>> OrcaConfig::fields() {
       {"max_neighbors", &OrcaConfig::max_neighbors, "1", 1, false, 10000, "nearest pedestrians considered"},
       {"radius_m", &OrcaConfig::radius_m, "m", 0, true, 1e3, "combined radius, centre to centre"},
       {"margin_m", &OrcaConfig::margin_m, "m", 0, false, 1e3, "margin added to radius_m"},
-      {"time_step_s", &OrcaConfig::time_step_s, "s", 0, true, 10, "time step for an already-colliding pedestrian"},
+      {"time_step_s", &OrcaConfig::time_step_s, "s", 1e-3, false, 10, "time step for an already-colliding pedestrian"},
       {"steering_gain", &OrcaConfig::steering_gain, "rad/rad", 0, true, 1e3, "velocity tracking steering gain"},
       {"creep_speed_mps", &OrcaConfig::creep_speed_mps, "m/s", 0, false, 1e3,
        "velocity tracking speed when the velocity points behind"},

@@ -15,7 +15,7 @@ std::span<const ConfigField<SocialForceConfig>> SocialForceConfig::fields() {
       {"relaxation_time_s", &SocialForceConfig::relaxation_time_s, "s", 0, true, 1e3,
        "relaxation time tau towards the desired velocity"},
       {"repulsion_mps2", &SocialForceConfig::repulsion_mps2, "m/s^2", 0, false, 1e4, "repulsion strength A"},
-      {"repulsion_range_m", &SocialForceConfig::repulsion_range_m, "m", 0, true, 1e3, "repulsion range B"},
+      {"repulsion_range_m", &SocialForceConfig::repulsion_range_m, "m", 0.01, false, 1e3, "repulsion range B (below 1 cm exp((r - d) / B) overflows)"},
       {"radius_m", &SocialForceConfig::radius_m, "m", 0, true, 1e3, "combined radius r, centre to centre"},
       {"margin_m", &SocialForceConfig::margin_m, "m", 0, false, 1e3, "margin added to radius_m"},
       {"anisotropy", &SocialForceConfig::anisotropy, "1", 0, false, 1, "weight lambda of a pedestrian behind"},

@@ -110,6 +110,8 @@ TrialSpec synthetic_trial(const SyntheticCrowdConfig& config, int index, std::ui
   if (index < 0 || static_cast<std::size_t>(index) >= kMaxScheduleTrials) {
     throw std::invalid_argument("trial index must be in [0, " + std::to_string(kMaxScheduleTrials - 1) + "]");
   }
+  if (!(std::isfinite(warmup_s) && warmup_s >= 0.0)) throw std::invalid_argument("warm-up must be a finite number >= 0 s");
+  if (!(std::isfinite(time_limit_s) && time_limit_s > 0.0)) throw std::invalid_argument("time limit must be a finite number > 0 s");
   SyntheticCrowdConfig geometry_only = config;  // the task depends on the geometry alone
   geometry_only.duration_s = 0.0;
   const SyntheticCrowd probe(geometry_only, seed);
@@ -365,7 +367,8 @@ Summary summarize(const std::vector<TrialResult>& results) {
         break;
     }
     spl.add(r.spl);
-    if (std::isfinite(r.min_distance_m)) min_d.add(r.min_distance_m);  // infinite: nobody was ever seen
+    // Negative (run_trial's "nobody present") or infinite: this trial saw nobody.
+    if (r.min_distance_m >= 0.0 && std::isfinite(r.min_distance_m)) min_d.add(r.min_distance_m);
     personal.add(r.personal_space_s);
     for (double us : r.plan_times_us) {
       plan.add(us);

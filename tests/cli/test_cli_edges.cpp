@@ -202,13 +202,13 @@ TEST_F(CliEdges, BenchRejectsEveryBadValueBeforeWritingAnything) {
            {scaling + "--planners ''", "--planners must not be empty"},
            {scaling + "--seed -1", "--seed"},
            {scaling + "--seed ''", "--seed"},
-           {scaling + "--start-stride 0", "--start-stride"},
-           {scaling + "--observability-trials 0", "--observability-trials"},
+           {"bench comparison --quick --no-report" + out + " --start-stride 0", "--start-stride"},
+           {"bench observability --quick --no-report" + out + " --observability-trials 0", "--observability-trials"},
            {scaling + "--jobs 0", "--jobs"},
            {scaling + "--shard ''", "--shard must not be empty"},
            {scaling + "--shard '1 /2'", "--shard"},
            {scaling + "--shard 3/2", "--shard"},
-           {scaling + "--trials ' 1'", "--trials"},
+           {"bench comparison --quick --no-report" + out + " --trials ' 1'", "--trials"},
            {"bench scaling --quick --no-report --out ''", "--out must not be empty"},
            {"bench scaling --quick --no-report --out " + shell_quote((dir_ / "a_file").string()), "not a folder"},
            {scaling + "--report " + shell_quote((dir_ / "r.md").string()), "contradicts --no-report"},
@@ -242,6 +242,7 @@ TEST_F(CliEdges, OptionsThatDoNotApplyAreRefused) {
            {"sim --synthetic --trials 1 --data " + data_, "not both"},
            {"sim --data " + data_ + " --trials 1 --homography " + scene_, "applies only to UCY data"},
            {"sim --data " + data_ + " --format biwi --trials 1", "--fps"},
+           {"sim --data " + data_ + " --trials 1 --fps 25", "a frame rate applies only to ETH data"},
        }) {
     expect_error(c.args, c.expected);
   }
@@ -374,9 +375,11 @@ TEST_F(CliEdges, OutputsNamingOneFileThroughLinksOrStandardOutputAreRefused) {
 TEST_F(CliEdges, BenchChecksItsOutputsAndOptionsBeforeMakingAnything) {
   const std::string out = shell_quote((dir_ / "out").string());
   for (const Case& c : std::vector<Case>{
-           {"bench scaling --quick --trials 3 --out " + out, "--trials does not apply to bench scaling"},
-           {"bench observability --quick --start-stride 2 --out " + out, "--start-stride does not apply"},
-           {"bench scaling --quick --observability-trials 5 --out " + out, "--observability-trials does not apply"},
+           // Options of another experiment are not options of this one.
+           {"bench scaling --quick --trials 3 --out " + out, "--trials"},
+           {"bench observability --quick --start-stride 2 --out " + out, "--start-stride"},
+           {"bench scaling --quick --observability-trials 5 --out " + out, "--observability-trials"},
+           {"bench comparison --quick --observability-trials 5 --out " + out, "--observability-trials"},
            {"bench scaling --quick --planners bogus --report " + shell_quote((dir_ / "newdir" / "r.md").string()) +
                 " --out " + out,
             "bogus"},

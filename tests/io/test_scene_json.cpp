@@ -85,6 +85,18 @@ TEST(SceneJson, ReadsEveryFieldOfAValidScene) {
   EXPECT_EQ(r.config.v_max, PlannerConfig{}.v_max) << "parameters not given keep their default";
 }
 
+TEST(SceneJson, ANulByteIsRefusedNotTakenForTheEnd) {
+  // nlohmann's parser stops at a NUL byte: what followed it used to be ignored.
+  const std::string text = std::string(R"({"robot": {"position": [0, 0]}, "goal": [5, 0], "pedestrians": []})") +
+                           std::string(1, '\0') + " garbage {{{";
+  try {
+    io::parse_plan_request(text);
+    FAIL() << "a NUL byte was accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("NUL byte at offset"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SceneJson, OptionalFieldsMayBeLeftOut) {
   json doc = valid_scene();
   doc.erase("workspace");

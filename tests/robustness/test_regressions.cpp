@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dynchan/config.hpp"
@@ -158,6 +160,31 @@ TEST(FuzzRegressions, TheLocalFreeCircleOfASliverIsFinite) {
 // The scene file reader and plan() agree on the bound, so a file plan() would reject never passes
 // the reader.
 TEST(FuzzRegressions, TheSceneFileBoundIsPlansBound) { EXPECT_EQ(io::kMaxAbsValue, kMaxSceneValue); }
+
+// A library review (session 5): random crowds with every coordinate and velocity anywhere in
+// +-1e9 (all valid) placed each gate's ends where they would be at an ETA that grew about 1e17
+// times per gate, until the crossing points overflowed into NaN (from the 8th gate of seed 1's
+// 1,000 pedestrians, in an ok result). A crossing that leaves the range of doubles is now refused.
+TEST(LibraryRegressions, CrowdsMovingNearTheSceneBoundNeverGiveNaNCrossings) {
+  for (const auto& [n, seed] : std::vector<std::pair<int, unsigned>>{{100, 4}, {1000, 1}, {100, 3}, {300, 7}}) {
+    std::mt19937_64 gen(seed);
+    std::uniform_real_distribution<double> u(-kMaxSceneValue, kMaxSceneValue);
+    Scene s;
+    s.robot.position = {u(gen), u(gen)};
+    s.goal = {u(gen), u(gen)};
+    for (int i = 0; i < n; ++i) {
+      const Vec2 p{u(gen), u(gen)};
+      s.pedestrians.push_back({PedId{i}, p, {u(gen), u(gen)}});
+    }
+    PlannerConfig c;
+    c.sample_step_m = 0.25 * 4000.0;
+    c.k_threat_s = 0.4;
+    PlanResult r;
+    ASSERT_NO_THROW(r = plan(s, c)) << n << " pedestrians, seed " << seed;
+    EXPECT_EQ(testkit::hostile::check_result(r), "") << n << " pedestrians, seed " << seed;
+    if (r.status != PlanStatus::ok) EXPECT_TRUE(r.path.points.empty()) << "a refused path is not returned";
+  }
+}
 
 }  // namespace
 }  // namespace dynchan

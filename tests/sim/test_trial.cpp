@@ -225,6 +225,9 @@ TEST(Summary, TheMeanClosestDistanceIsOverTrialsThatSawSomeoneAndNaNWhenNoneDid)
   rs[0].min_distance_m = 2.0;
   rs[1].min_distance_m = 4.0;  // rs[2] never saw anyone: infinite
   EXPECT_DOUBLE_EQ(summarize(rs).min_distance_mean_m, 3.0);
+  rs.push_back(TrialResult{});
+  rs.back().min_distance_m = -1.0;  // run_trial's mark for "nobody present"
+  EXPECT_DOUBLE_EQ(summarize(rs).min_distance_mean_m, 3.0);
   std::vector<TrialResult> errors(2);
   for (TrialResult& r : errors) r.outcome = Outcome::error;
   EXPECT_TRUE(std::isnan(summarize(errors).min_distance_mean_m)) << "not 0, which reads as a collision";
