@@ -303,7 +303,8 @@ void apply_params(const json& params, std::string_view path_view, PlannerConfig&
       for (const ParamInfo& p : infos) names += (names.empty() ? "" : ", ") + std::string(p.name);
       fail(key_path, "unknown parameter (known: " + names + ")");
     }
-    const double x = finite_number(value, key_path);
+    // JSON has no infinity: a parameter that may be +inf (horizon_s) is written as null, and read so.
+    const double x = value.is_null() && std::isinf(info->max) ? info->max : finite_number(value, key_path);
     const bool above_min = info->min_exclusive ? x > info->min : x >= info->min;
     if (!above_min || x > info->max)
       fail(key_path, "expected a number " + range_text(*info) + " (" + std::string(info->unit) +

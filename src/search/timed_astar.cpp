@@ -307,11 +307,11 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
       break;
     }
     closed[here] = 1;
-    ++result.expansions;
-    if (pb.max_expansions != 0 && result.expansions > pb.max_expansions) {
+    if (pb.max_expansions != 0 && result.expansions >= pb.max_expansions) {  // N expansions made, N reported
       result.reason = "search stopped at the expansion limit (max_expansions)";
       return;
     }
+    ++result.expansions;
     const Face& f = faces[static_cast<std::size_t>(face)];
     for (int i = 0; i < 3; ++i) {
       const int next = f.neighbor[static_cast<std::size_t>(i)];

@@ -97,6 +97,18 @@ TEST(SceneJson, ANulByteIsRefusedNotTakenForTheEnd) {
   }
 }
 
+TEST(SceneJson, AnInfiniteHorizonIsWrittenAsNullAndReadBack) {
+  io::PlanRequest req;
+  req.scene.goal = {5.0, 0.0};
+  req.config.horizon_s = kInfinity;
+  const io::PlanRequest back = io::parse_plan_request(io::dump(io::to_json(req), false));
+  EXPECT_TRUE(std::isinf(back.config.horizon_s));
+  EXPECT_THROW(io::parse_plan_request(R"({"robot": {"position": [0, 0]}, "goal": [5, 0], "pedestrians": [],
+                                         "params": {"v_max": null}})"),
+               io::InputError)
+      << "null only for a parameter that may be infinite";
+}
+
 TEST(SceneJson, OptionalFieldsMayBeLeftOut) {
   json doc = valid_scene();
   doc.erase("workspace");

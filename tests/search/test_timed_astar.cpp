@@ -243,6 +243,7 @@ TEST(TimedAStar, StopsAtTheExpansionLimit) {
   const SearchResult r = timed_astar(fx.problem);
   EXPECT_FALSE(r.found);
   EXPECT_NE(r.reason.find("expansion limit"), std::string::npos);
+  EXPECT_EQ(r.expansions, 3u) << "the limit is the number of expansions made (it reported one more)";
 }
 
 // Exhaustive reference: every loopless channel of a small crowd, timed with the same gate step and

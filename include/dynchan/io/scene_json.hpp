@@ -58,7 +58,8 @@ PlanRequest plan_request_from_json(const nlohmann::json& doc);
 PlanRequest parse_plan_request(std::string_view text);
 
 /// Applies a "params" object to `config`; `path` is the object's JSON path, used in messages.
-/// Unknown names, non-numbers and values outside a parameter's range throw InputError.
+/// Unknown names, non-numbers and values outside a parameter's range throw InputError; null is
+/// +inf for a parameter that may be infinite (horizon_s), as to_json writes it.
 void apply_params(const nlohmann::json& params, std::string_view path, PlannerConfig& config);
 
 /// The scene as a document that plan_request_from_json reads back to the same values. Params
