@@ -55,7 +55,6 @@ bool is_device_or_pipe(const std::string& path) {
 std::optional<double> strict_real(const std::string& text) {
   if (blank_at_either_end(text)) return std::nullopt;
   char* end = nullptr;
-  errno = 0;
   const double v = std::strtod(text.c_str(), &end);
   if (end != text.c_str() + text.size()) return std::nullopt;
   return v;

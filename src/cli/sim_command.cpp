@@ -184,9 +184,10 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
     name = crowd->name();
   }
 
-  if (!specs.empty() && !(std::ceil(specs.front().time_limit_s * config.control_hz) <= sim::kMaxTrialCycles)) {
-    throw UsageError(name + ": a trial of " + std::to_string(specs.front().time_limit_s) + " s (one cycle of the timeline) at " +
-                     std::to_string(config.control_hz) + " Hz would run more than 1e9 control cycles");
+  try {
+    for (const sim::TrialSpec& spec : specs) sim::trial_cycles(spec, config);  // before any trial runs
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(name + ": " + e.what());
   }
   ProgressBar bar("sim " + name + " " + o.planner);
   const std::string planner_name = o.planner;

@@ -182,6 +182,15 @@ bool finite_path(const TimedPath& p) {
 
 }  // namespace
 
+int trial_cycles(const TrialSpec& spec, const SimConfig& config) {
+  const double cycles = std::ceil(spec.time_limit_s / (1.0 / config.control_hz));  // as the step counts time
+  if (!(cycles >= 0.0 && cycles <= kMaxTrialCycles)) {
+    throw std::invalid_argument("a trial of " + std::to_string(spec.time_limit_s) + " s at " + std::to_string(config.control_hz) +
+                                " Hz would run more than 1e9 control cycles");
+  }
+  return static_cast<int>(cycles);
+}
+
 TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
                       const StepObserver& observer) {
   validate(config);
@@ -189,12 +198,7 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
   r.spec = spec;
   planner.reset(spec.seed);
   const double dt = 1.0 / config.control_hz;
-  const double cycles = std::ceil(spec.time_limit_s / dt);
-  if (!(cycles >= 0.0 && cycles <= kMaxTrialCycles)) {
-    throw std::invalid_argument("a trial of " + std::to_string(spec.time_limit_s) + " s at " + std::to_string(config.control_hz) +
-                                " Hz would run more than 1e9 control cycles");
-  }
-  const int max_cycles = static_cast<int>(cycles);
+  const int max_cycles = trial_cycles(spec, config);
   CarState state;
   state.position = spec.start;
   state.heading_rad = spec.heading_rad;

@@ -149,6 +149,10 @@ struct StepRecord {
 };
 using StepObserver = std::function<void(const StepRecord&)>;
 
+/// Control cycles a trial may run (its time limit times the control rate, rounded up); throws
+/// std::invalid_argument beyond kMaxTrialCycles.
+int trial_cycles(const TrialSpec& spec, const SimConfig& config);
+
 /// Runs one trial. The planner is reset with spec.seed first. A planner that throws ends the trial
 /// with Outcome::error and the exception's message as reason. Throws std::invalid_argument for a
 /// bad config, or a trial longer than kMaxTrialCycles control cycles.
