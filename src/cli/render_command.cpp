@@ -3,6 +3,7 @@
 // (planned once), or a moment of a trial: the trial is simulated up to that time and the planner's
 // view at that cycle is drawn, with the robot's trail.
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
@@ -47,6 +48,7 @@ int render_trial_moment(const RenderOptions& o) {
   const PlannerConfig pc = sim::dc_config("dc", parse_params(o.source.params));
   sim::DynamicChannelPlanner planner(pc);
   sim::TrialSpec spec = specs[static_cast<std::size_t>(o.trial)];
+  const double full_limit_s = spec.time_limit_s;
   spec.time_limit_s = std::min(spec.time_limit_s, o.time_s + 1e-9);
   std::vector<Vec2> trail;
   std::optional<Scene> scene;
@@ -60,14 +62,19 @@ int render_trial_moment(const RenderOptions& o) {
   });
   if (!scene) throw UsageError("the trial ended before its first planning cycle");
   render::SvgOptions svg;
-  svg.title = crowd.name() + " (" + std::string(sim::to_string(r.outcome)) + ")";
+  // Cut at --time, the trial has not timed out: it is under way, unless it ended before.
+  const bool ended = r.outcome != sim::Outcome::timeout || spec.time_limit_s >= full_limit_s;
+  char state[64] = "under way";
+  if (ended) std::snprintf(state, sizeof state, "%s at %.1f s", std::string(sim::to_string(r.outcome)).c_str(), r.travel_time_s);
+  svg.title = crowd.name() + " (" + std::string(state) + ")";
   svg.trial = o.trial;
   svg.time_s = shown_t;
   svg.config = pc;
   svg.trail = trail;
   if (o.sensor_range_m > 0.0) svg.sensor_range_m = o.sensor_range_m;
   write_output(o.out, render::render_svg(*scene, *result, svg));
-  std::fprintf(stderr, "dynchan render: wrote %s (trial %d at t = %.1f s)\n", o.out.c_str(), o.trial, shown_t);
+  std::fprintf(stderr, "dynchan render: wrote %s (trial %d at t = %.1f s%s)\n", o.out.c_str(), o.trial, shown_t,
+               ended && r.travel_time_s < o.time_s ? (std::string(", its last cycle: the trial ended, ") + state).c_str() : "");
   return kExitOk;
 }
 

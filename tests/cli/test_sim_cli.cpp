@@ -118,6 +118,20 @@ TEST_F(CliTest, RenderDrawsASceneFileAndATrialMoment) {
                           " --trial 2 --time 4 -o " + shell_quote(moment.string()));
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_NE(read_file(moment).find("</svg>"), std::string::npos);
+  // Cut at --time, the trial is under way (it used to say "timeout"); past its end, the title and
+  // the message say how and when it ended.
+  EXPECT_NE(read_file(moment).find("ucy_zara01 (under way)"), std::string::npos);
+  const RunResult e = run("render --data ucy_zara01 --data-dir " + shell_quote(data_dir()) +
+                          " --trial 2 --time 100000 -o " + shell_quote(moment.string()));
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const std::string ended = read_file(moment);
+  const std::size_t at = ended.find("<title>ucy_zara01 (");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_TRUE(ended.compare(at + 19, 11, "success at ") == 0 || ended.compare(at + 19, 13, "collision at ") == 0 ||
+              ended.compare(at + 19, 11, "timeout at ") == 0)
+      << ended.substr(at, 80);
+  EXPECT_EQ(ended.find("under way"), std::string::npos);
+  EXPECT_NE(e.err.find("the trial ended, "), std::string::npos) << e.err;
   const RunResult c = run("render --data ucy_zara01 --data-dir " + shell_quote(data_dir()) + " --trial 99999");
   EXPECT_EQ(c.exit_code, 2);
   const RunResult d = run("render");
