@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "dynchan/sim/baselines.hpp"
 
@@ -25,7 +27,19 @@ std::span<const ConfigField<GvoConfig>> GvoConfig::fields() {
   return f;
 }
 
-void validate(const GvoConfig& config) { validate_fields(config, "GvoConfig"); }
+void validate(const GvoConfig& config) {
+  validate_fields(config, "GvoConfig");
+  // Each field may be within its range while together they ask for a minute per decision.
+  const double checks = config.samples * std::ceil(config.horizon_s * config.check_hz - 1e-9);
+  if (checks > kGvoMaxChecks) {
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "GvoConfig: samples x horizon_s x check_hz (rollout checks per pedestrian and decision) must be at "
+                  "most %.0f; %d x %g x %g gives %.3g",
+                  kGvoMaxChecks, config.samples, config.horizon_s, config.check_hz, checks);
+    throw std::invalid_argument(what);
+  }
+}
 
 GvoPlanner::GvoPlanner(GvoConfig config) : config_(config) { validate(config_); }
 

@@ -529,5 +529,26 @@ TEST(BaselineConfigs, AWholeNumberFieldRefusesAFraction) {
   }
 }
 
+TEST(BaselineConfigs, GvoRefusesFieldsThatTogetherAskForMinutesPerDecision) {
+  // Each within its range; together 10,000 x 60,000 rollout checks per pedestrian (about a minute
+  // per decision): refused, naming the product.
+  const std::vector<NamedParam> slow{{"samples", 10000}, {"horizon_s", 60}, {"check_hz", 1000}};
+  try {
+    (void)make_planner("gvo", slow);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("samples x horizon_s x check_hz"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("6e+08"), std::string::npos) << e.what();
+  }
+  // The limit itself is accepted: 10,000 samples x 10 s x 10 Hz = 1e6.
+  const std::vector<NamedParam> at_limit{{"samples", 10000}, {"horizon_s", 10}, {"check_hz", 10}};
+  EXPECT_NO_THROW((void)make_planner("gvo", at_limit));
+  GvoConfig c;
+  c.samples = 10000;
+  c.horizon_s = 10.0;
+  c.check_hz = 10.01;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace dynchan::sim::baseline_test

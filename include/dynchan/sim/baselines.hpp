@@ -151,7 +151,12 @@ struct GvoConfig {
   /// The fields by name.
   static std::span<const ConfigField<GvoConfig>> fields();
 };
-/// Throws std::invalid_argument naming the first field out of range.
+/// Most rollout checks one pedestrian may cost a GVO decision: samples x ceil(horizon_s x check_hz).
+/// The defaults ask for 1,400. At the limit (10,000 samples, 10 s, 10 Hz) a decision among ucy_univ's
+/// 35 pedestrians took 80 ms on average and 0.17 s at most (Release, 2-core machine).
+inline constexpr double kGvoMaxChecks = 1e6;
+/// Throws std::invalid_argument naming the first field out of range, or the product of samples,
+/// horizon_s and check_hz when it exceeds kGvoMaxChecks.
 void validate(const GvoConfig& config);
 
 /// One evaluated control of the last GVO decision.
