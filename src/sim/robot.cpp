@@ -150,4 +150,8 @@ RobotState to_robot_state(const CarState& state) {
   return r;
 }
 
+Vec2 car_velocity(const CarState& state) {
+  return Vec2{std::cos(state.heading_rad), std::sin(state.heading_rad)} * state.speed_mps;
+}
+
 }  // namespace dynchan::sim

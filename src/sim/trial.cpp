@@ -191,6 +191,25 @@ int trial_cycles(const TrialSpec& spec, const SimConfig& config) {
   return static_cast<int>(cycles);
 }
 
+namespace {
+
+/// Who closed in: the speed at which each of robot and pedestrian moved towards the other. A
+/// replayed crowd does not see the robot, so a pedestrian may walk into a robot that stands still.
+std::string collision_reason(const CarState& robot, const Pedestrian& p) {
+  const double d = distance(p.position, robot.position);
+  const Vec2 towards = d > 0.0 ? (p.position - robot.position) / d : Vec2{};
+  const auto shown = [](double v) { return std::abs(v) < 0.005 ? 0.0 : v; };  // never "-0.00"
+  const double robot_closing = shown(dot(car_velocity(robot), towards));
+  const double pedestrian_closing = shown(-dot(p.velocity, towards));
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "pedestrian %lld within %.3f m; closing speed: robot %.2f m/s, pedestrian %.2f m/s",
+                static_cast<long long>(p.id.value), d, robot_closing, pedestrian_closing);
+  return text;
+}
+
+}  // namespace
+
 TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
                       const StepObserver& observer) {
   validate(config);
@@ -217,10 +236,16 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
     crowd.observe(spec.start_time_s + t, present);
     // Score this instant: closeness to everyone present (sensed or not).
     double nearest = std::numeric_limits<double>::infinity();
-    for (const Pedestrian& p : present) nearest = std::min(nearest, distance(p.position, state.position));
+    const Pedestrian* closest = nullptr;
+    for (const Pedestrian& p : present) {
+      if (const double d = distance(p.position, state.position); d < nearest) {
+        nearest = d;
+        closest = &p;
+      }
+    }
     r.min_distance_m = std::min(r.min_distance_m, nearest);
     if (nearest < config.collision_distance_m) {
-      finish(Outcome::collision, cycle, "pedestrian within " + std::to_string(nearest) + " m");
+      finish(Outcome::collision, cycle, collision_reason(state, *closest));
       break;
     }
     if (distance(state.position, spec.goal) <= config.goal_tolerance_m) {

@@ -18,10 +18,6 @@ void validate(const VelocityTrackingConfig& c) {
   }
 }
 
-Vec2 car_velocity(const CarState& state) {
-  return Vec2{std::cos(state.heading_rad), std::sin(state.heading_rad)} * state.speed_mps;
-}
-
 Command track_velocity(const CarState& state, Vec2 desired, const RobotLimits& limits,
                        const VelocityTrackingConfig& config) {
   validate(limits);

@@ -4,6 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include <set>
+#include <string>
+
+#include <sys/wait.h>
 
 #include "cli/cli_fixture.hpp"
 
@@ -104,6 +107,28 @@ TEST_F(CliTest, SimReportsBadDataNamingTheFileAndLine) {
   const RunResult r = run("sim --data " + shell_quote((dir_ / "bad.txt").string()) + " --format txt --trials 1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.txt:2"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, CollisionReasonsSayWhoClosedInAndTheBreakdownScriptTalliesThem) {
+  const fs::path csv = dir_ / "trials.csv";
+  const RunResult r = run("sim --data ucy_univ --data-dir " + shell_quote(data_dir()) + " --trials 12 --out " +
+                          shell_quote(csv.string()) + " --summary " + shell_quote((dir_ / "s.json").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string rows = read_file(csv);
+  ASSERT_NE(rows.find(",collision,"), std::string::npos) << "ucy_univ's first 12 trials hold collisions";
+  EXPECT_NE(rows.find("m; closing speed: robot "), std::string::npos) << rows;
+  const std::string script = "/usr/bin/python3 " + shell_quote(source_dir_ + "/scripts/collision_breakdown.py") + " ";
+  const fs::path table = dir_ / "table.md";
+  ASSERT_EQ(std::system((script + shell_quote(csv.string()) + " > " + shell_quote(table.string())).c_str()), 0);
+  const std::string md = read_file(table);
+  EXPECT_NE(md.find("| at start | robot | pedestrian | both | neither |"), std::string::npos) << md;
+  EXPECT_NE(md.find("/trials | 12 | "), std::string::npos) << md;
+  // Bad input: one line, exit code 2.
+  write_file(dir_ / "other.csv", "a,b\n1,2\n");
+  const fs::path err = dir_ / "err.txt";
+  const int bad = std::system((script + shell_quote((dir_ / "other.csv").string()) + " 2> " + shell_quote(err.string())).c_str());
+  EXPECT_TRUE(WIFEXITED(bad) && WEXITSTATUS(bad) == 2) << bad;
+  EXPECT_NE(read_file(err).find("not a trial CSV"), std::string::npos) << read_file(err);
 }
 
 TEST_F(CliTest, RenderDrawsASceneFileAndATrialMoment) {

@@ -23,6 +23,19 @@ class StopPlanner final : public Planner {
   Decision decide(const Observation&) override { return Decision{}; }
 };
 
+// Full speed, steering straight.
+class StraightPlanner final : public Planner {
+ public:
+  [[nodiscard]] std::string_view name() const override { return "straight"; }
+  [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
+  void reset(std::uint64_t) override {}
+  Decision decide(const Observation& obs) override {
+    Decision d;
+    d.command = {obs.limits.max_speed_mps, 0.0};
+    return d;
+  }
+};
+
 // Throws on the third cycle.
 class ThrowingPlanner final : public Planner {
  public:
@@ -83,6 +96,18 @@ TEST(Trial, APedestrianWalkingIntoTheRobotIsACollision) {
   // Centres 1 m apart after 6 s of walking: detected at the first cycle after.
   EXPECT_NEAR(r.travel_time_s, 6.0, 0.11);
   EXPECT_LT(r.min_distance_m, 1.0);
+  // The reason says who closed in: here the pedestrian alone.
+  EXPECT_EQ(r.reason.rfind("pedestrian 1 within 0.9", 0), 0u) << r.reason;
+  EXPECT_NE(r.reason.find("closing speed: robot 0.00 m/s, pedestrian 1.00 m/s"), std::string::npos) << r.reason;
+}
+
+TEST(Trial, ARobotDrivingIntoAStandingPedestrianSaysTheRobotClosedIn) {
+  const LinearCrowd crowd({{PedId{7}, {10, 5}, {}}}, {{0, 0}, {20, 10}});
+  StraightPlanner planner;
+  const TrialResult r = run_trial(crowd, planner, task({3, 5}, {18, 5}, 30), SimConfig{});
+  ASSERT_EQ(r.outcome, Outcome::collision);
+  EXPECT_EQ(r.reason.rfind("pedestrian 7 within 0.", 0), 0u) << r.reason;
+  EXPECT_NE(r.reason.find("closing speed: robot 1.20 m/s, pedestrian 0.00 m/s"), std::string::npos) << r.reason;
 }
 
 TEST(Trial, AStandingRobotTimesOutAfterTheTimeLimit) {

@@ -116,9 +116,6 @@ inline constexpr double stand_still_mps = 1e-6;
 Command track_velocity(const CarState& state, Vec2 desired, const RobotLimits& limits,
                        const VelocityTrackingConfig& config);
 
-/// The velocity of the car's rear-axle centre: speed along the heading (m/s).
-Vec2 car_velocity(const CarState& state);
-
 /// Earliest time t >= 0 at which |p - v t| < radius (p: position of the other relative to the
 /// robot, v: velocity of the robot relative to the other); 0 when already closer than radius;
 /// std::nullopt when never. This is the velocity-obstacle test: v is in VO(p, radius) iff a value

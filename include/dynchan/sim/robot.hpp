@@ -63,4 +63,7 @@ double turning_radius(double steering_rad, const RobotLimits& limits);
 /// The planner's view of the car (position, heading, speed).
 RobotState to_robot_state(const CarState& state);
 
+/// The velocity of the car's rear-axle centre: speed along the heading (m/s).
+Vec2 car_velocity(const CarState& state);
+
 }  // namespace dynchan::sim
