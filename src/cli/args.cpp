@@ -157,6 +157,12 @@ void check_output_path(const std::string& path, const std::string& option) {
     throw UsageError(what + ": " + (ec ? ec.message() : "no folder '" + parent.string() + "'"));
   }
   if (::access(parent.c_str(), W_OK) != 0) throw UsageError(what + ": " + std::strerror(errno));
+  // access() says yes to root everywhere, /proc too: make (and remove) a file there to be sure.
+  std::string probe = (parent / ".dynchan-probe-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) throw UsageError(what + ": " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 namespace {

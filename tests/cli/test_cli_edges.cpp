@@ -285,12 +285,21 @@ TEST_F(CliEdges, TwoOutputsNeverNameOneFile) {
 }
 
 TEST_F(CliEdges, AnOutputThatCannotBeWrittenLeavesNoneOfTheCommandsOutputs) {
-  // The summary's folder exists but no file can be made there after the run: the trials' CSV,
-  // written first, is not left behind either.
+  // The summary goes to a full device, which only fails when written, after the run: the trials'
+  // CSV, staged beside it, is not left behind either.
   const RunResult r = run("sim --data " + data_ + " --format txt --trials 1 --out " +
-                          shell_quote((dir_ / "t.csv").string()) + " --summary /proc/dynchan_no_such_file.json");
+                          shell_quote((dir_ / "t.csv").string()) + " --summary /dev/full");
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("cannot write '/proc/dynchan_no_such_file.json'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot write '/dev/full'"), std::string::npos) << r.err;
+  expect_directory_holds_only({"tracks.txt"});
+}
+
+TEST_F(CliEdges, AFolderWhereNoFileCanBeMadeIsRefusedBeforeTheRun) {
+  // /proc: access() lets root write there, but no file can be made. Refused up front, whoever runs it.
+  const RunResult r = run("sim --data " + data_ + " --format txt --trials 1 --summary /proc/dynchan_no_such_file.json");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write '/proc/dynchan_no_such_file.json' (--summary)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("dynchan sim:"), std::string::npos) << "no trial ran: " << r.err;
   expect_directory_holds_only({"tracks.txt"});
 }
 
