@@ -115,8 +115,10 @@ double parse_number(const TextFile& f, const Line& line, std::string_view token,
 std::int64_t parse_integer(const TextFile& f, const Line& line, std::string_view token, std::string_view what) {
   const double v = parse_number(f, line, token, what);
   constexpr double limit = 9007199254740992.0;  // 2^53: every integer below is exact
-  if (v != std::floor(v) || std::abs(v) >= limit) {
-    f.fail(line.number, std::string(what) + ": " + in_quotes(token) + " is not a whole number");
+  if (v != std::floor(v)) f.fail(line.number, std::string(what) + ": " + in_quotes(token) + " is not a whole number");
+  if (std::abs(v) >= limit) {
+    f.fail(line.number, std::string(what) + ": " + in_quotes(token) +
+                            " is out of range (whole numbers are read exactly only below 2^53 = 9007199254740992)");
   }
   return static_cast<std::int64_t>(v);
 }

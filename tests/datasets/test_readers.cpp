@@ -476,6 +476,8 @@ TEST_F(DatasetFiles, PlainTextBadRowsNameTheFileAndLine) {
   check("# a\n0 1 NaN 0\n", 2, "not a finite number");
   check("0 1 0 0\n0.4 1 1 1\n0 1 2 2\n", 3, "observed twice at time 0 s (also at line 1)");
   check("0 1.25 0 0\n", 1, "not a whole number");
+  check("0 1 0 0\n0.4 123456789012345678901 0 0\n", 2, "is out of range (whole numbers are read exactly only below 2^53");
+  check("0 -9007199254740992 0 0\n", 1, "is out of range");
   check("0 x 0 0\n", 1, "not a number");
   check("# only a comment\n\n", std::nullopt, "empty data set");
 }
