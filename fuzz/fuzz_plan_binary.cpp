@@ -62,7 +62,7 @@ bool bounded(double x) { return std::abs(x) <= dynchan::kMaxSceneValue; }  // fa
 bool finite(dynchan::Vec2 v) { return bounded(v.x) && bounded(v.y); }
 
 /// The scene is valid as plan() documents it: finite numbers within kMaxSceneValue, speed >= 0, start != goal, an
-/// ordered workspace, distinct ids.
+/// ordered workspace, distinct ids >= 0.
 bool valid(const dynchan::Scene& s) {
   if (!finite(s.robot.position) || !finite(s.goal) || !bounded(s.robot.heading_rad) ||
       !bounded(s.robot.speed_mps) || s.robot.speed_mps < 0.0 || s.robot.position == s.goal)
@@ -72,7 +72,7 @@ bool valid(const dynchan::Scene& s) {
     return false;
   std::set<std::int64_t> ids;
   for (const dynchan::Pedestrian& p : s.pedestrians) {
-    if (!finite(p.position) || !finite(p.velocity) || !ids.insert(p.id.value).second) return false;
+    if (!finite(p.position) || !finite(p.velocity) || p.id.value < 0 || !ids.insert(p.id.value).second) return false;
   }
   return true;
 }

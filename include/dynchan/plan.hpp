@@ -85,7 +85,8 @@ inline constexpr double kMaxPathSamples = 1e6;
 
 /// Plans a path from scene.robot.position to scene.goal through the crowd.
 /// Throws std::invalid_argument for invalid input (non-finite numbers or beyond kMaxSceneValue, start equal to goal,
-/// duplicate ids, a config out of range); otherwise returns ok or no_path with a reason.
+/// duplicate or negative pedestrian ids, a config out of range); otherwise returns ok or no_path with a reason.
+/// The start and the goal may lie outside the workspace, and as close to each other as doubles allow.
 /// Equivalent to ChannelPlanner(config).plan(scene).
 PlanResult plan(const Scene& scene, const PlannerConfig& config = {});
 

@@ -123,6 +123,16 @@ std::int64_t parse_integer(const TextFile& f, const Line& line, std::string_view
   return static_cast<std::int64_t>(v);
 }
 
+/// Parses a pedestrian id: a whole number >= 0 (the planner gives its workspace anchors negative ids).
+std::int64_t parse_id(const TextFile& f, const Line& line, std::string_view token) {
+  const std::int64_t id = parse_integer(f, line, token, "pedestrian id");
+  if (id < 0) {
+    f.fail(line.number, "pedestrian id " + in_quotes(token) +
+                            " is negative (negative ids are reserved for the planner's workspace anchors)");
+  }
+  return id;
+}
+
 /// One parsed observation before tracks are assembled.
 struct Row {
   double t_s = 0.0;
@@ -189,7 +199,7 @@ Dataset read_biwi(const fs::path& obsmat, double fps, std::string name) {
     double v[8];
     for (std::size_t c = 0; c < 8; ++c) v[c] = parse_number(f, line, t[c], column_names[c]);
     const std::int64_t frame = parse_integer(f, line, t[0], "frame");
-    const std::int64_t id = parse_integer(f, line, t[1], "pedestrian id");
+    const std::int64_t id = parse_id(f, line, t[1]);
     rows_by_id[id].push_back({static_cast<double>(frame) / fps, Vec2{v[2], v[4]}, line.number});
   }
   return assemble(f, std::move(rows_by_id), std::move(name));
@@ -339,7 +349,7 @@ Dataset read_text_tracks(const fs::path& file, std::string name) {
     if (t.empty()) continue;
     if (t.size() != 4) f.fail(line.number, "expected 4 fields (time_s id x y), found " + std::to_string(t.size()));
     const double time = parse_number(f, line, t[0], "time");
-    const std::int64_t id = parse_integer(f, line, t[1], "pedestrian id");
+    const std::int64_t id = parse_id(f, line, t[1]);
     const double x = parse_number(f, line, t[2], "x");
     const double y = parse_number(f, line, t[3], "y");
     rows_by_id[id].push_back({time, Vec2{x, y}, line.number});

@@ -13,7 +13,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dynchan/tolerances.hpp"
 
 namespace dynchan::io {
 
@@ -336,8 +335,8 @@ PlanRequest plan_request_from_json(const json& doc) {
 
   // Goal.
   scene.goal = vec2(required(doc, "", "goal"), "goal");
-  if (distance(scene.goal, scene.robot.position) <= tol::length_m)
-    fail("goal", "equals the robot position; nothing to plan");
+  // Exactly equal, as plan() refuses it: a goal 1e-12 m away is planned (hostile tests do so).
+  if (scene.goal == scene.robot.position) fail("goal", "equals the robot position; nothing to plan");
 
   // Pedestrians.
   const json& peds = required(doc, "", "pedestrians");
@@ -372,11 +371,8 @@ PlanRequest plan_request_from_json(const json& doc) {
       fail("workspace", "min must be less than max in both coordinates, got min [" +
                             format_number(w.min.x) + ", " + format_number(w.min.y) + "], max [" +
                             format_number(w.max.x) + ", " + format_number(w.max.y) + "]");
-    const auto inside = [&w](Vec2 q) {
-      return q.x >= w.min.x && q.x <= w.max.x && q.y >= w.min.y && q.y <= w.max.y;
-    };
-    if (!inside(scene.robot.position)) fail("robot.position", "lies outside the workspace");
-    if (!inside(scene.goal)) fail("goal", "lies outside the workspace");
+    // The robot and the goal may lie outside it, as plan() allows (a simulated robot may leave the
+    // data's bounding box): every scene a planning call accepts reads back.
     scene.workspace = w;
   }
 

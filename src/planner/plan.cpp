@@ -112,7 +112,7 @@ void build_vertices(const Scene& scene, const PlannerConfig& config, VertexSet& 
   }
 }
 
-/// Throws if two pedestrians share an id; `ids` is scratch storage.
+/// Throws if two pedestrians share an id or an id is negative; `ids` is scratch storage.
 void require_unique_ids(const Scene& scene, std::vector<std::int64_t>& ids) {
   // Sort a copy (cheaper than hashing at these sizes).
   ids.resize(scene.pedestrians.size());
@@ -120,6 +120,10 @@ void require_unique_ids(const Scene& scene, std::vector<std::int64_t>& ids) {
   std::sort(ids.begin(), ids.end());
   const auto dup = std::adjacent_find(ids.begin(), ids.end());
   if (dup != ids.end()) throw std::invalid_argument("pedestrian id " + std::to_string(*dup) + " is a duplicate");
+  if (!ids.empty() && ids.front() < 0) {
+    throw std::invalid_argument("pedestrian id " + std::to_string(ids.front()) +
+                                " is negative (negative ids are reserved for the workspace anchors)");
+  }
 }
 
 /// Validates everything but the ids.

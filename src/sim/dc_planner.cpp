@@ -38,7 +38,7 @@ Decision DynamicChannelPlanner::decide(const Observation& obs) {
     planner_.emplace(config);
   }
   Decision d;
-  if (scene.robot.position == scene.goal) {
+  if (scene.robot.position == scene.goal) {  // plan() refuses it
     d.kind = Decision::Kind::command;
     d.command = {0.0, obs.robot.steering_rad};
     d.status = "at_goal";

@@ -380,11 +380,11 @@ TEST_F(DatasetFiles, PlainTextAcceptsSpacesCommasCommentsAndAnyRowOrder) {
                               "\n"
                               "0.0, 1, 0.0, 0.0   # start\n"
                               "   0.4\t1  0.4   0.0\n"
-                              "0.2 -2 5 5e0\n");
+                              "0.2 0 5 5e0\n");
   const Dataset set = load_dataset(file);
   EXPECT_EQ(set.name(), "crowd");
   ASSERT_EQ(set.tracks().size(), 2U);
-  EXPECT_EQ(set.tracks()[0].id, PedId{-2});
+  EXPECT_EQ(set.tracks()[0].id, PedId{0});
   const Track& one = set.tracks()[1];
   ASSERT_EQ(one.samples.size(), 3U);
   EXPECT_EQ(one.samples[0].t_s, 0.0);
@@ -478,6 +478,7 @@ TEST_F(DatasetFiles, PlainTextBadRowsNameTheFileAndLine) {
   check("0 1.25 0 0\n", 1, "not a whole number");
   check("0 1 0 0\n0.4 123456789012345678901 0 0\n", 2, "is out of range (whole numbers are read exactly only below 2^53");
   check("0 -9007199254740992 0 0\n", 1, "is out of range");
+  check("0 4 0 0\n0.4 -2 1 1\n", 2, "pedestrian id '-2' is negative (negative ids are reserved for the planner's workspace anchors)");
   check("0 x 0 0\n", 1, "not a number");
   check("# only a comment\n\n", std::nullopt, "empty data set");
 }

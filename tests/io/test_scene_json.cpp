@@ -358,6 +358,11 @@ TEST(SceneJsonErrors, StartEqualToGoalIsRejected) {
   json doc = valid_scene();
   doc["goal"] = json::array({0, 0});
   EXPECT_EQ(error_for(doc), "goal: equals the robot position; nothing to plan");
+  // As plan() does, only an equal goal is refused: one 1e-12 m away reads and plans.
+  doc["goal"] = json::array({1e-12, 0});
+  EXPECT_EQ(error_for(doc), "(no error)");
+  const io::PlanRequest request = io::parse_plan_request(doc.dump());
+  EXPECT_NO_THROW((void)plan(request.scene, request.config));
 }
 
 TEST(SceneJsonErrors, WorkspaceMustHavePositiveExtent) {
@@ -370,15 +375,19 @@ TEST(SceneJsonErrors, WorkspaceMustHavePositiveExtent) {
   EXPECT_EQ(error_for(doc), "workspace: expected an object, got an array of 0 elements");
 }
 
-TEST(SceneJsonErrors, RobotAndGoalMustLieInTheWorkspace) {
+TEST(SceneJson, RobotAndGoalMayLieOutsideTheWorkspaceAsPlanAllows) {
+  // A simulated robot may leave its data's bounding box: plan() plans such a scene, so it reads
+  // back (it used to be refused).
   json doc = valid_scene();
   doc["goal"] = json::array({12, 0});
-  EXPECT_EQ(error_for(doc), "goal: lies outside the workspace");
-  doc = valid_scene();
-  doc["robot"]["position"] = json::array({-1, 5});  // on the corner: inside (closed)
-  EXPECT_EQ(error_for(doc), "(no error)");
   doc["robot"]["position"] = json::array({-1.5, 0});
-  EXPECT_EQ(error_for(doc), "robot.position: lies outside the workspace");
+  EXPECT_EQ(error_for(doc), "(no error)");
+  const io::PlanRequest request = io::parse_plan_request(doc.dump());
+  const PlanResult r = plan(request.scene, request.config);
+  EXPECT_EQ(r.status, PlanStatus::ok) << r.reason;
+  ASSERT_FALSE(r.path.points.empty());
+  EXPECT_EQ(r.path.points.front(), request.scene.robot.position);
+  EXPECT_EQ(r.path.points.back(), request.scene.goal);
 }
 
 TEST(SceneJsonErrors, PedestriansMustBeAnArrayOfObjects) {

@@ -136,6 +136,16 @@ TEST(Plan, InvalidInputThrowsWithAMessage) {
   Scene neg = s;
   neg.robot.speed_mps = -1;
   EXPECT_THROW(plan(neg), std::invalid_argument);
+  // A negative id would be taken for a workspace anchor's in the reported gates; the reader refuses it too.
+  Scene anchor_id = s;
+  anchor_id.pedestrians[0].id = PedId{-1};
+  try {
+    plan(anchor_id);
+    FAIL() << "a negative id accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pedestrian id -1 is negative"), std::string::npos) << e.what();
+  }
+
   PlannerConfig bad;
   bad.v_max = -1.0;
   EXPECT_THROW(plan(s, bad), std::invalid_argument);

@@ -120,8 +120,8 @@ TEST(FuzzRegressions, SubnormalOffsetsGiveFiniteGatePoints) {
   s.pedestrians = {{PedId{1}, {0.0, 4.3884537267546205e-312}, {0.0, 0.0}},
                    {PedId{2}, {0.0, 0.0}, {7.5888483201215469e-321, 1000006.1568627451}},
                    {PedId{3}, {0.0, 0.0}, {8.772131179778794e-305, 1.8665272370064378e-301}},
-                   {PedId{-9115285645797883904}, {1.8688057126375491e-301, -10.0}, {0.0, 0.0}},
-                   {PedId{std::numeric_limits<std::int64_t>::min()}, {0.0, 0.0}, {0.0, 0.0}}};
+                   {PedId{9115285645797883904}, {1.8688057126375491e-301, -10.0}, {0.0, 0.0}},
+                   {PedId{std::numeric_limits<std::int64_t>::max()}, {0.0, 0.0}, {0.0, 0.0}}};
   const PlanResult r = plan(s);
   EXPECT_EQ(testkit::hostile::check_result(r), "");
   // The placement itself: from and to a subnormal distance off the same side of a gate.
@@ -141,8 +141,8 @@ TEST(FuzzRegressions, TheLocalFreeCircleOfASliverIsFinite) {
   s.goal = {2.2946119095075458e-309, 1.8329835460710247e-321};
   s.workspace = Workspace{{-5.9999999962745894e-10, -6.0000000149010549e-10}, {999990.0, 7.2637814246022169e-304}};
   s.pedestrians = {{PedId{1}, {0.0, 0.0}, {2.2946119095075458e-309, 1.2640771820436982e-316}},
-                   {PedId{-9115285645797818399}, {1.8972120800303867e-321, 4.9406564584124654e-324}, {0.0, 0.0}},
-                   {PedId{std::numeric_limits<std::int64_t>::min()}, {0.0, 0.0}, {0.0, 0.0}}};
+                   {PedId{9115285645797818399}, {1.8972120800303867e-321, 4.9406564584124654e-324}, {0.0, 0.0}},
+                   {PedId{std::numeric_limits<std::int64_t>::max()}, {0.0, 0.0}, {0.0, 0.0}}};
   const PlanResult r = plan(s);
   EXPECT_EQ(testkit::hostile::check_result(r), "");
   ASSERT_TRUE(r.local_free_circle.has_value());
@@ -182,7 +182,9 @@ TEST(LibraryRegressions, CrowdsMovingNearTheSceneBoundNeverGiveNaNCrossings) {
     PlanResult r;
     ASSERT_NO_THROW(r = plan(s, c)) << n << " pedestrians, seed " << seed;
     EXPECT_EQ(testkit::hostile::check_result(r), "") << n << " pedestrians, seed " << seed;
-    if (r.status != PlanStatus::ok) EXPECT_TRUE(r.path.points.empty()) << "a refused path is not returned";
+    if (r.status != PlanStatus::ok) {
+      EXPECT_TRUE(r.path.points.empty()) << "a refused path is not returned";
+    }
   }
 }
 
