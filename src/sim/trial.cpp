@@ -321,8 +321,6 @@ std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const C
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
-  std::mutex error_mutex;
-  std::string first_error;
   const auto worker = [&]() {
     for (std::size_t i = next++; i < specs.size(); i = next++) {
       try {
