@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -49,8 +50,13 @@ class Decoder {
   }
   bool flag() { return fdp_.ConsumeBool(); }
   int count(int hi) { return fdp_.ConsumeIntegralInRange<int>(0, hi); }
+  /// Mostly the sequential id; sometimes any id >= 0 (clashes included); rarely any id at all (a negative
+  /// one is refused, so it must stay rare for most scenes of many pedestrians to reach the planner).
   std::int64_t id(std::int64_t sequential) {
-    return fdp_.ConsumeIntegralInRange<int>(0, 7) == 0 ? fdp_.ConsumeIntegral<std::int64_t>() : sequential;
+    const int pick = fdp_.ConsumeIntegralInRange<int>(0, 63);
+    if (pick == 0) return fdp_.ConsumeIntegral<std::int64_t>();
+    if (pick < 8) return fdp_.ConsumeIntegralInRange<std::int64_t>(0, std::numeric_limits<std::int64_t>::max());
+    return sequential;
   }
 
  private:
