@@ -27,10 +27,19 @@ std::span<const ConfigField<GvoConfig>> GvoConfig::fields() {
   return f;
 }
 
+namespace {
+
+/// Collision checks along one rollout: the horizon at check_hz, at least one.
+int rollout_checks(const GvoConfig& config) {
+  return std::max(1, static_cast<int>(std::ceil(config.horizon_s * config.check_hz - 1e-9)));
+}
+
+}  // namespace
+
 void validate(const GvoConfig& config) {
   validate_fields(config, "GvoConfig");
   // Each field may be within its range while together they ask for a minute per decision.
-  const double checks = config.samples * std::ceil(config.horizon_s * config.check_hz - 1e-9);
+  const double checks = static_cast<double>(config.samples) * rollout_checks(config);
   if (checks > kGvoMaxChecks) {
     char what[200];
     std::snprintf(what, sizeof what,
@@ -54,7 +63,7 @@ Decision GvoPlanner::decide(const Observation& obs) {
   validate(lim);
   const double radius = config_.radius_m + config_.margin_m;
   const double dt = 1.0 / config_.check_hz;
-  const int checks = std::max(1, static_cast<int>(std::ceil(config_.horizon_s * config_.check_hz - 1e-9)));
+  const int checks = rollout_checks(config_);
   const double horizon = checks * dt;
 
   // Preferred control: full speed, steering straight at the goal as if nobody were there.
