@@ -92,6 +92,26 @@ FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
 std::optional<std::size_t> first_uncrossed_portal(std::span<const Vec2> polyline, std::span<const Circle> circles,
                                                   std::span<const Portal> portals);
 
+/// True when the polyline crosses every portal (its segment between its two circles' centres)
+/// and each portal's first crossing comes at or after the one before's first crossing. Stricter
+/// than first_uncrossed_portal, which looks for each crossing only after the one before: a path
+/// that leaves the channel round a circle reaching across a later portal, and comes back, crosses
+/// that portal early and fails here.
+bool crosses_portals_in_order(std::span<const Vec2> polyline, std::span<const Circle> circles,
+                              std::span<const Portal> portals);
+
+/// True when no point of the polyline lies more than tolerance_m inside a circle (of those
+/// circles with radius > tolerance_m).
+bool keeps_circles(std::span<const Vec2> polyline, std::span<const Circle> circles, double tolerance_m);
+
+/// One waypoint for each portal whose segment has a stretch that no circle of radius > 0 covers
+/// (any circle, not only the portal's own two): the middle of its longest such stretch, in
+/// portal order. A path through them all crosses every portal in order, at a point it is free to
+/// pass: what plan() falls back to where the funnel's own path strays (see above). A portal
+/// covered end to end gets none.
+void free_waypoints(std::span<const Circle> circles, std::span<const Portal> portals,
+                    std::vector<PortalWaypoint>& out);
+
 /// Points along the path at most step_m apart (and at most a quarter turn apart along an arc, so
 /// that the polyline keeps every wrapped circle's centre on its side), including both ends and
 /// every piece's ends.

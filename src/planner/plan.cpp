@@ -35,6 +35,10 @@ using Clock = std::chrono::steady_clock;
 /// ChannelPlanner::plan); each costs one more run of the funnel.
 constexpr std::size_t kMaxFunnelWaypoints = 8;
 
+/// How far a path may reach into a clearance circle before plan() plans it again (m): far below
+/// any clearance that matters, far above the rounding of the tangents that touch the circles.
+constexpr double kCircleTolerance_m = 1e-6;
+
 double micros_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
@@ -306,7 +310,9 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   // a waypoint in the middle of the free gap of each gate it missed, and a channel it still
   // cannot follow gets no path rather than one through a closed gate.
   std::vector<PortalWaypoint> through;
-  for (std::optional<std::size_t> missed = first_uncrossed_portal(result.path.points, result.circles, portals);
+  bool in_order = crosses_portals_in_order(result.path.points, result.circles, portals);  // (implies none missed)
+  for (std::optional<std::size_t> missed =
+           in_order ? std::nullopt : first_uncrossed_portal(result.path.points, result.circles, portals);
        missed; missed = first_uncrossed_portal(result.path.points, result.circles, portals)) {
     const std::size_t k = *missed;
     if (through.size() >= kMaxFunnelWaypoints ||
@@ -326,6 +332,27 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
                    PortalWaypoint{k, l.center + (r.center - l.center) * from_left});
     result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals, through);
     if (!sample()) return;
+    in_order = crosses_portals_in_order(result.path.points, result.circles, portals);
+  }
+  // Rarer still (a few random crowds in a million), the path crosses every gate but strays from the
+  // channel on the way: round a circle that reaches across a later gate, crossing it early, or into
+  // a circle the funnel's local tests missed. The path is then planned again through a waypoint in
+  // the free stretch of every gate, and kept if it does neither; else the funnel's own path stands.
+  if (!in_order || !keeps_circles(result.path.points, result.circles, kCircleTolerance_m)) {
+    free_waypoints(result.circles, portals, through);
+    FunnelPath own = std::move(result.funnel);
+    std::vector<Vec2> own_points = std::move(result.path.points);
+    result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals, through);
+    bool better = result.funnel.settled;
+    if (better) {
+      if (!sample()) return;
+      better = crosses_portals_in_order(result.path.points, result.circles, portals) &&
+               keeps_circles(result.path.points, result.circles, kCircleTolerance_m);
+    }
+    if (!better) {
+      result.funnel = std::move(own);
+      result.path.points = std::move(own_points);
+    }
   }
   result.path.times_s = time_stamps(problem.profile, result.path.points, scene.robot.speed_mps, problem.heading);
   result.path.length_m = result.funnel.length_m;

@@ -162,6 +162,21 @@ TEST(PlanProperties, KeepTheirPropertiesWhereTheChannelWindsRoundACircle) {
   check_plan_properties(1, 19852, planned);
 }
 
+// Cases of the first test above that failed at DYNCHAN_TEST_COUNT=20000 where the funnel's path
+// crossed every gate but strayed from the channel, in fans of gates round a corner anchor: seed
+// 284 case 8405 (looped round the fan's circles and crossed a later gate early: 35.7 m for 7.8 m
+// across), seed 267 case 17369 and seed 327 case 16363 (3 mm and 67 mm into a circle). plan() now
+// plans such paths again through a waypoint in every gate's free stretch. Still failing: seed 253
+// case 9539, whose channel winds round a pedestrian while a neighbour's circle reaches across a
+// later gate; no path through the waypoints does better (docs/design.md, section 4).
+TEST(PlanProperties, KeepTheirPropertiesWhereThePathStrayedFromTheChannel) {
+  int planned = 0;
+  check_plan_properties(284, 8405, planned);
+  check_plan_properties(267, 17369, planned);
+  check_plan_properties(327, 16363, planned);
+  EXPECT_EQ(planned, 3);
+}
+
 TEST(PlanProperties, IsDeterministic) {
   CrowdSpec spec;
   spec.pedestrians = 60;
