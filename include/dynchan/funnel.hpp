@@ -106,9 +106,9 @@ bool keeps_circles(std::span<const Vec2> polyline, std::span<const Circle> circl
 
 /// One waypoint for each portal whose segment has a stretch that no circle of radius > 0 covers
 /// (any circle, not only the portal's own two): the middle of its longest such stretch, in
-/// portal order. A path through them all crosses every portal in order, at a point it is free to
-/// pass: what plan() falls back to where the funnel's own path strays (see above). A portal
-/// covered end to end gets none.
+/// portal order. A path through them all crosses every portal in order at those points (it may
+/// still cross one earlier, elsewhere: crosses_portals_in_order tells): what plan() falls back to
+/// where the funnel's own path strays (see above). A portal covered end to end gets none.
 void free_waypoints(std::span<const Circle> circles, std::span<const Portal> portals,
                     std::vector<PortalWaypoint>& out);
 

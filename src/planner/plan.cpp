@@ -310,10 +310,13 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   // a waypoint in the middle of the free gap of each gate it missed, and a channel it still
   // cannot follow gets no path rather than one through a closed gate.
   std::vector<PortalWaypoint> through;
-  bool in_order = crosses_portals_in_order(result.path.points, result.circles, portals);  // (implies none missed)
-  for (std::optional<std::size_t> missed =
-           in_order ? std::nullopt : first_uncrossed_portal(result.path.points, result.circles, portals);
-       missed; missed = first_uncrossed_portal(result.path.points, result.circles, portals)) {
+  bool in_order = false;  // Whether the path's first crossings of the gates come in order.
+  // The first gate missed; none when the gates are first crossed in order (which implies that).
+  const auto first_missed = [&]() -> std::optional<std::size_t> {
+    in_order = crosses_portals_in_order(result.path.points, result.circles, portals);
+    return in_order ? std::nullopt : first_uncrossed_portal(result.path.points, result.circles, portals);
+  };
+  for (std::optional<std::size_t> missed = first_missed(); missed; missed = first_missed()) {
     const std::size_t k = *missed;
     if (through.size() >= kMaxFunnelWaypoints ||
         std::any_of(through.begin(), through.end(), [&](const PortalWaypoint& w) { return w.portal == k; })) {
@@ -332,7 +335,6 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
                    PortalWaypoint{k, l.center + (r.center - l.center) * from_left});
     result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals, through);
     if (!sample()) return;
-    in_order = crosses_portals_in_order(result.path.points, result.circles, portals);
   }
   // Rarer still (a few random crowds in a million), the path crosses every gate but strays from the
   // channel on the way: round a circle that reaches across a later gate, crossing it early, or into
