@@ -44,7 +44,8 @@ function(dynchan_add_layer name)
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:include>)
   target_compile_options(dynchan_${name} PRIVATE -Wall -Wextra -Wpedantic)
-  set_target_properties(dynchan_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # Installed as dynchan::<layer>, the name the build tree's alias gives it.
+  set_target_properties(dynchan_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
   if(ARG_DEPS)
     target_link_libraries(dynchan_${name} PUBLIC ${ARG_DEPS})
   endif()
@@ -63,6 +64,7 @@ dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/plan.cpp
 dynchan_add_layer(scenes SOURCES src/scenes/random_scene.cpp DEPS dynchan::planner)
 add_library(dynchan_core INTERFACE)
 add_library(dynchan::core ALIAS dynchan_core)
+set_target_properties(dynchan_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(dynchan_core INTERFACE dynchan::planner dynchan::scenes)
 
 # File formats live outside the core.
@@ -119,12 +121,20 @@ if(DYNCHAN_BUILD_FUZZERS)
 endif()
 
 include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 install(DIRECTORY include/dynchan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/dynchan/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dynchan)
+# Every layer, so that an installed copy links as the build tree does (README, "Library").
 install(TARGETS dynchan_triangulation dynchan_gates dynchan_funnel dynchan_search dynchan_planner dynchan_scenes
-                dynchan_core dynchan_io
+                dynchan_core dynchan_io dynchan_render dynchan_datasets dynchan_sim dynchan_results dynchan_bench
         EXPORT dynchanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(EXPORT dynchanTargets NAMESPACE dynchan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dynchan)
+set(DYNCHAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dynchan)
+install(EXPORT dynchanTargets NAMESPACE dynchan:: DESTINATION ${DYNCHAN_CMAKE_DIR})
+configure_package_config_file(cmake/dynchanConfig.cmake.in ${PROJECT_BINARY_DIR}/dynchanConfig.cmake
+                              INSTALL_DESTINATION ${DYNCHAN_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/dynchanConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/dynchanConfig.cmake ${PROJECT_BINARY_DIR}/dynchanConfigVersion.cmake
+        DESTINATION ${DYNCHAN_CMAKE_DIR})
 if(DYNCHAN_BUILD_CLI)
   install(TARGETS dynchan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

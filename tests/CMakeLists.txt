@@ -42,3 +42,11 @@ dynchan_add_test(test_cli_edges SOURCES cli/test_cli_edges.cpp USES_CLI)
 dynchan_add_test(test_bench SOURCES bench/test_experiments.cpp bench/test_report.cpp bench/test_episode.cpp DEPS dynchan::bench)
 dynchan_add_test(test_bench_cli SOURCES cli/test_bench_cli.cpp USES_CLI DEPS dynchan::bench nlohmann_json::nlohmann_json)
 dynchan_add_test(test_replay_browser SOURCES replay/test_replay_browser.cpp USES_CLI DEPS nlohmann_json::nlohmann_json)
+
+# The installed package: find_package(dynchan) from a project outside the tree (README, "Library").
+# Not in a sanitized build, whose libraries only link into sanitized programs.
+if(NOT DYNCHAN_SANITIZE)
+  add_test(NAME InstalledPackage.BuildsAndRunsAConsumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${PROJECT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+endif()
