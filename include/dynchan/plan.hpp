@@ -66,7 +66,7 @@ struct PlanResult {
   std::vector<ChannelVertex> vertices;       ///< Vertices referred to by `channel`, by index.
   std::vector<std::array<int, 3>> channel;   ///< Faces of the channel, start to goal, as vertex indices.
   std::vector<GateCrossing> gates;           ///< Gates crossed, in order.
-  std::vector<Circle> circles;               ///< Clearance circle of each gate end (parallel to vertices; radius 0 when unused).
+  std::vector<Circle> circles;               ///< Clearance circle of each gate end and of each pedestrian beside the channel that the path was planned round (docs/design.md, section 4); parallel to vertices, radius 0 when unused.
   FunnelPath funnel;                         ///< Exact path: segments and arcs.
   TimedPath path;                            ///< Sampled, time-stamped path.
   std::optional<Circle> local_free_circle;   ///< Circumcircle of the robot's face (always set when a face was found).

@@ -451,7 +451,8 @@ ordered_json to_json(const PlanResult& result, const PlannerConfig& config) {
                       {"search", result.timing.search_us},
                       {"funnel", result.timing.funnel_us},
                       {"total", result.timing.total_us}};
-  // The clearance circle kept around each gate end (after the funnel's consistency shrinking).
+  // The clearance circle kept around each gate end (after the funnel's consistency shrinking) and
+  // around each pedestrian beside the channel that the path was planned round.
   json circles = json::array();
   for (std::size_t i = 0; i < result.circles.size() && i < result.vertices.size(); ++i) {
     if (result.circles[i].radius > 0.0)

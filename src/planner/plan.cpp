@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -160,6 +161,71 @@ void validate_values(const Scene& scene) {
   }
 }
 
+/// A pedestrian beside the channel whose circle the funnel does not see, as no gate has it as an
+/// end: the vertex across a wall of a channel face (an edge that is neither of the face's gates), or
+/// the start's or the goal's face's vertex that is no end of that face's one gate. Its circle
+/// (`radius`, its clearance with its velocity projected on the way into the channel) can reach
+/// into the channel, and the funnel's path through it. plan() gives it a portal of its own where the path
+/// cuts it.
+struct Beside {
+  int vertex = 0;
+  std::size_t face = 0;  // Index of the channel face it is beside: passed before gate `face`.
+  int side = 0;          // +1 on the path's left, -1 on its right, 0: the path tells.
+  double radius = 0.0;
+  bool passed = false;   // Given a portal of its own.
+  double had = 0.0;      // Its circle's radius from the gates (non-zero when it is a gate end too).
+};
+
+/// The pedestrians beside the channel `faces` (gates `portals` between them), in channel order.
+void beside_channel(const Triangulation& tri, std::span<const int> faces, std::span<const Portal> portals,
+                    std::span<const SearchVertex> vertices, const ClearanceModel& model, std::vector<Beside>& out) {
+  out.clear();
+  if (portals.empty()) return;
+  const auto is_gate = [](const Portal* g, int a, int b) {
+    return g != nullptr && ((g->left == a && g->right == b) || (g->left == b && g->right == a));
+  };
+  // Its clearance as for a gate end, with its velocity projected on the way into the channel: towards
+  // the nearest point of the wall (or gate) [a, b] it is beside.
+  const auto add = [&](int v, std::size_t j, int side, int a, int b) {
+    const SearchVertex& self = vertices[static_cast<std::size_t>(v)];
+    if (self.clearance_m <= 0.0) return;  // an anchor keeps no clearance
+    const Vec2 pa = vertices[static_cast<std::size_t>(a)].position;
+    const Vec2 ab = vertices[static_cast<std::size_t>(b)].position - pa;
+    const double len_sq = norm_sq(ab);
+    const double t = len_sq > 0.0 ? std::clamp(dot(self.position - pa, ab) / len_sq, 0.0, 1.0) : 0.0;
+    out.push_back({v, j, side, clearance_radius(self, SearchVertex{pa + ab * t, Vec2{}, 0.0}, model)});
+  };
+  for (std::size_t j = 0; j < faces.size(); ++j) {
+    if (faces[j] < 0 || static_cast<std::size_t>(faces[j]) >= tri.faces().size()) continue;
+    const Face& f = tri.faces()[static_cast<std::size_t>(faces[j])];
+    const Portal* in = j > 0 ? &portals[j - 1] : nullptr;
+    const Portal* out_gate = j < portals.size() ? &portals[j] : nullptr;
+    // The start's or the goal's face: its vertex off the face's one gate is beside the path too.
+    if (const Portal* only = in == nullptr ? out_gate : (out_gate == nullptr ? in : nullptr)) {
+      for (const int v : f.v) {
+        if (v != only->left && v != only->right) add(v, j, 0, only->left, only->right);
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      const int a = f.v[static_cast<std::size_t>((i + 1) % 3)];
+      const int b = f.v[static_cast<std::size_t>((i + 2) % 3)];
+      if (is_gate(in, a, b) || is_gate(out_gate, a, b)) continue;
+      const int across = f.neighbor[static_cast<std::size_t>(i)];
+      if (across == kOuterFace) continue;
+      const Face& n = tri.faces()[static_cast<std::size_t>(across)];
+      int p = -1;
+      for (const int v : n.v) p = v != a && v != b ? v : p;
+      if (p < 0) continue;
+      // In a face between two gates the wall joins two ends of one side.
+      int side = 0;
+      if (in != nullptr && out_gate != nullptr) {
+        side = (a == in->left || a == out_gate->left) && (b == in->left || b == out_gate->left) ? 1 : -1;
+      }
+      add(p, j, side, a, b);
+    }
+  }
+}
+
 /// Empties a result for reuse, keeping its vectors' storage.
 void reset(PlanResult& r) {
   r.status = PlanStatus::no_path;
@@ -194,6 +260,11 @@ struct ChannelPlanner::Workspace {
   SearchWorkspace search;
   SearchResult found;
   std::vector<Portal> portals;
+  std::vector<Beside> beside;          // Pedestrians beside the channel (see beside_channel).
+  std::vector<Circle> beside_circles;  // Their circles.
+  std::vector<Portal> funnel_portals;  // The gates, with portals of their own for some of them.
+  std::vector<std::size_t> gate_at;    // Index of each gate in funnel_portals.
+  std::vector<PortalWaypoint> shifted;  // Waypoints indexed into funnel_portals.
 };
 
 ChannelPlanner::ChannelPlanner(const PlannerConfig& config) : config_(config), ws_(std::make_unique<Workspace>()) {
@@ -304,12 +375,135 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     return true;
   };
   if (!sample()) return;
+  // Pedestrians beside the channel (beside_channel): where the path cuts the circle of one, the
+  // funnel runs again with it as the end of a portal of its own, on the side the path passes it,
+  // before the gate after its face (up to 3 rounds, each adding those the last path cut); that path
+  // is kept if it keeps all their circles and crosses the gates in order, and the funnel runs
+  // through those portals from then on (waypoints are indexed by gate, and moved to them).
+  std::span<const Portal> funnel_portals = portals;
+  bool own_portals = false;
+  std::vector<PortalWaypoint> through;
+  const auto run_funnel = [&] {
+    std::span<const PortalWaypoint> at = through;
+    if (own_portals) {
+      ws.shifted.assign(through.begin(), through.end());
+      for (PortalWaypoint& w : ws.shifted) w.portal = ws.gate_at[w.portal];
+      at = ws.shifted;
+    }
+    result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, funnel_portals, at);
+  };
+  std::vector<Beside>& beside = ws.beside;
+  beside_channel(tri, found.faces, portals, vs.search, problem.clearance, beside);
+  for (Beside& b : beside) b.had = result.circles[static_cast<std::size_t>(b.vertex)].radius;
+  // A pedestrian's circle beside the channel: like make_circles_consistent, it keeps off the start
+  // and the goal.
+  const auto circle_of = [&](const Beside& b) {
+    const Vec2 c = vs.search[static_cast<std::size_t>(b.vertex)].position;
+    if (b.had > 0.0) return Circle{c, b.had};  // a gate end: its gate's circle
+    return Circle{c, std::min({b.radius, distance(c, scene.robot.position), distance(c, scene.goal)})};
+  };
+  // Gives a portal to the pedestrians whose circle the path cuts (a gate end keeps its own circle);
+  // true if there is one.
+  const auto mark_cut = [&] {
+    ws.beside_circles.clear();  // one pass over the path for all of them first: it usually keeps them
+    for (const Beside& b : beside) ws.beside_circles.push_back(b.passed ? Circle{} : circle_of(b));
+    if (keeps_circles(result.path.points, ws.beside_circles, kCircleTolerance_m)) return false;
+    bool any = false;
+    for (Beside& b : beside) {
+      if (b.passed) continue;
+      const Circle circle = circle_of(b);
+      if (!(circle.radius > kCircleTolerance_m) ||
+          keeps_circles(result.path.points, std::span(&circle, 1), kCircleTolerance_m)) {
+        continue;
+      }
+      b.passed = true;
+      any = true;
+      Circle& own = result.circles[static_cast<std::size_t>(b.vertex)];
+      if (own.radius <= 0.0) own = circle;
+      if (b.side == 0) {  // the side of the path's nearest sample it lies on
+        const std::vector<Vec2>& pts = result.path.points;
+        const Vec2 c = circle.center;
+        std::size_t i = 0;
+        for (std::size_t k = 1; k < pts.size(); ++k) i = norm_sq(pts[k] - c) < norm_sq(pts[i] - c) ? k : i;
+        const Vec2 dir = pts[std::min(i + 1, pts.size() - 1)] - pts[i > 0 ? i - 1 : 0];
+        b.side = cross(dir, c - pts[i]) > 0.0 ? 1 : -1;
+      }
+    }
+    return any;
+  };
+  // The circles of the pedestrians given a portal, or the radii they had before.
+  const auto show_beside = [&](bool shown) {
+    for (const Beside& b : beside) {
+      if (b.passed) result.circles[static_cast<std::size_t>(b.vertex)].radius = shown && b.had <= 0.0 ? circle_of(b).radius : b.had;
+    }
+  };
+  if (mark_cut()) {
+    // Whether the funnel's own path keeps the gate ends' circles: then so must the new one.
+    show_beside(false);
+    const bool kept_gate_ends = keeps_circles(result.path.points, result.circles, kCircleTolerance_m);
+    show_beside(true);
+    FunnelPath own = std::move(result.funnel);
+    std::vector<Vec2> own_points = std::move(result.path.points);
+    bool kept = false;
+    // In the start's face the nearest to the start comes first, in the goal's the farthest from the goal.
+    const auto key = [&](const Beside& b) {
+      const Vec2 c = vs.search[static_cast<std::size_t>(b.vertex)].position;
+      return b.face == 0 ? distance(c, scene.robot.position) : b.face == portals.size() ? -distance(c, scene.goal) : 0.0;
+    };
+    std::stable_sort(beside.begin(), beside.end(), [&](const Beside& x, const Beside& y) {
+      return x.face != y.face ? x.face < y.face : key(x) < key(y);
+    });
+    constexpr int kRounds = 3;
+    for (int round = 0; round < kRounds && !kept; ++round) {
+      std::vector<Portal>& fp = ws.funnel_portals;
+      fp.clear();
+      ws.gate_at.clear();
+      std::size_t next = 0;  // beside is in channel order
+      for (std::size_t j = 0; j <= portals.size(); ++j) {
+        for (; next < beside.size() && beside[next].face == j; ++next) {
+          const Beside& b = beside[next];
+          if (!b.passed) continue;
+          const Portal& g = portals[std::min(j, portals.size() - 1)];
+          fp.push_back(b.side > 0 ? Portal{b.vertex, g.right} : Portal{g.left, b.vertex});
+        }
+        if (j < portals.size()) {
+          ws.gate_at.push_back(fp.size());
+          fp.push_back(portals[j]);
+        }
+      }
+      result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, fp);
+      if (!result.funnel.settled) break;
+      if (!sample()) return;
+      const bool more = mark_cut();
+      // Going round a circle rather than through it costs at most half its circumference: a
+      // longer path went round something else too (the other way round the crowd).
+      double detour = 0.0;
+      for (const Beside& b : beside) detour += b.passed ? std::numbers::pi * circle_of(b).radius : 0.0;
+      kept = !more && result.funnel.length_m <= own.length_m + detour &&
+             crosses_portals_in_order(result.path.points, result.circles, portals) &&
+             (kept_gate_ends ? keeps_circles(result.path.points, result.circles, kCircleTolerance_m)
+                             : std::all_of(beside.begin(), beside.end(), [&](const Beside& b) {
+                                 return !b.passed ||
+                                        keeps_circles(result.path.points,
+                                                      std::span(&result.circles[static_cast<std::size_t>(b.vertex)], 1),
+                                                      kCircleTolerance_m);
+                               }));
+      if (!more) break;
+    }
+    if (kept) {
+      funnel_portals = ws.funnel_portals;
+      own_portals = true;
+    } else {
+      result.funnel = std::move(own);
+      result.path.points = std::move(own_points);
+      show_beside(false);
+    }
+  }
   // The funnel's path must cross every gate of the channel in order. In rare channels (a few random
   // crowds in a million, more among degenerate ones, where the channel winds round circles in ways
   // the funnel's local tests do not foresee) it misses a gate: the path is then planned again through
   // a waypoint in the middle of the free gap of each gate it missed, and a channel it still
   // cannot follow gets no path rather than one through a closed gate.
-  std::vector<PortalWaypoint> through;
   bool in_order = false;  // Whether the path's first crossings of the gates come in order.
   // The first gate missed; none when the gates are first crossed in order (which implies that).
   const auto first_missed = [&]() -> std::optional<std::size_t> {
@@ -333,7 +527,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     through.insert(std::upper_bound(through.begin(), through.end(), k,
                                     [](std::size_t x, const PortalWaypoint& w) { return x < w.portal; }),
                    PortalWaypoint{k, l.center + (r.center - l.center) * from_left});
-    result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals, through);
+    run_funnel();
     if (!sample()) return;
   }
   // Rarer still (a few random crowds in a million), the path crosses every gate but strays from the
@@ -344,7 +538,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     free_waypoints(result.circles, portals, through);
     FunnelPath own = std::move(result.funnel);
     std::vector<Vec2> own_points = std::move(result.path.points);
-    result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals, through);
+    run_funnel();
     bool better = result.funnel.settled;
     if (better) {
       if (!sample()) return;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -191,33 +192,39 @@ TEST(PlanProperties, IsDeterministic) {
 
 // Static crowds, every gate checked: the channel's path is compared with the globally shortest
 // path among the pedestrians' circles (a gate narrower than D_thresh is a wall, which the circles of
-// radius D_thresh / 2 already close).
+// radius D_thresh / 2 already close). The ratio of the two lengths, or none when the case is skipped
+// (start or goal inside a circle) or has no path; fails the test where the path is shorter.
+std::optional<double> static_length_ratio(std::uint64_t seed, int k, bool& skipped) {
+  PlannerConfig config;
+  config.horizon_s = kInfinity;
+  const Scene scene = testkit::static_comparison_crowd(seed, k);
+  std::vector<Circle> disks;
+  for (const Pedestrian& p : scene.pedestrians) disks.push_back({p.position, config.r_base()});
+  skipped = !std::all_of(disks.begin(), disks.end(), [&](const Circle& c) {
+    return distance(c.center, scene.robot.position) > c.radius && distance(c.center, scene.goal) > c.radius;
+  });
+  if (skipped) return std::nullopt;
+  const double reference = testkit::reference_shortest_path(scene.robot.position, scene.goal, disks);
+  const PlanResult r = plan(scene, config);
+  SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(k) + ": " + testkit::describe(scene));
+  EXPECT_EQ(r.status == PlanStatus::ok, std::isfinite(reference))
+      << "planner: " << to_string(r.status) << " " << r.reason << "; reference " << reference;
+  if (r.status != PlanStatus::ok || !std::isfinite(reference)) return std::nullopt;
+  EXPECT_GE(r.path.length_m, reference - 1e-6) << "shorter than the shortest path: it cuts a circle";
+  return r.path.length_m / reference;
+}
+
 TEST(PlanProperties, StaticCrowdPathsAreNearTheBruteForceShortestPath) {
   const std::uint64_t seed = testkit::test_seed();
   const int count = testkit::test_count(1000);
-  PlannerConfig config;
-  config.horizon_s = kInfinity;
   std::vector<double> ratios;
   int skipped = 0;
   for (int k = 0; ratios.size() < static_cast<std::size_t>(count) && k < 20 * count; ++k) {
-    const Scene scene = testkit::static_comparison_crowd(seed, k);
-    std::vector<Circle> disks;
-    for (const Pedestrian& p : scene.pedestrians) disks.push_back({p.position, config.r_base()});
-    const bool ends_free = std::all_of(disks.begin(), disks.end(), [&](const Circle& c) {
-      return distance(c.center, scene.robot.position) > c.radius && distance(c.center, scene.goal) > c.radius;
-    });
-    if (!ends_free) {
-      ++skipped;
-      continue;
-    }
-    const double reference = testkit::reference_shortest_path(scene.robot.position, scene.goal, disks);
-    const PlanResult r = plan(scene, config);
-    SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(k) + ": " + testkit::describe(scene));
-    ASSERT_EQ(r.status == PlanStatus::ok, std::isfinite(reference))
-        << "planner: " << to_string(r.status) << " " << r.reason << "; reference " << reference;
-    if (r.status != PlanStatus::ok) continue;
-    ASSERT_GE(r.path.length_m, reference - 1e-6) << "shorter than the shortest path: it cuts a circle";
-    ratios.push_back(r.path.length_m / reference);
+    bool skip = false;
+    const std::optional<double> ratio = static_length_ratio(seed, k, skip);
+    if (HasFailure()) return;
+    skipped += skip ? 1 : 0;
+    if (ratio) ratios.push_back(*ratio);
   }
   ASSERT_EQ(ratios.size(), static_cast<std::size_t>(count));
   std::sort(ratios.begin(), ratios.end());
@@ -227,6 +234,21 @@ TEST(PlanProperties, StaticCrowdPathsAreNearTheBruteForceShortestPath) {
             << ratios.back() << "\n";
   EXPECT_LE(median, 1.01);
   EXPECT_LE(ratios.back(), 1.10);
+}
+
+// Cases of the test above, at seeds other than the default, whose path came in shorter than the
+// reference (by 0.1 mm to 13 cm) because it cut the circle of a pedestrian beside the channel, which
+// no gate had as an end: across a wall of a channel face, or the goal's face's (seed 9, by 147 mm
+// into it; seed 33, 143 mm) or the start's (seed 40, 94 mm) vertex off its one gate. plan() now runs
+// the funnel again with such a pedestrian as the end of a portal of its own (docs/design.md, section 4).
+TEST(PlanProperties, StaticCrowdPathsKeepTheCirclesOfPedestriansBesideTheChannel) {
+  for (const auto& [seed, k] : std::vector<std::pair<std::uint64_t, int>>{{9, 913}, {15, 39}, {20, 1049}, {33, 898}, {40, 719}, {45, 1054}}) {
+    bool skipped = false;
+    const std::optional<double> ratio = static_length_ratio(seed, k, skipped);
+    EXPECT_FALSE(skipped);
+    ASSERT_TRUE(ratio.has_value()) << "seed " << seed << " case " << k;
+    EXPECT_LE(*ratio, 1.10) << "seed " << seed << " case " << k;
+  }
 }
 
 }  // namespace
