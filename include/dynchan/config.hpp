@@ -11,35 +11,35 @@ namespace dynchan {
 /// gives a value, and physical reasoning otherwise; none is tuned to a dataset.
 struct PlannerConfig {
   /// Pedestrian radius expanded by the robot radius (m): the paper's r_obs. The evaluation counts a
-  /// collision when centres come within 1 m, so 1 m is the combined radius. [Limit: > 0]
+  /// collision when centres come within 1 m, so 1 m is the combined radius. [Limit: 0 < x <= 1e6]
   double r_obs = 1.0;
   /// Minimum safe distance between robot and pedestrians (m): the paper's S_safe, which it does not
   /// give. 0.5 m makes the clearance circle r_obs + S_safe = 1.5 m at least the car's minimum turning
   /// radius (wheelbase / tan(max steering) = 1 / tan(0.6) = 1.46 m), so that the arcs the funnel puts
-  /// around pedestrians can be driven. [Limit: >= 0]
+  /// around pedestrians can be driven. [Limit: 0 <= x <= 1e6]
   double s_safe = 0.5;
-  /// Robot speed limit used for ETAs and timing (m/s). [Limit: >= 0.001: slower makes times overflow]
+  /// Robot speed limit used for ETAs and timing (m/s). [Limit: 0.001 <= x <= 1e3: slower makes times overflow]
   double v_max = 1.2;
-  /// Robot acceleration used for ETAs and timing (m/s^2). [Limit: >= 0.001]
+  /// Robot acceleration used for ETAs and timing (m/s^2). [Limit: 0.001 <= x <= 1e3]
   double a_max = 1.0;
   /// Slowdown for turning: the robot passes a corner of turning angle phi at no more than
   /// v_max * max(turn_speed_floor, cos(phi / 2)) (dimensionless). [Limit: 0.001 <= x <= 1]
   double turn_speed_floor = 0.25;
   /// Beyond this ETA the gate feasibility check is released, as in the paper: the ETA no longer has
-  /// to fall in the gate's feasible set, but a gate that is never wide enough stays closed (s). [Limit: >= 0]
+  /// to fall in the gate's feasible set, but a gate that is never wide enough stays closed (s). [Limit: >= 0; +inf never releases it]
   double horizon_s = 8.0;
   /// Clearance gain k: a channel vertex's circle has radius r_base + k * |v'|, where v' is the
-  /// pedestrian's velocity projected on its gate, towards the channel (s). [Limit: >= 0]
+  /// pedestrian's velocity projected on its gate, towards the channel (s). [Limit: 0 <= x <= 1e3]
   double k_threat_s = 0.4;
   /// Same gain for pedestrians moving away from the channel ("enlarging"): the circle shrinks
-  /// to r_base - k_enlarge * |v'|, never below r_obs (s). [Limit: >= 0]
+  /// to r_base - k_enlarge * |v'|, never below r_obs (s). [Limit: 0 <= x <= 1e3]
   double k_enlarge_s = 0.2;
   /// Margin of the rectangular frame of static anchors put around start, goal and crowd so that
-  /// the robot can always go around the crowd (m). [Limit: > 0]
+  /// the robot can always go around the crowd (m). [Limit: 0 < x <= 1e6]
   double frame_margin_m = 5.0;
-  /// Maximum number of A* expansions before giving up; 0 means unlimited. [Limit: >= 0]
+  /// Maximum number of A* expansions before giving up; 0 means unlimited. [Limit: 0 <= x <= 1e12]
   double max_expansions = 0.0;
-  /// Spacing of the time-stamped polyline sampled along the path (m). [Limit: > 0]
+  /// Spacing of the time-stamped polyline sampled along the path (m). [Limit: 0.001 <= x <= 1e3]
   double sample_step_m = 0.25;
 
   /// Gate width threshold D_thresh = 2 (r_obs + S_safe) (m).
