@@ -36,6 +36,13 @@ using Clock = std::chrono::steady_clock;
 /// ChannelPlanner::plan); each costs one more run of the funnel.
 constexpr std::size_t kMaxFunnelWaypoints = 8;
 
+/// Most pedestrians beside the channel that plan() gives portals of their own (see beside_channel),
+/// and the longest channel it does so in (gates). Beyond either the crowd is degenerate (thousands
+/// of collinear pedestrians, a channel of thousands of gates), and a funnel through more portals can
+/// cycle to its work bound, which takes seconds there: the funnel's own path stays as it is.
+constexpr std::size_t kMaxBesidePortals = 16;
+constexpr std::size_t kMaxBesideGates = 1000;
+
 /// How far a path may reach into a clearance circle before plan() plans it again (m): far below
 /// any clearance that matters, far above the rounding of the tangents that touch the circles.
 constexpr double kCircleTolerance_m = 1e-6;
@@ -394,6 +401,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   };
   std::vector<Beside>& beside = ws.beside;
   beside_channel(tri, found.faces, portals, vs.search, problem.clearance, beside);
+  if (portals.size() > kMaxBesideGates) beside.clear();
   for (Beside& b : beside) b.had = result.circles[static_cast<std::size_t>(b.vertex)].radius;
   // A pedestrian's circle beside the channel: like make_circles_consistent, it keeps off the start
   // and the goal.
@@ -437,7 +445,12 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
       if (b.passed) result.circles[static_cast<std::size_t>(b.vertex)].radius = shown && b.had <= 0.0 ? circle_of(b).radius : b.had;
     }
   };
-  if (mark_cut()) {
+  const auto portals_given = [&] {
+    return static_cast<std::size_t>(std::count_if(beside.begin(), beside.end(), [](const Beside& b) { return b.passed; }));
+  };
+  if (mark_cut() && portals_given() > kMaxBesidePortals) {
+    show_beside(false);
+  } else if (portals_given() > 0) {
     // Whether the funnel's own path keeps the gate ends' circles: then so must the new one.
     show_beside(false);
     const bool kept_gate_ends = keeps_circles(result.path.points, result.circles, kCircleTolerance_m);
@@ -475,6 +488,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
       if (!result.funnel.settled) break;
       if (!sample()) return;
       const bool more = mark_cut();
+      if (portals_given() > kMaxBesidePortals) break;
       // Going round a circle rather than through it costs at most half its circumference: a
       // longer path went round something else too (the other way round the crowd).
       double detour = 0.0;
