@@ -50,3 +50,27 @@ if(NOT DYNCHAN_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DWORK_DIR=${PROJECT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 endif()
+
+# The fuzz corpora (fuzz/corpus/<target>/: the seeds, the inputs that once failed, and what the long
+# fuzzing runs grew) replayed through each target's checks without libFuzzer (fuzz/replay_main.cpp),
+# so that every input stays a regression test in every build, the sanitized one included
+# (docs/robustness.md). fuzz_plan_binary reads its bytes with clang's header-only
+# FuzzedDataProvider.h (package clang, installed by scripts/setup.sh): only that header is put on
+# the include path, not clang's directory of compiler headers.
+file(GLOB dynchan_fdp_headers /usr/lib/llvm-*/lib/clang/*/include/fuzzer/FuzzedDataProvider.h)
+foreach(name IN ITEMS fuzz_scene_json fuzz_plan_binary fuzz_biwi fuzz_ucy fuzz_text_tracks)
+  set(replay replay_${name})
+  add_executable(${replay} ${PROJECT_SOURCE_DIR}/fuzz/${name}.cpp ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_include_directories(${replay} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+  target_link_libraries(${replay} PRIVATE dynchan_testkit dynchan::io dynchan::datasets)
+  target_compile_options(${replay} PRIVATE -Wall -Wextra)
+  if(name STREQUAL "fuzz_plan_binary")
+    if(NOT dynchan_fdp_headers)
+      message(FATAL_ERROR "FuzzedDataProvider.h not found under /usr/lib/llvm-*: install clang (scripts/setup.sh)")
+    endif()
+    list(GET dynchan_fdp_headers -1 fdp)
+    configure_file(${fdp} ${CMAKE_CURRENT_BINARY_DIR}/fdp/fuzzer/FuzzedDataProvider.h COPYONLY)
+    target_include_directories(${replay} SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/fdp)
+  endif()
+  add_test(NAME FuzzCorpus.${name} COMMAND ${replay} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${name})
+endforeach()
