@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (build-fuzz/, every library instrumented, ASan + UBSan)
-# and runs each on its seed corpus for SECONDS (default 12: about a minute for the five targets).
-# New inputs go to build-fuzz/corpus/<target>/ (fuzz/corpus/ is the checked-in seed corpus and is
+# and runs each on its corpus for SECONDS (default 8: about a minute for the five targets with loading).
+# New inputs go to build-fuzz/corpus/<target>/ (fuzz/corpus/ is the checked-in corpus and is
 # only read); a crash, hang or failed check stops with the input saved as build-fuzz/artifacts/<target>-*.
 # Usage: scripts/fuzz.sh [SECONDS-PER-TARGET] [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds="${1:-12}"
+seconds="${1:-8}"
 shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene_json fuzz_plan_binary fuzz_biwi fuzz_ucy fuzz_text_tracks)
