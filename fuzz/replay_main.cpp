@@ -24,7 +24,7 @@ namespace {
 char current[4096] = "";  // the input being run, for the abort handler
 
 extern "C" void name_the_input(int sig) {
-  const char* what = "replay: the check failed on input ";
+  const char* what = "replay: failed on input ";
   (void)!::write(2, what, std::strlen(what));
   (void)!::write(2, current, std::strlen(current));
   (void)!::write(2, "\n", 1);
@@ -56,8 +56,11 @@ int main(int argc, char** argv) {
     }
   }
   std::sort(inputs.begin(), inputs.end());
-  std::signal(SIGABRT, name_the_input);
-  std::signal(SIGSEGV, name_the_input);
+  // Not over a handler already there: a sanitizer's own SIGSEGV report comes first.
+  for (const int sig : {SIGABRT, SIGSEGV}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_DFL) std::signal(sig, name_the_input);
+  }
   for (const fs::path& p : inputs) {
     std::ifstream in(p, std::ios::binary);
     const std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
