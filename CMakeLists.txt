@@ -27,6 +27,9 @@ endif()
 if(DYNCHAN_BUILD_FUZZERS)
   include(fuzz/instrument.cmake)
 endif()
+# The libFuzzer targets (fuzz/<name>.cpp, corpus fuzz/corpus/<name>/): built by fuzz/ when
+# DYNCHAN_BUILD_FUZZERS=ON, and their corpora replayed by tests/ in every build.
+set(DYNCHAN_FUZZERS fuzz_scene_json fuzz_plan_binary fuzz_biwi fuzz_ucy fuzz_text_tracks)
 
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -1,7 +1,6 @@
 # libFuzzer targets (clang only), built when DYNCHAN_BUILD_FUZZERS=ON. The top-level CMakeLists
 # instruments every library for them (fuzz/instrument.cmake). Run them with scripts/fuzz.sh;
 # docs/robustness.md says what was run and found.
-set(DYNCHAN_FUZZERS fuzz_scene_json fuzz_plan_binary fuzz_biwi fuzz_ucy fuzz_text_tracks)
 foreach(name IN LISTS DYNCHAN_FUZZERS)
   # testkit.cpp: describe() prints a failing scene as `dynchan plan` JSON.
   add_executable(${name} ${name}.cpp ${PROJECT_SOURCE_DIR}/tests/testkit/testkit.cpp)
