@@ -53,10 +53,12 @@ std::optional<double> strict_real(const std::string& text);
 std::optional<long long> strict_whole(const std::string& text);
 
 /// CLI11 validators, checked on the text before CLI11 converts it, with messages that say what
-/// was expected: a seed (a whole number in [0, 2^64 - 1]), a whole number in [lo, hi], a number.
+/// was expected: a seed (a whole number in [0, 2^64 - 1]), a whole number in [lo, hi], a number,
+/// a finite number >= 0.
 CLI::Validator seed_number();
 CLI::Validator whole_number(long long lo, long long hi);
 CLI::Validator real_number();
+CLI::Validator nonnegative_real();
 
 /// "--name" (or "-n") of an option.
 std::string option_name(const CLI::Option& option);

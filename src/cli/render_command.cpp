@@ -37,7 +37,6 @@ int render_scene_file(const RenderOptions& o) {
 }
 
 int render_trial_moment(const RenderOptions& o) {
-  if (!(o.time_s >= 0.0) || !std::isfinite(o.time_s)) throw UsageError("--time must be a finite number >= 0");
   const sim::DatasetCrowd crowd(load_data(o.source));
   const auto specs = paper_trials(crowd, 3.0, 1, static_cast<std::size_t>(o.trial) + 1);
   if (o.trial < 0 || static_cast<std::size_t>(o.trial) >= specs.size()) {
@@ -88,15 +87,13 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--trial", o->trial, "Trial index in the paper schedule")
       ->capture_default_str()
       ->check(whole_number(0, static_cast<long long>(sim::kMaxScheduleTrials) - 1));
-  sub->add_option("--time", o->time_s, "Seconds into the trial")->capture_default_str()->check(real_number());
+  sub->add_option("--time", o->time_s, "Seconds into the trial")->capture_default_str()->check(nonnegative_real());
   sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range (0: unlimited)")
       ->capture_default_str()
-      ->check(real_number());
+      ->check(nonnegative_real());
   sub->add_option("-o,--output", o->out, "SVG file to write")->capture_default_str();
   return {sub, [o, sub] {
             if (o->out.empty()) throw UsageError("--output must not be empty (use - for standard output)");
-            if (!(o->sensor_range_m >= 0.0) || !std::isfinite(o->sensor_range_m))
-              throw UsageError("--sensor-range-m must be a finite number >= 0 (0: unlimited)");
             if (!o->scene.empty() && !o->source.data.empty()) throw UsageError("give a SCENE file or --data, not both");
             if (!o->scene.empty()) {
               const std::string why = "applies only with --data (a SCENE file is drawn as it is)";

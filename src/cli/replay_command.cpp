@@ -25,7 +25,6 @@ struct ReplayOptions {
 int run_replay(const ReplayOptions& o, const CLI::App& sub) {
   if (o.synthetic == !o.source.data.empty()) throw UsageError("give --data NAME or --synthetic (one of them)");
   if (o.synthetic) reject_data_options(sub, "applies only with --data");
-  if (!(o.sensor_range_m >= 0.0) || !std::isfinite(o.sensor_range_m)) throw UsageError("--sensor-range-m must be >= 0");
   if (o.out.empty()) throw UsageError("--output must not be empty (use - for standard output)");
   if (!o.json_out.empty() && same_output(o.out, o.json_out)) throw UsageError("--output and --json name the same file");
   check_output_path(o.out, "--output");
@@ -77,7 +76,7 @@ Command add_replay_command(CLI::App& app) {
   sub->add_option("--planner", o->planner, "Planner name")->capture_default_str();
   sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")
       ->capture_default_str()
-      ->check(real_number());
+      ->check(nonnegative_real());
   sub->add_option("-o,--output", o->out, "HTML file to write (- for standard output)")->capture_default_str();
   sub->add_option("--json", o->json_out, "Also write the recorded episode as JSON here");
   return {sub, [o, sub] { return run_replay(*o, *sub); }};

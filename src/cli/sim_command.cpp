@@ -149,7 +149,6 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
     reject_if_given(sub, "--start-interval-s", "applies only with --data (the synthetic trials all start after 30 s)");
   }
   if (o.jobs < 1 || o.jobs > 256) throw UsageError("--jobs must be between 1 and 256");
-  if (!(o.sensor_range_m >= 0.0) || !std::isfinite(o.sensor_range_m)) throw UsageError("--sensor-range-m must be >= 0");
   if (!o.out.empty() && !o.summary.empty() && same_output(o.out, o.summary))
     throw UsageError("--out and --summary name the same file");
   if (!o.out.empty() && o.summary.empty() && same_output(o.out, "-"))
@@ -221,7 +220,7 @@ Command add_sim_command(CLI::App& app) {
       ->check(real_number());
   sub->add_option("--sensor-range-m", o->sensor_range_m, "Sensor range in metres (0: unlimited)")
       ->capture_default_str()
-      ->check(real_number());
+      ->check(nonnegative_real());
   sub->add_option("--control-hz", o->control_hz, "Control and replanning rate")->capture_default_str()->check(real_number());
   sub->add_flag("--synthetic", o->synthetic, "Use the synthetic crowd of the observability experiment");
   sub->add_option("--seed", o->seed, "Seed")->capture_default_str()->check(seed_number());
