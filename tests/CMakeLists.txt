@@ -51,6 +51,10 @@ if(NOT DYNCHAN_SANITIZE)
                    -DWORK_DIR=${PROJECT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 endif()
 
+# scripts/fuzz_timeline.sh, which docs/robustness.md uses to read the long fuzzing runs' logs.
+add_test(NAME Scripts.FuzzTimelineReadsALibFuzzerLog
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fuzz_timeline.sh ${PROJECT_SOURCE_DIR}/scripts/fuzz_timeline.sh)
+
 # The fuzz corpora (fuzz/corpus/<target>/: the seeds, the inputs that once failed, and what the long
 # fuzzing runs grew) replayed through each target's checks without libFuzzer (fuzz/replay_main.cpp),
 # so that every input stays a regression test in every build, the sanitized one included
