@@ -39,6 +39,18 @@ struct PlannerConfig {
   double frame_margin_m = 5.0;
   /// Maximum number of A* expansions before giving up; 0 means unlimited. [Limit: 0 <= x <= 1e12]
   double max_expansions = 0.0;
+  /// Times the search may expand one state (a face and the edge it was entered through); whole
+  /// number, fractions dropped. A state's cost depends on the path that reached it (the crossing
+  /// point, the direction and the speed), so the first arrival does not always lead on best; 1 is
+  /// classic A*. [Limit: 1 <= x <= 16]
+  double state_expansions = 3.0;
+  /// Channels the search hands to the funnel; the one whose path arrives first is kept (whole
+  /// number, fractions dropped). The search ranks channels by its crossing points, the funnel by the
+  /// path the robot drives, and the two orders can differ. 1: the search's best only. [Limit: 1 <= x <= 16]
+  double channel_candidates = 4.0;
+  /// A channel is a candidate only if the search's ETA at the goal through it is at most
+  /// (1 + candidate_slack) times the best channel's (dimensionless). [Limit: 0 <= x <= 10]
+  double candidate_slack = 0.1;
   /// Spacing of the time-stamped polyline sampled along the path (m). [Limit: 0.001 <= x <= 1e3]
   double sample_step_m = 0.25;
 

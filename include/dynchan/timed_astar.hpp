@@ -37,6 +37,9 @@ struct ClearanceModel {
 /// the component away from it, never below r_min; 0 for static anchors (clearance_m == 0).
 double clearance_radius(const SearchVertex& self, const SearchVertex& other, const ClearanceModel& model);
 
+/// Largest SearchProblem::state_expansions.
+inline constexpr std::size_t kMaxStateExpansions = 16;
+
 /// Everything the search needs. Spans must outlive the call.
 struct SearchProblem {
   const Triangulation* triangulation = nullptr;  ///< The crowd's triangulation.
@@ -49,6 +52,14 @@ struct SearchProblem {
   ClearanceModel clearance;                      ///< Clearance kept from gate ends when placing nodes.
   double horizon_s = 8.0;                        ///< ETAs beyond this release the feasibility check.
   std::size_t max_expansions = 0;                ///< 0: unlimited.
+  /// Times a state (a face and the edge it was entered through) may be expanded (>= 1). A state's
+  /// cost depends on the path that reached it (its crossing point, direction and speed), so the
+  /// first arrival does not always lead on best; 1 is classic A*. At most kMaxStateExpansions.
+  std::size_t state_expansions = 1;
+  /// Channels to return (>= 1): the best, and up to channel_candidates - 1 alternatives.
+  std::size_t channel_candidates = 1;
+  /// An alternative's ETA at the goal is at most (1 + candidate_slack) times the best's.
+  double candidate_slack = 0.0;
 };
 
 /// One gate crossed by the channel.
@@ -62,6 +73,13 @@ struct SearchGate {
   bool checked = true;   ///< False when the ETA was beyond the horizon.
 };
 
+/// A channel of the search, with its gates and the ETA at the goal.
+struct SearchChannel {
+  std::vector<int> faces;         ///< Start face to goal face (loopless).
+  std::vector<SearchGate> gates;  ///< faces.size() - 1 gates, in crossing order.
+  double eta_goal_s = 0.0;        ///< Estimated arrival time at the goal.
+};
+
 /// Result of the search.
 struct SearchResult {
   bool found = false;
@@ -72,6 +90,9 @@ struct SearchResult {
   std::vector<SearchGate> gates;   ///< faces.size() - 1 gates, in crossing order.
   double eta_goal_s = 0.0;         ///< Estimated arrival time at the goal.
   std::size_t expansions = 0;      ///< Nodes expanded.
+  /// Other channels to the goal face (SearchProblem::channel_candidates), in order of ETA, each
+  /// with other faces than the best and than each other; for the planner to time through the funnel.
+  std::vector<SearchChannel> alternatives;
 };
 
 /// The point q of segment [p0, p1] minimising |from - q| + |q - to| (the target-attractive node).

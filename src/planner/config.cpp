@@ -10,7 +10,7 @@ namespace dynchan {
 
 std::span<const ParamInfo> planner_params() {
   static constexpr double inf = HUGE_VAL;
-  static const std::array<ParamInfo, 11> params{{
+  static const std::array<ParamInfo, 14> params{{
       {"r_obs", &PlannerConfig::r_obs, "m", 0.0, true, 1e6, "pedestrian radius expanded by the robot radius"},
       {"s_safe", &PlannerConfig::s_safe, "m", 0.0, false, 1e6, "minimum safe distance to pedestrians"},
       {"v_max", &PlannerConfig::v_max, "m/s", 1e-3, false, 1e3, "robot speed limit"},
@@ -27,6 +27,12 @@ std::span<const ParamInfo> planner_params() {
        "margin of the frame of static anchors around start, goal and crowd"},
       {"max_expansions", &PlannerConfig::max_expansions, "1", 0.0, false, 1e12,
        "A* expansion limit, 0 for none"},
+      {"state_expansions", &PlannerConfig::state_expansions, "1", 1.0, false, 16.0,
+       "times the search may expand one state (face and entry edge)"},
+      {"channel_candidates", &PlannerConfig::channel_candidates, "1", 1.0, false, 16.0,
+       "channels timed through the funnel; the fastest path is kept"},
+      {"candidate_slack", &PlannerConfig::candidate_slack, "1", 0.0, false, 10.0,
+       "a candidate channel's search ETA is within 1 + this of the best's"},
       {"sample_step_m", &PlannerConfig::sample_step_m, "m", 1e-3, false, 1e3,
        "spacing of the time-stamped polyline"},
   }};

@@ -233,6 +233,23 @@ void beside_channel(const Triangulation& tri, std::span<const int> faces, std::s
   }
 }
 
+/// The clearance circles of a channel: one per gate end, the largest any of its gates asks for
+/// (circles sized like vertices, zero radius elsewhere), and the gates as the funnel's portals.
+void channel_circles(std::span<const SearchGate> gates, std::span<const SearchVertex> vertices,
+                     const ClearanceModel& clearance, std::vector<Circle>& circles, std::vector<Portal>& portals) {
+  circles.assign(vertices.size(), Circle{});
+  portals.clear();
+  for (const SearchGate& g : gates) {
+    const SearchVertex& l = vertices[static_cast<std::size_t>(g.left)];
+    const SearchVertex& r = vertices[static_cast<std::size_t>(g.right)];
+    Circle& cl = circles[static_cast<std::size_t>(g.left)];
+    Circle& cr = circles[static_cast<std::size_t>(g.right)];
+    cl = {l.position, std::max(cl.radius, clearance_radius(l, r, clearance))};
+    cr = {r.position, std::max(cr.radius, clearance_radius(r, l, clearance))};
+    portals.push_back({g.left, g.right});
+  }
+}
+
 /// Empties a result for reuse, keeping its vectors' storage.
 void reset(PlanResult& r) {
   r.status = PlanStatus::no_path;
@@ -272,6 +289,9 @@ struct ChannelPlanner::Workspace {
   std::vector<Portal> funnel_portals;  // The gates, with portals of their own for some of them.
   std::vector<std::size_t> gate_at;    // Index of each gate in funnel_portals.
   std::vector<PortalWaypoint> shifted;  // Waypoints indexed into funnel_portals.
+  std::vector<Circle> candidate_circles;  // A candidate channel's circles (choose_channel).
+  FunnelPath candidate_funnel;            // Its funnel path.
+  std::vector<Vec2> candidate_points;     // That path sampled.
 };
 
 ChannelPlanner::ChannelPlanner(const PlannerConfig& config) : config_(config), ws_(std::make_unique<Workspace>()) {
@@ -318,16 +338,14 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   problem.clearance = ClearanceModel{config.r_obs, config.k_threat_s, config.k_enlarge_s};
   problem.horizon_s = config.horizon_s;
   problem.max_expansions = static_cast<std::size_t>(config.max_expansions);
+  problem.state_expansions = static_cast<std::size_t>(config.state_expansions);
+  problem.channel_candidates = static_cast<std::size_t>(config.channel_candidates);
+  problem.candidate_slack = config.candidate_slack;
   SearchResult& found = ws.found;
   timed_astar(problem, ws.search, found);
   result.timing.search_us = micros_since(t_search);
   result.expansions = found.expansions;
   if (found.start_face != kOuterFace) result.local_free_circle = circumcircle(tri, found.start_face);
-
-  for (const int f : found.faces) {
-    const Face& face = tri.faces()[static_cast<std::size_t>(f)];
-    result.channel.push_back(face.v);
-  }
   result.vertices.assign(vs.report.begin(), vs.report.end());
   if (!found.found) {
     result.status = PlanStatus::no_path;
@@ -336,25 +354,47 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     return;
   }
 
-  // Clearance circles: one per gate end, the largest any of its gates asks for.
+  // The funnel's path through the channel, round the clearance circles of its gates' ends. The
+  // search ranks channels by the time through its crossing points, but the robot drives the
+  // funnel's path, and the two orders can differ: of the channels the search offers, the one whose
+  // funnel path arrives first is planned.
   const auto t_funnel = Clock::now();
-  result.circles.assign(result.vertices.size(), Circle{});
   std::vector<Portal>& portals = ws.portals;
-  portals.clear();
+  const auto pull = [&](std::span<const SearchGate> gates, std::vector<Circle>& circles, FunnelPath& path) {
+    channel_circles(gates, vs.search, problem.clearance, circles, portals);
+    make_circles_consistent(scene.robot.position, scene.goal, circles, portals);
+    path = funnel_path(scene.robot.position, scene.goal, circles, portals);
+  };
+  pull(found.gates, result.circles, result.funnel);
+  if (!found.alternatives.empty()) {
+    const auto arrival_s = [&](const FunnelPath& path) {
+      if (!path.settled || !(path.length_m / config.sample_step_m < kMaxPathSamples)) return kInfinity;
+      ws.candidate_points = sample_path(path, config.sample_step_m);
+      const std::vector<double> t =
+          time_stamps(problem.profile, ws.candidate_points, scene.robot.speed_mps, problem.heading);
+      return t.empty() ? kInfinity : t.back();
+    };
+    double best_s = arrival_s(result.funnel);
+    for (SearchChannel& alt : found.alternatives) {
+      pull(alt.gates, ws.candidate_circles, ws.candidate_funnel);
+      const double t = arrival_s(ws.candidate_funnel);
+      if (!(t < best_s)) continue;
+      best_s = t;
+      std::swap(found.faces, alt.faces);
+      std::swap(found.gates, alt.gates);
+      std::swap(found.eta_goal_s, alt.eta_goal_s);
+      std::swap(result.circles, ws.candidate_circles);
+      std::swap(result.funnel, ws.candidate_funnel);
+    }
+    portals.clear();  // the chosen channel's
+    for (const SearchGate& g : found.gates) portals.push_back({g.left, g.right});
+  }
+  for (const int f : found.faces) result.channel.push_back(tri.faces()[static_cast<std::size_t>(f)].v);
   for (const SearchGate& g : found.gates) {
-    const SearchVertex& l = vs.search[static_cast<std::size_t>(g.left)];
-    const SearchVertex& r = vs.search[static_cast<std::size_t>(g.right)];
-    Circle& cl = result.circles[static_cast<std::size_t>(g.left)];
-    Circle& cr = result.circles[static_cast<std::size_t>(g.right)];
-    cl = {l.position, std::max(cl.radius, clearance_radius(l, r, problem.clearance))};
-    cr = {r.position, std::max(cr.radius, clearance_radius(r, l, problem.clearance))};
-    portals.push_back({g.left, g.right});
     result.gates.push_back({result.vertices[static_cast<std::size_t>(g.left)].id,
                             result.vertices[static_cast<std::size_t>(g.right)].id, g.point, g.eta_s,
                             g.feasible, g.checked});
   }
-  make_circles_consistent(scene.robot.position, scene.goal, result.circles, portals);
-  result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, portals);
   // A channel but no path to return: no_path with the reason, the funnel's pieces dropped.
   const auto no_path_after_funnel = [&](std::string reason) {
     result.status = PlanStatus::no_path;

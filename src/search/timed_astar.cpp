@@ -6,6 +6,8 @@
 #include <cmath>
 #include <functional>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "dynchan/tolerances.hpp"
 
@@ -208,10 +210,41 @@ double lower_bound_to_goal(const SearchProblem& pb, const Waypoint& from) {
   return drive_stretch(pb.profile, distance(from.point, pb.goal), from.speed).time_s;
 }
 
+namespace {
+
+/// The channel of goal-face node `goal_node`: its faces and gates, from the start.
+void write_channel(const SearchProblem& pb, const std::vector<Node>& nodes, int goal_node, std::vector<int>& faces,
+                   std::vector<SearchGate>& gates) {
+  faces.clear();
+  gates.clear();
+  // A gate that an any-angle leg passes is reported where and when that leg crosses it.
+  int leg_end = goal_node;
+  for (int n = goal_node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
+    const Node& node = nodes[static_cast<std::size_t>(n)];
+    faces.push_back(node.face);
+    if (node.parent < 0) break;
+    Waypoint at = node.at;
+    if (n == nodes[static_cast<std::size_t>(leg_end)].anchor) leg_end = n;
+    if (n != leg_end) {
+      const Node& end = nodes[static_cast<std::size_t>(leg_end)];
+      at = crossing_on_leg(pb.profile, nodes[static_cast<std::size_t>(end.anchor)].at, end.at.point, node.usable[0],
+                           node.usable[1]);
+    }
+    gates.push_back(SearchGate{nodes[static_cast<std::size_t>(node.parent)].face, node.left, node.right, at.point,
+                               at.eta_s, node.feasible, at.eta_s <= pb.horizon_s});
+  }
+  std::reverse(faces.begin(), faces.end());
+  std::reverse(gates.begin(), gates.end());
+}
+
+}  // namespace
+
 struct SearchWorkspace::Impl {
   std::vector<Node> nodes;
-  std::vector<char> closed;
-  std::vector<QueueEntry> open;  // a min-heap on f_s (std::push_heap / pop_heap with greater<>)
+  std::vector<unsigned char> closed;  // times each state was expanded
+  std::vector<QueueEntry> open;       // a min-heap on f_s (std::push_heap / pop_heap with greater<>)
+  std::vector<int> goals;             // the goal-face nodes kept as channels, best first
+  std::vector<SearchChannel> spare;   // storage of earlier results' alternatives, for reuse
 };
 
 SearchWorkspace::SearchWorkspace() : impl_(std::make_unique<Impl>()) {}
@@ -236,6 +269,13 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
   result.gates.clear();
   result.eta_goal_s = 0.0;
   result.expansions = 0;
+  std::vector<SearchChannel>& spare = workspace.impl_->spare;
+  for (SearchChannel& c : result.alternatives) spare.push_back(std::move(c));
+  result.alternatives.clear();
+  if (pb.state_expansions < 1 || pb.state_expansions > kMaxStateExpansions)
+    throw std::invalid_argument("timed_astar: state_expansions must be in [1, " + std::to_string(kMaxStateExpansions) + "]");
+  if (pb.channel_candidates < 1) throw std::invalid_argument("timed_astar: channel_candidates must be >= 1");
+  if (!(pb.candidate_slack >= 0.0)) throw std::invalid_argument("timed_astar: candidate_slack must be >= 0");
   const Location start_loc = tri.locate(pb.start);
   const Location goal_loc = tri.locate(pb.goal);
   result.start_face = start_loc.face;
@@ -249,8 +289,10 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
   std::vector<Node>& nodes = workspace.impl_->nodes;
   nodes.clear();
   // A search state is a face together with the edge it was entered through: the crossing point,
-  // and so the time, depend on it. Four slots per face: three edges and the start.
-  std::vector<char>& closed = workspace.impl_->closed;
+  // and so the time, depend on it. Four slots per face: three edges and the start. A state may be
+  // expanded up to state_expansions times: the crossing point, direction and speed it is reached
+  // with depend on the path before it, so a later, slower arrival can still lead on faster.
+  std::vector<unsigned char>& closed = workspace.impl_->closed;
   closed.assign(faces.size() * 4, 0);
   const auto state = [](int face, int slot) { return static_cast<std::size_t>(face) * 4 + static_cast<std::size_t>(slot); };
   // Channels are loopless: a face may not appear twice on one node's path. Every node on the path
@@ -264,10 +306,13 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
     return false;
   };
   // Whether the straight leg from node `from`'s waypoint to p crosses the usable part of every
-  // gate entered after it, down to node `to`, each at a time it is open (a gate beyond the
-  // horizon: it is open at some time, as when it was entered).
+  // gate entered after it, down to node `to`, in the channel's order, each at a time it is open (a
+  // gate beyond the horizon: it is open at some time, as when it was entered). The order is not
+  // implied: each gate's ends are placed where they are at its own ETA, so in a moving crowd the
+  // gates of a fan round one pedestrian need not cross the line in the order of the channel.
   const auto in_sight = [&nodes, &pb](int from, int to, Vec2 p) {
     const Waypoint& w = nodes[static_cast<std::size_t>(from)].at;
+    double later = kInfinity;  // when the leg crosses the gate after this one
     for (int n = to; n != from && n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
       const Node& m = nodes[static_cast<std::size_t>(n)];
       if (!segments_meet(w.point, p, m.usable[0], m.usable[1])) return false;
@@ -277,6 +322,8 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
         if (distance_to_segment(c.center, w.point, p) < c.radius - tol::length_m) return false;
       }
       const double t = crossing_on_leg(pb.profile, w, p, m.usable[0], m.usable[1]).eta_s;
+      if (t > later + tol::time_s) return false;
+      later = t;
       if (t <= pb.horizon_s && !m.feasible.contains(t)) return false;
     }
     return true;
@@ -293,21 +340,38 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
   nodes.push_back(Node{start_loc.face, 3, -1, -1, -1, start, f_start, true, {}, -1, {}, {}});
   push(nodes[0].f_s, 0);
 
+  // Whether node n's channel has the same faces as node m's.
+  const auto same_faces = [&nodes](int n, int m) {
+    for (; n >= 0 && m >= 0; n = nodes[static_cast<std::size_t>(n)].parent, m = nodes[static_cast<std::size_t>(m)].parent) {
+      if (nodes[static_cast<std::size_t>(n)].face != nodes[static_cast<std::size_t>(m)].face) return false;
+    }
+    return n < 0 && m < 0;
+  };
+
+  const unsigned char per_state = static_cast<unsigned char>(pb.state_expansions);
+  std::vector<int>& goals = workspace.impl_->goals;
+  goals.clear();
+  // Nodes pop in order of f (nearly: see below), and a goal-face node's f is its exact ETA: the
+  // search goes on for alternatives up to (1 + candidate_slack) times the first one's ETA.
+  double goal_bound = kInfinity;
   std::size_t blocked = 0;
-  int goal_node = -1;
   while (!open.empty()) {
     std::pop_heap(open.begin(), open.end(), std::greater<>{});
     const QueueEntry top = open.back();
     open.pop_back();
+    if (top.f_s > goal_bound) break;
     const int face = nodes[static_cast<std::size_t>(top.node)].face;
     const std::size_t here = state(face, nodes[static_cast<std::size_t>(top.node)].slot);
-    if (closed[here]) continue;
+    if (closed[here] >= per_state) continue;
+    ++closed[here];
     if (face == goal_loc.face) {
-      goal_node = top.node;
-      break;
+      if (goals.empty()) goal_bound = top.f_s * (1.0 + pb.candidate_slack);
+      if (std::none_of(goals.begin(), goals.end(), [&](int g) { return same_faces(g, top.node); })) goals.push_back(top.node);
+      if (goals.size() >= pb.channel_candidates) break;
+      continue;
     }
-    closed[here] = 1;
     if (pb.max_expansions != 0 && result.expansions >= pb.max_expansions) {  // N expansions made, N reported
+      if (!goals.empty()) break;  // the channels found so far
       result.reason = "search stopped at the expansion limit (max_expansions)";
       return;
     }
@@ -318,7 +382,7 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
       if (next == kOuterFace) continue;
       const Face& nf = faces[static_cast<std::size_t>(next)];
       const int slot = nf.neighbor[0] == face ? 0 : (nf.neighbor[1] == face ? 1 : 2);
-      if (closed[state(next, slot)] || on_path(top.node, next)) continue;
+      if (closed[state(next, slot)] >= per_state || on_path(top.node, next)) continue;
       // Leaving `face` across the edge opposite v[i]: v[i+2] is on the left, v[i+1] on the right.
       const int left = f.v[static_cast<std::size_t>((i + 2) % 3)];
       const int right = f.v[static_cast<std::size_t>((i + 1) % 3)];
@@ -355,31 +419,29 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
     }
   }
 
-  if (goal_node < 0) {
+  if (goals.empty()) {
     result.reason = "no channel: every route from the robot's face to the goal's face crosses a gate too "
                     "narrow at the robot's arrival (" + std::to_string(blocked) + " gates blocked)";
     return;
   }
+  // Legs that start further back (any-angle) can arrive sooner than their parent's bound promised,
+  // so goal-face nodes do not always pop in order of ETA: order them, and keep those within the slack
+  // of the fastest.
+  const auto eta = [&nodes](int n) { return nodes[static_cast<std::size_t>(n)].f_s; };
+  std::stable_sort(goals.begin(), goals.end(), [&](int a, int b) { return eta(a) < eta(b); });
+  const double bound = eta(goals[0]) * (1.0 + pb.candidate_slack);
+  goals.erase(std::find_if(goals.begin(), goals.end(), [&](int g) { return eta(g) > bound; }), goals.end());
   result.found = true;
-  result.eta_goal_s = nodes[static_cast<std::size_t>(goal_node)].f_s;
-  // A gate that an any-angle leg passes is reported where and when that leg crosses it.
-  int leg_end = goal_node;
-  for (int n = goal_node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
-    const Node& node = nodes[static_cast<std::size_t>(n)];
-    result.faces.push_back(node.face);
-    if (node.parent < 0) break;
-    Waypoint at = node.at;
-    if (n == nodes[static_cast<std::size_t>(leg_end)].anchor) leg_end = n;
-    if (n != leg_end) {
-      const Node& end = nodes[static_cast<std::size_t>(leg_end)];
-      at = crossing_on_leg(pb.profile, nodes[static_cast<std::size_t>(end.anchor)].at, end.at.point, node.usable[0],
-                           node.usable[1]);
-    }
-    result.gates.push_back(SearchGate{nodes[static_cast<std::size_t>(node.parent)].face, node.left, node.right,
-                                      at.point, at.eta_s, node.feasible, at.eta_s <= pb.horizon_s});
+  write_channel(pb, nodes, goals[0], result.faces, result.gates);
+  result.eta_goal_s = nodes[static_cast<std::size_t>(goals[0])].f_s;
+  for (std::size_t k = 1; k < goals.size(); ++k) {
+    if (spare.empty()) spare.emplace_back();
+    result.alternatives.push_back(std::move(spare.back()));
+    spare.pop_back();
+    SearchChannel& alt = result.alternatives.back();
+    write_channel(pb, nodes, goals[k], alt.faces, alt.gates);
+    alt.eta_goal_s = nodes[static_cast<std::size_t>(goals[k])].f_s;
   }
-  std::reverse(result.faces.begin(), result.faces.end());
-  std::reverse(result.gates.begin(), result.gates.end());
 }
 
 }  // namespace dynchan

@@ -251,5 +251,21 @@ TEST(PlanProperties, StaticCrowdPathsKeepTheCirclesOfPedestriansBesideTheChannel
   }
 }
 
+// Cases of the static comparison where the search's best channel went the other way round a chain
+// of closed gates, 11-13% longer than the shortest path (1.130, 1.106, 1.133 and 1.114 of it):
+// its first arrival at a state pruned a cheaper continuation (seed 30), or its crossing points ranked
+// two channels in the opposite order to their funnel paths (seed 36), or its corner model did
+// (seed 27). With more expansions per state and the funnel timing the candidate channels, each
+// path is the shortest.
+TEST(PlanProperties, StaticCrowdPathsTakeTheCandidateChannelWhosePathArrivesFirst) {
+  for (const auto& [seed, k] : std::vector<std::pair<std::uint64_t, int>>{{1, 403}, {27, 357}, {30, 649}, {36, 464}}) {
+    bool skipped = false;
+    const std::optional<double> ratio = static_length_ratio(seed, k, skipped);
+    EXPECT_FALSE(skipped);
+    ASSERT_TRUE(ratio.has_value()) << "seed " << seed << " case " << k;
+    EXPECT_LE(*ratio, 1.10) << "seed " << seed << " case " << k;
+  }
+}
+
 }  // namespace
 }  // namespace dynchan

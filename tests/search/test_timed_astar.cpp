@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iomanip>
 #include <set>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct Fixture {
     problem.profile = {config.v_max, config.a_max, config.turn_speed_floor};
     problem.clearance = {config.r_obs, config.k_threat_s, config.k_enlarge_s};
     problem.horizon_s = config.horizon_s;
+    problem.state_expansions = static_cast<std::size_t>(config.state_expansions);
+    problem.channel_candidates = static_cast<std::size_t>(config.channel_candidates);
+    problem.candidate_slack = config.candidate_slack;
   }
 };
 
@@ -106,6 +110,47 @@ TEST(TimedAStar, StartAndGoalInOneFaceGiveAOneFaceChannel) {
   EXPECT_TRUE(r.gates.empty());
 }
 
+// A channel from the start's face to the goal's: loopless, each gate the edge its two faces share
+// (left and right as seen crossing it), ETAs in order, each checked gate open at its ETA.
+void expect_valid_channel(const Fixture& fx, const SearchResult& r, const std::vector<int>& faces,
+                          const std::vector<SearchGate>& gates) {
+  ASSERT_EQ(gates.size() + 1, faces.size());
+  EXPECT_EQ(std::set<int>(faces.begin(), faces.end()).size(), faces.size()) << "loopless";
+  EXPECT_EQ(faces.front(), r.start_face);
+  EXPECT_EQ(faces.back(), r.goal_face);
+  double last_eta = 0.0;
+  for (std::size_t g = 0; g < gates.size(); ++g) {
+    const Face& a = fx.tri->faces()[static_cast<std::size_t>(faces[g])];
+    const Face& b = fx.tri->faces()[static_cast<std::size_t>(faces[g + 1])];
+    // The gate is the edge the two faces share, left/right as seen leaving face a.
+    int shared = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (a.neighbor[static_cast<std::size_t>(i)] == faces[g + 1]) {
+        EXPECT_EQ(gates[g].left, a.v[static_cast<std::size_t>((i + 2) % 3)]);
+        EXPECT_EQ(gates[g].right, a.v[static_cast<std::size_t>((i + 1) % 3)]);
+        ++shared;
+      }
+    }
+    EXPECT_EQ(shared, 1);
+    // Two gates crossed at one point of an any-angle leg are timed along the leg and at its end by
+    // different sums: equal but for rounding.
+    EXPECT_GE(gates[g].eta_s, last_eta - 1e-9) << std::setprecision(17) << gates[g].eta_s << " after " << last_eta;
+    last_eta = gates[g].eta_s;
+    if (gates[g].checked) {
+      EXPECT_TRUE(gates[g].feasible.contains(gates[g].eta_s));
+    }
+    // The left end is on the robot's left of the crossing direction (centroid of a to centroid of b).
+    const auto centroid = [&](const Face& f) {
+      Vec2 c;
+      for (int v : f.v) c += fx.vertices[static_cast<std::size_t>(v)].position / 3.0;
+      return c;
+    };
+    const Vec2 l = fx.vertices[static_cast<std::size_t>(gates[g].left)].position;
+    const Vec2 rr = fx.vertices[static_cast<std::size_t>(gates[g].right)].position;
+    EXPECT_GT(cross(centroid(b) - centroid(a), l - rr), 0.0);
+  }
+}
+
 TEST(TimedAStar, ChannelIsLooplessAndItsGatesJoinConsecutiveFaces) {
   const std::uint64_t seed = testkit::test_seed();
   for (int k = 0; k < testkit::test_count(300); ++k) {
@@ -117,40 +162,76 @@ TEST(TimedAStar, ChannelIsLooplessAndItsGatesJoinConsecutiveFaces) {
     const SearchResult r = timed_astar(fx.problem);
     if (!r.found) continue;
     SCOPED_TRACE(testkit::describe(scene));
-    ASSERT_EQ(r.gates.size() + 1, r.faces.size());
-    EXPECT_EQ(std::set<int>(r.faces.begin(), r.faces.end()).size(), r.faces.size()) << "loopless";
-    EXPECT_EQ(r.faces.front(), r.start_face);
-    EXPECT_EQ(r.faces.back(), r.goal_face);
-    double last_eta = 0.0;
-    for (std::size_t g = 0; g < r.gates.size(); ++g) {
-      const Face& a = fx.tri->faces()[static_cast<std::size_t>(r.faces[g])];
-      const Face& b = fx.tri->faces()[static_cast<std::size_t>(r.faces[g + 1])];
-      // The gate is the edge the two faces share, left/right as seen leaving face a.
-      int shared = 0;
-      for (int i = 0; i < 3; ++i) {
-        if (a.neighbor[static_cast<std::size_t>(i)] == r.faces[g + 1]) {
-          EXPECT_EQ(r.gates[g].left, a.v[static_cast<std::size_t>((i + 2) % 3)]);
-          EXPECT_EQ(r.gates[g].right, a.v[static_cast<std::size_t>((i + 1) % 3)]);
-          ++shared;
-        }
-      }
-      EXPECT_EQ(shared, 1);
-      EXPECT_GE(r.gates[g].eta_s, last_eta);
-      last_eta = r.gates[g].eta_s;
-      if (r.gates[g].checked) {
-        EXPECT_TRUE(r.gates[g].feasible.contains(r.gates[g].eta_s));
-      }
-      // The left end is on the robot's left of the crossing direction (centroid of a to centroid of b).
-      const auto centroid = [&](const Face& f) {
-        Vec2 c;
-        for (int v : f.v) c += fx.vertices[static_cast<std::size_t>(v)].position / 3.0;
-        return c;
-      };
-      const Vec2 l = fx.vertices[static_cast<std::size_t>(r.gates[g].left)].position;
-      const Vec2 rr = fx.vertices[static_cast<std::size_t>(r.gates[g].right)].position;
-      EXPECT_GT(cross(centroid(b) - centroid(a), l - rr), 0.0);
-    }
+    expect_valid_channel(fx, r, r.faces, r.gates);
   }
+}
+
+TEST(TimedAStar, AlternativeChannelsAreValidDistinctAndWithinTheSlackInOrderOfETA) {
+  const std::uint64_t seed = testkit::test_seed();
+  PlannerConfig config;
+  config.channel_candidates = 6;
+  config.candidate_slack = 0.3;
+  int with_alternatives = 0;
+  for (int k = 0; k < testkit::test_count(300); ++k) {
+    testkit::CrowdSpec spec;
+    spec.pedestrians = 5 + k % 60;
+    spec.speed_mps = k % 2 == 0 ? 0.0 : 1.3;
+    const Scene scene = testkit::random_crowd(spec, seed + 104729u * static_cast<std::uint64_t>(k));
+    const Fixture fx(scene, config);
+    const SearchResult r = timed_astar(fx.problem);
+    if (!r.found) continue;
+    SCOPED_TRACE(testkit::describe(scene));
+    ASSERT_LE(r.alternatives.size() + 1, 6u);
+    std::set<std::vector<int>> seen{r.faces};
+    double last_eta = r.eta_goal_s;
+    for (const SearchChannel& alt : r.alternatives) {
+      expect_valid_channel(fx, r, alt.faces, alt.gates);
+      EXPECT_TRUE(seen.insert(alt.faces).second) << "two candidates with the same faces";
+      EXPECT_GE(alt.eta_goal_s, last_eta);
+      EXPECT_LE(alt.eta_goal_s, r.eta_goal_s * 1.3 + 1e-9);
+      last_eta = alt.eta_goal_s;
+    }
+    with_alternatives += r.alternatives.empty() ? 0 : 1;
+  }
+  EXPECT_GT(with_alternatives, 0) << "no crowd gave an alternative channel: the property was not exercised";
+}
+
+TEST(TimedAStar, AlternativesNeverMakeTheBestChannelSlowerAndOneExpansionPerStateIsClassic) {
+  // Asking for alternatives can only bring a faster best channel (a goal-face node popped later
+  // with a lower ETA, see timed_astar), and with one expansion per state no state is expanded twice.
+  const std::uint64_t seed = testkit::test_seed();
+  for (int k = 0; k < testkit::test_count(100); ++k) {
+    testkit::CrowdSpec spec;
+    spec.pedestrians = 5 + k % 40;
+    spec.speed_mps = k % 2 == 0 ? 0.0 : 1.3;
+    const Scene scene = testkit::random_crowd(spec, seed + 7u * static_cast<std::uint64_t>(k));
+    PlannerConfig one;
+    one.state_expansions = 1;
+    one.channel_candidates = 1;
+    PlannerConfig many = one;
+    many.channel_candidates = 4;
+    many.candidate_slack = 0.25;
+    const Fixture a(scene, one), b(scene, many);
+    const SearchResult ra = timed_astar(a.problem), rb = timed_astar(b.problem);
+    SCOPED_TRACE(testkit::describe(scene));
+    ASSERT_EQ(ra.found, rb.found);
+    EXPECT_TRUE(ra.alternatives.empty());
+    EXPECT_LE(rb.eta_goal_s, ra.eta_goal_s);
+    EXPECT_LE(ra.expansions, 4 * a.tri->faces().size()) << "a state expanded twice";
+  }
+}
+
+TEST(TimedAStar, RejectsOutOfRangeExpansionAndCandidateCounts) {
+  testkit::CrowdSpec spec;
+  spec.pedestrians = 10;
+  Fixture fx(testkit::random_crowd(spec, 3), PlannerConfig{});
+  fx.problem.state_expansions = 0;
+  EXPECT_THROW(timed_astar(fx.problem), std::invalid_argument);
+  fx.problem.state_expansions = kMaxStateExpansions + 1;
+  EXPECT_THROW(timed_astar(fx.problem), std::invalid_argument);
+  fx.problem.state_expansions = 1;
+  fx.problem.channel_candidates = 0;
+  EXPECT_THROW(timed_astar(fx.problem), std::invalid_argument);
 }
 
 TEST(TimedAStar, AClosedRingOfStaticPedestriansAroundTheGoalHasNoChannel) {
@@ -259,14 +340,17 @@ struct Crossing {
 };
 
 // The any-angle rule: from crossing `top`'s anchor, the straight leg must cross the usable part of
-// every gate after the anchor, at a time the gate is open, and keep out of its ends' clearances.
+// every gate after the anchor, in order, at a time the gate is open, and keep out of its ends' clearances.
 bool leg_in_sight(const SearchProblem& pb, const std::vector<Crossing>& stack, int top, Vec2 to) {
   const int a = stack[static_cast<std::size_t>(top)].anchor;
   const Waypoint& w = stack[static_cast<std::size_t>(a)].step.at;
+  double earlier = -kInfinity;  // when the leg crosses the gate before this one
   for (int i = a + 1; i <= top; ++i) {
     const GateStep& g = stack[static_cast<std::size_t>(i)].step;
     if (!segments_meet(w.point, to, g.usable[0], g.usable[1])) return false;
     const double t = crossing_on_leg(pb.profile, w, to, g.usable[0], g.usable[1]).eta_s;
+    if (t < earlier - 1e-9) return false;  // the gates in the channel's order
+    earlier = t;
     if (t <= pb.horizon_s && !g.feasible.contains(t)) return false;
     for (const Circle& c : g.ends) {
       if (distance_to_segment(c.center, w.point, to) < c.radius - 1e-9) return false;
@@ -367,12 +451,14 @@ TEST(TimedAStar, MatchesExhaustiveSearchOnSmallCrowds) {
             << static_ratios[static_ratios.size() / 2] << ", worst " << static_ratios.back() << "\n";
   std::cout << "moving crowds, A* vs exhaustive: " << moving_ratios.size() << " solved, " << missed
             << " missed, median ratio " << median << ", 99th percentile " << p99 << ", worst " << moving_ratios.back() << "\n";
+  // With one expansion per state (classic A*) the moving crowds' 99th percentile was 1.07 and the
+  // worst 1.12 at the default seed; with the default state_expansions every channel here is optimal.
   EXPECT_LE(static_ratios[static_ratios.size() / 2], 1.0 + 1e-9);
-  EXPECT_LE(static_ratios.back(), 1.05);
+  EXPECT_LE(static_ratios.back(), 1.01);
   EXPECT_LE(median, 1.0 + 1e-9);
-  EXPECT_LE(p99, 1.25);
-  EXPECT_LE(moving_ratios.back(), 2.0);
-  EXPECT_LE(missed, count / 50);
+  EXPECT_LE(p99, 1.01);
+  EXPECT_LE(moving_ratios.back(), 1.10);
+  EXPECT_LE(missed, count / 100);
 }
 
 }  // namespace
