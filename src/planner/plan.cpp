@@ -289,7 +289,7 @@ struct ChannelPlanner::Workspace {
   std::vector<Portal> funnel_portals;  // The gates, with portals of their own for some of them.
   std::vector<std::size_t> gate_at;    // Index of each gate in funnel_portals.
   std::vector<PortalWaypoint> shifted;  // Waypoints indexed into funnel_portals.
-  std::vector<Circle> candidate_circles;  // A candidate channel's circles (choose_channel).
+  std::vector<Circle> candidate_circles;  // A candidate channel's circles (the channel choice in plan()).
   FunnelPath candidate_funnel;            // Its funnel path.
   std::vector<Vec2> candidate_points;     // That path sampled.
 };
