@@ -10,6 +10,7 @@ set -euo pipefail
 log="$1"
 [ -r "$log" ] || { echo "fuzz_timeline: cannot read '$log'" >&2; exit 2; }
 root="${2:-$(cd "$(dirname "$0")/.." && pwd)}"
+root=$(realpath -m -- "$root")  # the log names files by absolute path: so must the root
 awk -v root="${root%/}/" '
   # Loading the corpus comes first and ends with INITED: what came after it is new in this run.
   /^#[0-9]+/ {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # scripts/fuzz_timeline.sh on a small log written here: the steps after loading, the new edges in
-# dynchan's code (not those in library code, not those found while loading), and bad input.
+# dynchan's code (not those in library code, not those found while loading), a relative root, and
+# bad input.
 set -euo pipefail
 script="$1"
 work=$(mktemp -d)
@@ -26,6 +27,12 @@ new edges in dynchan code:
   after 70: src/funnel/funnel.cpp:42:7"
 if [ "$out" != "$expected" ]; then
   printf 'unexpected output:\n%s\nexpected:\n%s\n' "$out" "$expected" >&2
+  exit 1
+fi
+# A relative root (here from /, and with a trailing slash) names the same tree.
+relative=$(cd / && "$script" "$work/run.log" "${root#/}/")
+if [ "$relative" != "$expected" ]; then
+  printf 'unexpected output with a relative root:\n%s\n' "$relative" >&2
   exit 1
 fi
 for bad in "$work/missing.log" /dev/null; do
