@@ -2,7 +2,9 @@
 // Hostile crowds: seeded degenerate scenes (see hostile_scenes.hpp) must each give ok or no_path
 // with a reason and no NaN or infinity anywhere in the result. DYNCHAN_TEST_COUNT sets the number
 // of scenes (default 3000, a few seconds; the full run is DYNCHAN_TEST_COUNT=1000000, see
-// docs/robustness.md), DYNCHAN_TEST_SEED the seed. The worst plan() time is reported, not asserted.
+// docs/robustness.md), DYNCHAN_TEST_SEED the seed, DYNCHAN_TEST_FIRST the first case (so that
+// DYNCHAN_TEST_FIRST=k DYNCHAN_TEST_COUNT=1 reruns and times case k alone). The worst plan() time is
+// reported, not asserted.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -35,12 +37,13 @@ double end_tolerance(const Scene& s) {
 TEST(HostileCrowds, EveryGeneratedSceneGivesOkOrNoPathWithFiniteNumbers) {
   const std::uint64_t seed = testkit::test_seed();
   const int count = testkit::test_count(3000);
+  const std::uint64_t first = testkit::test_first();
   std::array<Worst, static_cast<std::size_t>(Kind::count_)> worst{};
   std::array<int, static_cast<std::size_t>(Kind::count_)> ok{}, no_path{};
   int failures = 0;
   const auto t_run = std::chrono::steady_clock::now();
   for (int k = 0; k < count; ++k) {
-    const auto index = static_cast<std::uint64_t>(k);
+    const std::uint64_t index = first + static_cast<std::uint64_t>(k);
     const Scene scene = testkit::hostile::hostile_scene(seed, index);
     const auto kind = static_cast<std::size_t>(index % static_cast<std::uint64_t>(Kind::count_));
     std::string problem;
@@ -67,9 +70,12 @@ TEST(HostileCrowds, EveryGeneratedSceneGivesOkOrNoPathWithFiniteNumbers) {
     }
     if (!problem.empty()) {
       ++failures;
-      ADD_FAILURE() << "seed " << seed << " case " << k << " (" << to_string(static_cast<Kind>(kind)) << "): " << problem
-                    << "\nscene: " << (scene.pedestrians.size() <= 200 ? testkit::describe(scene)
-                                                                        : std::string("(10,000 pedestrians: rerun the case)"));
+      ADD_FAILURE() << "seed " << seed << " case " << index << " (" << to_string(static_cast<Kind>(kind)) << "): " << problem
+                    << "\nscene: "
+                    << (scene.pedestrians.size() <= 200
+                            ? testkit::describe(scene)
+                            : "(10,000 pedestrians: rerun it alone with DYNCHAN_TEST_SEED=" + std::to_string(seed) +
+                                  " DYNCHAN_TEST_FIRST=" + std::to_string(index) + " DYNCHAN_TEST_COUNT=1)");
       if (failures >= 20) break;
     }
     if ((k + 1) % 100000 == 0) {
@@ -77,8 +83,8 @@ TEST(HostileCrowds, EveryGeneratedSceneGivesOkOrNoPathWithFiniteNumbers) {
     }
   }
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
-  std::printf("hostile: %d scenes (seed %llu) in %.1f s, %d failures\n", count,
-              static_cast<unsigned long long>(seed), total_s, failures);
+  std::printf("hostile: %d scenes from case %llu (seed %llu) in %.1f s, %d failures\n", count,
+              static_cast<unsigned long long>(first), static_cast<unsigned long long>(seed), total_s, failures);
   for (std::size_t i = 0; i < worst.size(); ++i) {
     std::printf("  %-14s ok %7d  no_path %7d  worst plan() %10.0f us (case %llu)\n",
                 to_string(static_cast<Kind>(i)), ok[i], no_path[i], worst[i].us,

@@ -18,6 +18,11 @@ int test_count(int fallback) {
   return s != nullptr ? std::atoi(s) : fallback;
 }
 
+std::uint64_t test_first() {
+  const char* s = std::getenv("DYNCHAN_TEST_FIRST");
+  return s != nullptr ? std::strtoull(s, nullptr, 10) : 0;
+}
+
 Scene static_comparison_crowd(std::uint64_t seed, int k) {
   CrowdSpec spec;
   spec.pedestrians = 4 + k % 22;

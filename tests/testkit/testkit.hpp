@@ -15,6 +15,9 @@ namespace dynchan::testkit {
 std::uint64_t test_seed(std::uint64_t fallback = 20190520);
 /// DYNCHAN_TEST_COUNT, or `fallback`.
 int test_count(int fallback);
+/// DYNCHAN_TEST_FIRST (the index of the first seeded case, so that one case can be rerun and timed
+/// alone: DYNCHAN_TEST_FIRST=k DYNCHAN_TEST_COUNT=1), or 0.
+std::uint64_t test_first();
 
 using dynchan::CrowdSpec;
 using dynchan::Random;
