@@ -2,6 +2,7 @@ find_package(benchmark REQUIRED)
 add_executable(bench_plan bench_plan.cpp)
 # CGAL is linked here only for the bare-triangulation floor the planner is compared with.
 target_link_libraries(bench_plan PRIVATE dynchan::core CGAL::CGAL benchmark::benchmark)
-# plan() alone, for instruction counts under callgrind (scripts/count_plan_instructions.sh).
+# plan() alone, and the bare triangulation, for instruction counts under callgrind
+# (scripts/count_plan_instructions.sh).
 add_executable(plan_instructions plan_instructions.cpp)
-target_link_libraries(plan_instructions PRIVATE dynchan::core)
+target_link_libraries(plan_instructions PRIVATE dynchan::core CGAL::CGAL)

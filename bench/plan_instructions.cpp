@@ -1,18 +1,57 @@
 // SPDX-License-Identifier: MIT
 // Plans the benchmark's crowds of N pedestrians CALLS times with one ChannelPlanner (after one
-// warm-up pass over them), for counting instructions with callgrind, which the machine's noise does
-// not disturb. scripts/count_plan_instructions.sh runs it twice (CALLS and 0) and prints the
-// difference per call. Usage: plan_instructions N CALLS
+// warm-up pass over them), or with `bare` triangulates their positions CALLS times with CGAL alone
+// (the floor bench_plan compares plan() with), for counting instructions with callgrind, which the
+// machine's noise does not disturb. scripts/count_plan_instructions.sh runs it twice (CALLS and 0)
+// and prints the difference per call. Usage: plan_instructions N CALLS [bare]
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "benchmark_crowds.hpp"
 #include "dynchan/plan.hpp"
 
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+double run_bare(const std::vector<dynchan::Scene>& scenes, long calls) {
+  std::vector<std::vector<Kernel::Point_2>> points(scenes.size());
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    for (const auto& p : scenes[s].pedestrians) points[s].emplace_back(p.position.x, p.position.y);
+  }
+  double checksum = 0.0;
+  for (long i = 0; i < calls; ++i) {
+    const auto& pts = points[static_cast<std::size_t>(i) % points.size()];
+    CGAL::Delaunay_triangulation_2<Kernel> dt;  // as bench_plan's BM_BareTriangulation: new each call
+    dt.insert(pts.begin(), pts.end());
+    checksum += static_cast<double>(dt.number_of_faces());
+  }
+  return checksum;
+}
+
+double run_plan(const std::vector<dynchan::Scene>& scenes, long calls) {
+  dynchan::ChannelPlanner planner;
+  dynchan::PlanResult r;
+  double checksum = 0.0;
+  for (const auto& scene : scenes) planner.plan(scene, r);  // warm-up: storage reaches its size
+  for (long i = 0; i < calls; ++i) {
+    planner.plan(scenes[static_cast<std::size_t>(i) % scenes.size()], r);
+    checksum += r.path.length_m;
+  }
+  return checksum;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: plan_instructions PEDESTRIANS CALLS\n");
+  const bool bare = argc == 4 && std::string(argv[3]) == "bare";
+  if (argc != 3 && !bare) {
+    std::fprintf(stderr, "usage: plan_instructions PEDESTRIANS CALLS [bare]\n");
     return 2;
   }
   int n = 0;
@@ -27,14 +66,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto scenes = dynchan::bench::benchmark_crowds(n);
-  dynchan::ChannelPlanner planner;
-  dynchan::PlanResult r;
-  double checksum = 0.0;
-  for (const auto& scene : scenes) planner.plan(scene, r);  // warm-up: storage reaches its size
-  for (long i = 0; i < calls; ++i) {
-    planner.plan(scenes[static_cast<std::size_t>(i) % scenes.size()], r);
-    checksum += r.path.length_m;
-  }
-  std::printf("%.6f\n", checksum);
+  std::printf("%.6f\n", bare ? run_bare(scenes, calls) : run_plan(scenes, calls));
   return 0;
 }

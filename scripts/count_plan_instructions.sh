@@ -1,24 +1,25 @@
 #!/usr/bin/env bash
-# Instructions per ChannelPlanner::plan() call on the benchmark's crowds, counted with callgrind
-# (repeatable whatever else the machine is doing): for each size, the count for CALLS plans minus
-# the count for none (start-up, crowd generation, one warm-up pass), divided by CALLS.
-# Usage: scripts/count_plan_instructions.sh [SIZE...]   (default: 10 30 100 300 1000)
+# Instructions per ChannelPlanner::plan() call on the benchmark's crowds, and per bare CGAL
+# triangulation of the same pedestrians (bench_plan's floor), counted with callgrind (repeatable
+# whatever else the machine is doing): for each size, the count for CALLS calls minus the count for
+# none (start-up, crowd generation, plan()'s warm-up pass), divided by CALLS; then their ratio.
+# Usage: scripts/count_plan_instructions.sh [SIZE...]   (default: 10 30 100 300 1000 3000)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v valgrind >/dev/null || { echo "count_plan_instructions: valgrind is not installed" >&2; exit 1; }
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target plan_instructions >/dev/null
 sizes=("$@")
-[ ${#sizes[@]} -gt 0 ] || sizes=(10 30 100 300 1000)
-count() {  # total instructions of one run
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null build/bench/plan_instructions "$1" "$2" 2>&1 |
+[ ${#sizes[@]} -gt 0 ] || sizes=(10 30 100 300 1000 3000)
+count() {  # total instructions of one run: PEDESTRIANS CALLS [bare]
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null build/bench/plan_instructions "$@" 2>&1 |
     awk '/refs:/ {gsub(",", "", $NF); print $NF}'
 }
-echo "| pedestrians | instructions per plan() |"
-echo "|---|---|"
+echo "| pedestrians | instructions per plan() | per bare triangulation | plan / bare |"
+echo "|---|---|---|---|"
 for n in "${sizes[@]}"; do
   calls=$(( n < 100 ? 800 : (n < 1000 ? 160 : 32) ))
-  with=$(count "$n" "$calls")
-  without=$(count "$n" 0)
-  echo "| $n | $(( (with - without) / calls )) |"
+  plan=$(( ($(count "$n" "$calls") - $(count "$n" 0)) / calls ))
+  bare=$(( ($(count "$n" "$calls" bare) - $(count "$n" 0 bare)) / calls ))
+  echo "| $n | $plan | $bare | $(awk -v p="$plan" -v b="$bare" 'BEGIN { printf "%.2f", (b > 0 ? p / b : 0) }') |"
 done
