@@ -38,6 +38,7 @@ root=$(pwd)
 find "$root/build-cov" -path '*/CMakeFiles/dynchan_*.dir/src/*' -name '*.gcda' | sort >"$work/gcda"
 [ -s "$work/gcda" ] || { echo "fuzz_line_coverage: the replays wrote no coverage data" >&2; exit 1; }
 (cd "$work" && xargs -a "$work/gcda" gcov -p -r -s "$root" >/dev/null 2>&1) || true
+compgen -G "$work/src#*.gcov" >/dev/null || { echo "fuzz_line_coverage: gcov wrote no report for src/" >&2; exit 1; }
 echo "| file | lines executed | of |"
 echo "|---|---|---|"
 total=0
