@@ -3,10 +3,12 @@
 // warm-up pass over them), or with `bare` triangulates their positions CALLS times with CGAL alone
 // (the floor bench_plan compares plan() with), for counting instructions with callgrind, which the
 // machine's noise does not disturb. scripts/count_plan_instructions.sh runs it twice (CALLS and 0)
-// and prints the difference per call. Usage: plan_instructions N CALLS [bare]
+// and prints the difference per call. Usage: plan_instructions N CALLS [bare | NAME=VALUE...], where
+// NAME=VALUE overrides a planner parameter (as `dynchan plan --param` does).
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -34,8 +36,8 @@ double run_bare(const std::vector<dynchan::Scene>& scenes, long calls) {
   return checksum;
 }
 
-double run_plan(const std::vector<dynchan::Scene>& scenes, long calls) {
-  dynchan::ChannelPlanner planner;
+double run_plan(const std::vector<dynchan::Scene>& scenes, long calls, const dynchan::PlannerConfig& config) {
+  dynchan::ChannelPlanner planner(config);
   dynchan::PlanResult r;
   double checksum = 0.0;
   for (const auto& scene : scenes) planner.plan(scene, r);  // warm-up: storage reaches its size
@@ -50,8 +52,31 @@ double run_plan(const std::vector<dynchan::Scene>& scenes, long calls) {
 
 int main(int argc, char** argv) {
   const bool bare = argc == 4 && std::string(argv[3]) == "bare";
-  if (argc != 3 && !bare) {
-    std::fprintf(stderr, "usage: plan_instructions PEDESTRIANS CALLS [bare]\n");
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: plan_instructions PEDESTRIANS CALLS [bare | NAME=VALUE...]\n");
+    return 2;
+  }
+  dynchan::PlannerConfig config;
+  for (int a = 3; a < argc && !bare; ++a) {
+    const std::string arg = argv[a];
+    const auto eq = arg.find('=');
+    const auto params = dynchan::planner_params();
+    const auto info = std::find_if(params.begin(), params.end(), [&](const dynchan::ParamInfo& p) {
+      return eq != std::string::npos && p.name == arg.substr(0, eq);
+    });
+    char* end = nullptr;
+    const double value = info == params.end() ? 0.0 : std::strtod(arg.c_str() + eq + 1, &end);
+    if (info == params.end() || end == arg.c_str() + eq + 1 || *end != '\0') {
+      std::fprintf(stderr, "plan_instructions: '%s' is not bare or NAME=VALUE with a planner parameter's name\n",
+                   arg.c_str());
+      return 2;
+    }
+    config.*(info->member) = value;
+  }
+  try {
+    dynchan::validate(config);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "plan_instructions: %s\n", e.what());
     return 2;
   }
   int n = 0;
@@ -66,6 +91,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto scenes = dynchan::bench::benchmark_crowds(n);
-  std::printf("%.6f\n", bare ? run_bare(scenes, calls) : run_plan(scenes, calls));
+  std::printf("%.6f\n", bare ? run_bare(scenes, calls) : run_plan(scenes, calls, config));
   return 0;
 }

@@ -3,13 +3,21 @@
 # triangulation of the same pedestrians (bench_plan's floor), counted with callgrind (repeatable
 # whatever else the machine is doing): for each size, the count for CALLS calls minus the count for
 # none (start-up, crowd generation, plan()'s warm-up pass), divided by CALLS; then their ratio.
-# Usage: scripts/count_plan_instructions.sh [SIZE...]   (default: 10 30 100 300 1000 3000)
+# Usage: scripts/count_plan_instructions.sh [SIZE...] [NAME=VALUE...]   (default sizes: 10 30 100 300 1000 3000;
+# NAME=VALUE overrides a planner parameter for the plan() counts, e.g. channel_candidates=1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v valgrind >/dev/null || { echo "count_plan_instructions: valgrind is not installed" >&2; exit 1; }
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target plan_instructions >/dev/null
-sizes=("$@")
+sizes=()
+params=()
+for a in "$@"; do
+  case "$a" in
+    *=*) params+=("$a") ;;
+    *) sizes+=("$a") ;;
+  esac
+done
 [ ${#sizes[@]} -gt 0 ] || sizes=(10 30 100 300 1000 3000)
 count() {  # total instructions of one run: PEDESTRIANS CALLS [bare]
   valgrind --tool=callgrind --callgrind-out-file=/dev/null build/bench/plan_instructions "$@" 2>&1 |
@@ -19,7 +27,7 @@ echo "| pedestrians | instructions per plan() | per bare triangulation | plan / 
 echo "|---|---|---|---|"
 for n in "${sizes[@]}"; do
   calls=$(( n < 100 ? 800 : (n < 1000 ? 160 : 32) ))
-  plan=$(( ($(count "$n" "$calls") - $(count "$n" 0)) / calls ))
+  plan=$(( ($(count "$n" "$calls" ${params[@]+"${params[@]}"}) - $(count "$n" 0 ${params[@]+"${params[@]}"})) / calls ))
   bare=$(( ($(count "$n" "$calls" bare) - $(count "$n" 0 bare)) / calls ))
   echo "| $n | $plan | $bare | $(awk -v p="$plan" -v b="$bare" 'BEGIN { printf "%.2f", (b > 0 ? p / b : 0) }') |"
 done
