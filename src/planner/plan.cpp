@@ -126,10 +126,11 @@ void build_vertices(const Scene& scene, const PlannerConfig& config, VertexSet& 
 
 /// Throws if two pedestrians share an id or an id is negative; `ids` is scratch storage.
 void require_unique_ids(const Scene& scene, std::vector<std::int64_t>& ids) {
-  // Sort a copy (cheaper than hashing at these sizes).
+  // Sort a copy (cheaper than hashing at these sizes), unless it is sorted already: trackers and
+  // dataset frames usually list pedestrians by id.
   ids.resize(scene.pedestrians.size());
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = scene.pedestrians[i].id.value;
-  std::sort(ids.begin(), ids.end());
+  if (!std::is_sorted(ids.begin(), ids.end())) std::sort(ids.begin(), ids.end());
   const auto dup = std::adjacent_find(ids.begin(), ids.end());
   if (dup != ids.end()) throw std::invalid_argument("pedestrian id " + std::to_string(*dup) + " is a duplicate");
   if (!ids.empty() && ids.front() < 0) {
