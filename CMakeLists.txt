@@ -47,6 +47,10 @@ function(dynchan_add_layer name)
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:include>)
   target_compile_options(dynchan_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  # No code reads errno after a math function, so sqrt() need not keep its errno path: one
+  # instruction instead of a test and a call, the same correctly rounded results (2-3% fewer
+  # instructions per plan(), docs/performance.md).
+  target_compile_options(dynchan_${name} PRIVATE -fno-math-errno)
   # Installed as dynchan::<layer>, the name the build tree's alias gives it.
   set_target_properties(dynchan_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
   if(ARG_DEPS)
