@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Benchmarks plan() against a bare CGAL Delaunay triangulation of the same points, side by side in one
-# run, and prints the markdown table of docs/performance.md (medians of 5 repetitions).
+# run, and prints the markdown table of docs/performance.md (medians of 5 repetitions, interleaved).
 # Usage: scripts/bench_planner.sh [--realtime-malloc]
 #   --realtime-malloc: run with glibc's heap trimming and mmap off (MALLOC_TRIM_THRESHOLD_=-1,
 #   MALLOC_MMAP_MAX_=0), as real-time robot processes configure their allocator (mallopt).
@@ -12,9 +12,12 @@ out=$(mktemp)
 if [ "${1:-}" = "--realtime-malloc" ]; then
   export MALLOC_TRIM_THRESHOLD_=-1 MALLOC_MMAP_MAX_=0
 fi
+# Random interleaving runs the repetitions of every benchmark in one shuffled order, so that the bare
+# triangulation and plan() of a size are measured through the same spells of the machine's noise
+# rather than minutes apart.
 build/bench/bench_plan --benchmark_filter='BM_(BareTriangulation|Triangulation|Plan|PlanOneShot)/' \
   --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.3 \
-  --benchmark_format=json >"$out"
+  --benchmark_enable_random_interleaving=true --benchmark_format=json >"$out"
 /usr/bin/python3 - "$out" <<'PY'
 import json, sys
 runs = [b for b in json.load(open(sys.argv[1]))["benchmarks"] if b.get("aggregate_name") == "median"]
