@@ -66,7 +66,7 @@ dynchan_add_layer(gates SOURCES src/gates/gates.cpp)
 dynchan_add_layer(funnel SOURCES src/funnel/funnel.cpp)
 dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_astar.cpp
                   DEPS dynchan::triangulation dynchan::gates)
-dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/plan.cpp
+dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/path_timing.cpp src/planner/plan.cpp
                   DEPS dynchan::search dynchan::funnel)
 dynchan_add_layer(scenes SOURCES src/scenes/random_scene.cpp DEPS dynchan::planner)
 add_library(dynchan_core INTERFACE)

@@ -118,4 +118,8 @@ void free_waypoints(std::span<const Circle> circles, std::span<const Portal> por
 /// Throws std::invalid_argument unless step_m > 0 (and the samples would number at most 5e7).
 std::vector<Vec2> sample_path(const FunnelPath& path, double step_m);
 
+/// The number of equal stretches (of arc length) sample_path splits piece p into: at least one, at
+/// most step_m long, and along an arc at most a quarter turn each. step_m > 0.
+double sample_stretches(const PathPiece& p, double step_m);
+
 }  // namespace dynchan

@@ -1897,20 +1897,22 @@ void free_waypoints(std::span<const Circle> circles, std::span<const Portal> por
   }
 }
 
+double sample_stretches(const PathPiece& p, double step_m) {
+  // Along an arc, samples are also at most a quarter turn apart: the chord of an arc of more than
+  // half a turn (a tight U-turn round a small circle, shorter than step_m) passes the circle's
+  // centre on the wrong side, and the sampled path would miss the gates that end there.
+  constexpr double kMaxSampleTurnRad = 0.5 * std::numbers::pi;
+  const double by_turn = p.kind == PathPiece::Kind::arc ? std::ceil(std::abs(p.sweep_rad) / kMaxSampleTurnRad) : 1.0;
+  return std::max({1.0, std::ceil(p.length() / step_m), by_turn});
+}
+
 std::vector<Vec2> sample_path(const FunnelPath& path, double step_m) {
   if (!(step_m > 0.0) || !std::isfinite(step_m)) {
     throw std::invalid_argument("sample_path: step_m must be a positive finite number, got " +
                                 std::to_string(step_m));
   }
   constexpr double kMaxSamples = 5e7;
-  // Along an arc, samples are also at most a quarter turn apart: the chord of an arc of more than
-  // half a turn (a tight U-turn round a small circle, shorter than step_m) passes the circle's
-  // centre on the wrong side, and the sampled path would miss the gates that end there.
-  constexpr double kMaxSampleTurnRad = 0.5 * std::numbers::pi;
-  const auto pieces_of = [&](const PathPiece& p) {
-    const double by_turn = p.kind == PathPiece::Kind::arc ? std::ceil(std::abs(p.sweep_rad) / kMaxSampleTurnRad) : 1.0;
-    return std::max({1.0, std::ceil(p.length() / step_m), by_turn});
-  };
+  const auto pieces_of = [&](const PathPiece& p) { return sample_stretches(p, step_m); };
   double count = 1.0;
   for (const PathPiece& p : path.pieces) count += pieces_of(p) + 1.0;
   if (!(count <= kMaxSamples)) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "dynchan/path_timing.hpp"
 #include "dynchan/speed_profile.hpp"
 #include "dynchan/timed_astar.hpp"
 #include "dynchan/triangulation.hpp"
@@ -292,7 +293,6 @@ struct ChannelPlanner::Workspace {
   std::vector<PortalWaypoint> shifted;  // Waypoints indexed into funnel_portals.
   std::vector<Circle> candidate_circles;  // A candidate channel's circles (the channel choice in plan()).
   FunnelPath candidate_funnel;            // Its funnel path.
-  std::vector<Vec2> candidate_points;     // That path sampled.
 };
 
 ChannelPlanner::ChannelPlanner(const PlannerConfig& config) : config_(config), ws_(std::make_unique<Workspace>()) {
@@ -369,11 +369,10 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   pull(found.gates, result.circles, result.funnel);
   if (!found.alternatives.empty()) {
     const auto arrival_s = [&](const FunnelPath& path) {
-      if (!path.settled || !(path.length_m / config.sample_step_m < kMaxPathSamples)) return kInfinity;
-      ws.candidate_points = sample_path(path, config.sample_step_m);
-      const std::vector<double> t =
-          time_stamps(problem.profile, ws.candidate_points, scene.robot.speed_mps, problem.heading);
-      return t.empty() ? kInfinity : t.back();
+      if (!path.settled || path.pieces.empty() || !(path.length_m / config.sample_step_m < kMaxPathSamples)) {
+        return kInfinity;
+      }
+      return sampled_arrival_s(problem.profile, path, config.sample_step_m, scene.robot.speed_mps, problem.heading);
     };
     double best_s = arrival_s(result.funnel);
     for (SearchChannel& alt : found.alternatives) {
