@@ -1912,9 +1912,8 @@ std::vector<Vec2> sample_path(const FunnelPath& path, double step_m) {
                                 std::to_string(step_m));
   }
   constexpr double kMaxSamples = 5e7;
-  const auto pieces_of = [&](const PathPiece& p) { return sample_stretches(p, step_m); };
   double count = 1.0;
-  for (const PathPiece& p : path.pieces) count += pieces_of(p) + 1.0;
+  for (const PathPiece& p : path.pieces) count += sample_stretches(p, step_m) + 1.0;
   if (!(count <= kMaxSamples)) {
     throw std::invalid_argument("sample_path: step_m = " + std::to_string(step_m) +
                                 " m would give more than 5e7 samples");
@@ -1925,7 +1924,7 @@ std::vector<Vec2> sample_path(const FunnelPath& path, double step_m) {
   out.push_back(path.pieces.front().from);
   for (const PathPiece& p : path.pieces) {
     const double len = p.length();
-    const auto n = static_cast<std::size_t>(pieces_of(p));
+    const auto n = static_cast<std::size_t>(sample_stretches(p, step_m));
     for (std::size_t k = 1; k < n; ++k) {
       out.push_back(p.point_at(len * static_cast<double>(k) / static_cast<double>(n)));
     }
