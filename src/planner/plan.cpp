@@ -183,6 +183,7 @@ struct Beside {
   double radius = 0.0;
   bool passed = false;   // Given a portal of its own.
   double had = 0.0;      // Its circle's radius from the gates (non-zero when it is a gate end too).
+  int slot = 0;          // Index of its circle among the channel's (ChannelCircles).
 };
 
 /// The pedestrians beside the channel `faces` (gates `portals` between them), in channel order.
@@ -235,20 +236,71 @@ void beside_channel(const Triangulation& tri, std::span<const int> faces, std::s
   }
 }
 
-/// The clearance circles of a channel: one per gate end, the largest any of its gates asks for
-/// (circles sized like vertices, zero radius elsewhere), and the gates as the funnel's portals.
+/// The clearance circles the funnel stage works with: one for each vertex that can need one (the
+/// channel's gate ends, then also the pedestrians beside it), not one per vertex of the crowd, so
+/// that no step of that stage costs time in proportion to the crowd. They are in the order of
+/// their vertices' indices: the funnel breaks ties by circle index, so it plans exactly as it would
+/// with a circle for every vertex (radius 0 for the others, which no portal names and it ignores).
+struct ChannelCircles {
+  std::vector<int> vertex;  // The vertex of each circle, ascending.
+  std::vector<Circle> circles;
+
+  /// Index of vertex v's circle (v must have one).
+  [[nodiscard]] int of(int v) const {
+    return static_cast<int>(std::lower_bound(vertex.begin(), vertex.end(), v) - vertex.begin());
+  }
+  /// The portals `by_vertex` (gates given by their vertices) as indices of circles.
+  void index(std::span<const Portal> by_vertex, std::vector<Portal>& portals) const {
+    portals.clear();
+    for (const Portal& g : by_vertex) portals.push_back({of(g.left), of(g.right)});
+  }
+};
+
+/// The clearance circles of a channel: one per gate end, the largest any of its gates asks for,
+/// and the gates as the funnel's portals (indices of those circles).
 void channel_circles(std::span<const SearchGate> gates, std::span<const SearchVertex> vertices,
-                     const ClearanceModel& clearance, std::vector<Circle>& circles, std::vector<Portal>& portals) {
-  circles.assign(vertices.size(), Circle{});
+                     const ClearanceModel& clearance, ChannelCircles& out, std::vector<Portal>& portals) {
+  out.vertex.clear();
+  for (const SearchGate& g : gates) out.vertex.insert(out.vertex.end(), {g.left, g.right});
+  std::sort(out.vertex.begin(), out.vertex.end());
+  out.vertex.erase(std::unique(out.vertex.begin(), out.vertex.end()), out.vertex.end());
+  out.circles.assign(out.vertex.size(), Circle{});
   portals.clear();
   for (const SearchGate& g : gates) {
     const SearchVertex& l = vertices[static_cast<std::size_t>(g.left)];
     const SearchVertex& r = vertices[static_cast<std::size_t>(g.right)];
-    Circle& cl = circles[static_cast<std::size_t>(g.left)];
-    Circle& cr = circles[static_cast<std::size_t>(g.right)];
+    const Portal portal{out.of(g.left), out.of(g.right)};
+    Circle& cl = out.circles[static_cast<std::size_t>(portal.left)];
+    Circle& cr = out.circles[static_cast<std::size_t>(portal.right)];
     cl = {l.position, std::max(cl.radius, clearance_radius(l, r, clearance))};
     cr = {r.position, std::max(cr.radius, clearance_radius(r, l, clearance))};
-    portals.push_back({g.left, g.right});
+    portals.push_back(portal);
+  }
+}
+
+/// Gives the pedestrians `beside` circles of their own among `cc`'s (radius 0 until plan() sizes
+/// them; a gate end keeps its circle), keeping the order, and sets their slots.
+void add_beside(std::vector<Beside>& beside, ChannelCircles& cc, ChannelCircles& scratch) {
+  scratch.vertex.assign(cc.vertex.begin(), cc.vertex.end());
+  for (const Beside& b : beside) scratch.vertex.push_back(b.vertex);
+  std::sort(scratch.vertex.begin(), scratch.vertex.end());
+  scratch.vertex.erase(std::unique(scratch.vertex.begin(), scratch.vertex.end()), scratch.vertex.end());
+  scratch.circles.assign(scratch.vertex.size(), Circle{});
+  for (std::size_t i = 0; i < cc.vertex.size(); ++i) {
+    scratch.circles[static_cast<std::size_t>(scratch.of(cc.vertex[i]))] = cc.circles[i];
+  }
+  std::swap(cc, scratch);
+  for (Beside& b : beside) b.slot = cc.of(b.vertex);
+}
+
+/// The circles as PlanResult reports them (one per vertex, parallel to `vertices` of them), and the
+/// funnel's arcs indexed into them (a pinch waypoint's index stays past the vertices').
+void report_circles(const ChannelCircles& cc, std::size_t vertices, std::vector<Circle>& out, FunnelPath& funnel) {
+  out.assign(vertices, Circle{});
+  for (std::size_t i = 0; i < cc.vertex.size(); ++i) out[static_cast<std::size_t>(cc.vertex[i])] = cc.circles[i];
+  const auto m = static_cast<int>(cc.vertex.size());
+  for (PathPiece& p : funnel.pieces) {
+    if (p.circle >= 0) p.circle = p.circle < m ? cc.vertex[static_cast<std::size_t>(p.circle)] : p.circle - m + static_cast<int>(vertices);
   }
 }
 
@@ -291,7 +343,9 @@ struct ChannelPlanner::Workspace {
   std::vector<Portal> funnel_portals;  // The gates, with portals of their own for some of them.
   std::vector<std::size_t> gate_at;    // Index of each gate in funnel_portals.
   std::vector<PortalWaypoint> shifted;  // Waypoints indexed into funnel_portals.
-  std::vector<Circle> candidate_circles;  // A candidate channel's circles (the channel choice in plan()).
+  std::vector<Portal> gate_vertices;  // The chosen channel's gates, by their vertices.
+  ChannelCircles channel;             // Its circles (see ChannelCircles).
+  ChannelCircles candidate;           // A candidate channel's circles (the channel choice in plan()).
   FunnelPath candidate_funnel;            // Its funnel path.
 };
 
@@ -361,12 +415,13 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   // funnel path arrives first is planned.
   const auto t_funnel = Clock::now();
   std::vector<Portal>& portals = ws.portals;
-  const auto pull = [&](std::span<const SearchGate> gates, std::vector<Circle>& circles, FunnelPath& path) {
-    channel_circles(gates, vs.search, problem.clearance, circles, portals);
-    make_circles_consistent(scene.robot.position, scene.goal, circles, portals);
-    path = funnel_path(scene.robot.position, scene.goal, circles, portals);
+  std::vector<Circle>& circles = ws.channel.circles;  // the chosen channel's (result.circles at the end)
+  const auto pull = [&](std::span<const SearchGate> gates, ChannelCircles& cc, FunnelPath& path) {
+    channel_circles(gates, vs.search, problem.clearance, cc, portals);
+    make_circles_consistent(scene.robot.position, scene.goal, cc.circles, portals);
+    path = funnel_path(scene.robot.position, scene.goal, cc.circles, portals);
   };
-  pull(found.gates, result.circles, result.funnel);
+  pull(found.gates, ws.channel, result.funnel);
   if (!found.alternatives.empty()) {
     const auto arrival_s = [&](const FunnelPath& path) {
       if (!path.settled || path.pieces.empty() || !(path.length_m / config.sample_step_m < kMaxPathSamples)) {
@@ -376,19 +431,20 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     };
     double best_s = arrival_s(result.funnel);
     for (SearchChannel& alt : found.alternatives) {
-      pull(alt.gates, ws.candidate_circles, ws.candidate_funnel);
+      pull(alt.gates, ws.candidate, ws.candidate_funnel);
       const double t = arrival_s(ws.candidate_funnel);
       if (!(t < best_s)) continue;
       best_s = t;
       std::swap(found.faces, alt.faces);
       std::swap(found.gates, alt.gates);
       std::swap(found.eta_goal_s, alt.eta_goal_s);
-      std::swap(result.circles, ws.candidate_circles);
+      std::swap(ws.channel, ws.candidate);
       std::swap(result.funnel, ws.candidate_funnel);
     }
-    portals.clear();  // the chosen channel's
-    for (const SearchGate& g : found.gates) portals.push_back({g.left, g.right});
   }
+  ws.gate_vertices.clear();
+  for (const SearchGate& g : found.gates) ws.gate_vertices.push_back({g.left, g.right});
+  ws.channel.index(ws.gate_vertices, portals);  // the chosen channel's
   for (const int f : found.faces) result.channel.push_back(tri.faces()[static_cast<std::size_t>(f)].v);
   for (const SearchGate& g : found.gates) {
     result.gates.push_back({result.vertices[static_cast<std::size_t>(g.left)].id,
@@ -400,6 +456,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     result.status = PlanStatus::no_path;
     result.reason = std::move(reason);
     result.funnel = {};
+    report_circles(ws.channel, vs.search.size(), result.circles, result.funnel);
     result.path.points.clear();  // a path sampled before it was refused is not returned either
     result.timing.funnel_us = micros_since(t_funnel);
     result.timing.total_us = micros_since(t_start);
@@ -437,12 +494,16 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
       for (PortalWaypoint& w : ws.shifted) w.portal = ws.gate_at[w.portal];
       at = ws.shifted;
     }
-    result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, funnel_portals, at);
+    result.funnel = funnel_path(scene.robot.position, scene.goal, circles, funnel_portals, at);
   };
   std::vector<Beside>& beside = ws.beside;
-  beside_channel(tri, found.faces, portals, vs.search, problem.clearance, beside);
+  beside_channel(tri, found.faces, ws.gate_vertices, vs.search, problem.clearance, beside);
   if (portals.size() > kMaxBesideGates) beside.clear();
-  for (Beside& b : beside) b.had = result.circles[static_cast<std::size_t>(b.vertex)].radius;
+  if (!beside.empty()) {
+    add_beside(beside, ws.channel, ws.candidate);
+    ws.channel.index(ws.gate_vertices, portals);
+  }
+  for (Beside& b : beside) b.had = circles[static_cast<std::size_t>(b.slot)].radius;
   // A pedestrian's circle beside the channel: like make_circles_consistent, it keeps off the start
   // and the goal.
   const auto circle_of = [&](const Beside& b) {
@@ -466,7 +527,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
       }
       b.passed = true;
       any = true;
-      Circle& own = result.circles[static_cast<std::size_t>(b.vertex)];
+      Circle& own = circles[static_cast<std::size_t>(b.slot)];
       if (own.radius <= 0.0) own = circle;
       if (b.side == 0) {  // the side of the path's nearest sample it lies on
         const std::vector<Vec2>& pts = result.path.points;
@@ -482,7 +543,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   // The circles of the pedestrians given a portal, or the radii they had before.
   const auto show_beside = [&](bool shown) {
     for (const Beside& b : beside) {
-      if (b.passed) result.circles[static_cast<std::size_t>(b.vertex)].radius = shown && b.had <= 0.0 ? circle_of(b).radius : b.had;
+      if (b.passed) circles[static_cast<std::size_t>(b.slot)].radius = shown && b.had <= 0.0 ? circle_of(b).radius : b.had;
     }
   };
   const auto portals_given = [&] {
@@ -493,7 +554,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   } else if (portals_given() > 0) {
     // Whether the funnel's own path keeps the gate ends' circles: then so must the new one.
     show_beside(false);
-    const bool kept_gate_ends = keeps_circles(result.path.points, result.circles, kCircleTolerance_m);
+    const bool kept_gate_ends = keeps_circles(result.path.points, circles, kCircleTolerance_m);
     show_beside(true);
     FunnelPath own = std::move(result.funnel);
     std::vector<Vec2> own_points = std::move(result.path.points);
@@ -517,14 +578,14 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
           const Beside& b = beside[next];
           if (!b.passed) continue;
           const Portal& g = portals[std::min(j, portals.size() - 1)];
-          fp.push_back(b.side > 0 ? Portal{b.vertex, g.right} : Portal{g.left, b.vertex});
+          fp.push_back(b.side > 0 ? Portal{b.slot, g.right} : Portal{g.left, b.slot});
         }
         if (j < portals.size()) {
           ws.gate_at.push_back(fp.size());
           fp.push_back(portals[j]);
         }
       }
-      result.funnel = funnel_path(scene.robot.position, scene.goal, result.circles, fp);
+      result.funnel = funnel_path(scene.robot.position, scene.goal, circles, fp);
       if (!result.funnel.settled) break;
       if (!sample()) return;
       const bool more = mark_cut();
@@ -534,12 +595,12 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
       double detour = 0.0;
       for (const Beside& b : beside) detour += b.passed ? std::numbers::pi * circle_of(b).radius : 0.0;
       kept = !more && result.funnel.length_m <= own.length_m + detour &&
-             crosses_portals_in_order(result.path.points, result.circles, portals) &&
-             (kept_gate_ends ? keeps_circles(result.path.points, result.circles, kCircleTolerance_m)
+             crosses_portals_in_order(result.path.points, circles, portals) &&
+             (kept_gate_ends ? keeps_circles(result.path.points, circles, kCircleTolerance_m)
                              : std::all_of(beside.begin(), beside.end(), [&](const Beside& b) {
                                  return !b.passed ||
                                         keeps_circles(result.path.points,
-                                                      std::span(&result.circles[static_cast<std::size_t>(b.vertex)], 1),
+                                                      std::span(&circles[static_cast<std::size_t>(b.slot)], 1),
                                                       kCircleTolerance_m);
                                }));
       if (!more) break;
@@ -561,8 +622,8 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   bool in_order = false;  // Whether the path's first crossings of the gates come in order.
   // The first gate missed; none when the gates are first crossed in order (which implies that).
   const auto first_missed = [&]() -> std::optional<std::size_t> {
-    in_order = crosses_portals_in_order(result.path.points, result.circles, portals);
-    return in_order ? std::nullopt : first_uncrossed_portal(result.path.points, result.circles, portals);
+    in_order = crosses_portals_in_order(result.path.points, circles, portals);
+    return in_order ? std::nullopt : first_uncrossed_portal(result.path.points, circles, portals);
   };
   for (std::optional<std::size_t> missed = first_missed(); missed; missed = first_missed()) {
     const std::size_t k = *missed;
@@ -574,8 +635,8 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
                            std::to_string(portals.size()) + ") of the channel");
       return;
     }
-    const Circle& l = result.circles[static_cast<std::size_t>(portals[k].left)];
-    const Circle& r = result.circles[static_cast<std::size_t>(portals[k].right)];
+    const Circle& l = circles[static_cast<std::size_t>(portals[k].left)];
+    const Circle& r = circles[static_cast<std::size_t>(portals[k].right)];
     const double len = distance(l.center, r.center);
     const double from_left = len > 0.0 ? std::clamp(0.5 * (len + l.radius - r.radius), 0.0, len) / len : 0.5;
     through.insert(std::upper_bound(through.begin(), through.end(), k,
@@ -588,22 +649,23 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   // channel on the way: round a circle that reaches across a later gate, crossing it early, or into
   // a circle the funnel's local tests missed. The path is then planned again through a waypoint in
   // the free stretch of every gate, and kept if it does neither; else the funnel's own path stands.
-  if (!in_order || !keeps_circles(result.path.points, result.circles, kCircleTolerance_m)) {
-    free_waypoints(result.circles, portals, through);
+  if (!in_order || !keeps_circles(result.path.points, circles, kCircleTolerance_m)) {
+    free_waypoints(circles, portals, through);
     FunnelPath own = std::move(result.funnel);
     std::vector<Vec2> own_points = std::move(result.path.points);
     run_funnel();
     bool better = result.funnel.settled;
     if (better) {
       if (!sample()) return;
-      better = crosses_portals_in_order(result.path.points, result.circles, portals) &&
-               keeps_circles(result.path.points, result.circles, kCircleTolerance_m);
+      better = crosses_portals_in_order(result.path.points, circles, portals) &&
+               keeps_circles(result.path.points, circles, kCircleTolerance_m);
     }
     if (!better) {
       result.funnel = std::move(own);
       result.path.points = std::move(own_points);
     }
   }
+  report_circles(ws.channel, vs.search.size(), result.circles, result.funnel);
   result.path.times_s = time_stamps(problem.profile, result.path.points, scene.robot.speed_mps, problem.heading);
   result.path.length_m = result.funnel.length_m;
   result.path.duration_s = result.path.times_s.empty() ? 0.0 : result.path.times_s.back();
