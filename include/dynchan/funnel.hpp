@@ -104,6 +104,11 @@ bool crosses_portals_in_order(std::span<const Vec2> polyline, std::span<const Ci
 /// circles with radius > tolerance_m).
 bool keeps_circles(std::span<const Vec2> polyline, std::span<const Circle> circles, double tolerance_m);
 
+/// The indices, ascending, of the circles that keeps_circles() would find the polyline inside (of
+/// those with radius > tolerance_m): one pass over the polyline for all of them.
+void cut_circles(std::span<const Vec2> polyline, std::span<const Circle> circles, double tolerance_m,
+                 std::vector<std::size_t>& cut);
+
 /// One waypoint for each portal whose segment has a stretch that no circle of radius > 0 covers
 /// (any circle, not only the portal's own two): the middle of its longest such stretch, in
 /// portal order. A path through them all crosses every portal in order at those points (it may

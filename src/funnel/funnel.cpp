@@ -1844,20 +1844,37 @@ bool crosses_portals_in_order(std::span<const Vec2> polyline, std::span<const Ci
   return true;
 }
 
-bool keeps_circles(std::span<const Vec2> polyline, std::span<const Circle> circles, double tolerance_m) {
-  const PolylineRuns runs(polyline);
-  for (const Circle& c : circles) {
-    const double keep = c.radius - tolerance_m;
-    if (!(keep > 0.0)) continue;
-    const double keep_sq = keep * keep;
-    for (std::size_t r = 0; r < runs.count(); ++r) {
-      if (!runs.near(r, c.center, c.center, keep)) continue;
-      for (std::size_t i = runs.first(r); i <= runs.last(r); ++i) {
-        if (norm_sq(polyline[i] - c.center) < keep_sq) return false;
-      }
+namespace {
+
+/// Whether a point of the polyline (its runs given) lies more than tolerance_m inside circle c.
+bool enters(const PolylineRuns& runs, std::span<const Vec2> polyline, const Circle& c, double tolerance_m) {
+  const double keep = c.radius - tolerance_m;
+  if (!(keep > 0.0)) return false;
+  const double keep_sq = keep * keep;
+  for (std::size_t r = 0; r < runs.count(); ++r) {
+    if (!runs.near(r, c.center, c.center, keep)) continue;
+    for (std::size_t i = runs.first(r); i <= runs.last(r); ++i) {
+      if (norm_sq(polyline[i] - c.center) < keep_sq) return true;
     }
   }
-  return true;
+  return false;
+}
+
+}  // namespace
+
+bool keeps_circles(std::span<const Vec2> polyline, std::span<const Circle> circles, double tolerance_m) {
+  const PolylineRuns runs(polyline);
+  return std::none_of(circles.begin(), circles.end(),
+                      [&](const Circle& c) { return enters(runs, polyline, c, tolerance_m); });
+}
+
+void cut_circles(std::span<const Vec2> polyline, std::span<const Circle> circles, double tolerance_m,
+                 std::vector<std::size_t>& cut) {
+  cut.clear();
+  const PolylineRuns runs(polyline);
+  for (std::size_t k = 0; k < circles.size(); ++k) {
+    if (enters(runs, polyline, circles[k], tolerance_m)) cut.push_back(k);
+  }
 }
 
 void free_waypoints(std::span<const Circle> circles, std::span<const Portal> portals,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -242,30 +243,30 @@ void beside_channel(const Triangulation& tri, std::span<const int> faces, std::s
 /// their vertices' indices: the funnel breaks ties by circle index, so it plans exactly as it would
 /// with a circle for every vertex (radius 0 for the others, which no portal names and it ignores).
 struct ChannelCircles {
-  std::vector<int> vertex;  // The vertex of each circle, ascending.
+  std::vector<int> vertex;      // The vertex of each circle, ascending.
   std::vector<Circle> circles;
+  std::vector<Portal> portals;  // The channel's gates, as indices of circles.
+  std::vector<int> moved;       // Scratch: where each circle went (add_beside).
 
   /// Index of vertex v's circle (v must have one).
   [[nodiscard]] int of(int v) const {
     return static_cast<int>(std::lower_bound(vertex.begin(), vertex.end(), v) - vertex.begin());
   }
-  /// The portals `by_vertex` (gates given by their vertices) as indices of circles.
-  void index(std::span<const Portal> by_vertex, std::vector<Portal>& portals) const {
-    portals.clear();
-    for (const Portal& g : by_vertex) portals.push_back({of(g.left), of(g.right)});
-  }
 };
 
 /// The clearance circles of a channel: one per gate end, the largest any of its gates asks for,
-/// and the gates as the funnel's portals (indices of those circles).
+/// and the gates as the funnel's portals.
 void channel_circles(std::span<const SearchGate> gates, std::span<const SearchVertex> vertices,
-                     const ClearanceModel& clearance, ChannelCircles& out, std::vector<Portal>& portals) {
+                     const ClearanceModel& clearance, ChannelCircles& out) {
   out.vertex.clear();
-  for (const SearchGate& g : gates) out.vertex.insert(out.vertex.end(), {g.left, g.right});
+  for (const SearchGate& g : gates) {
+    out.vertex.push_back(g.left);
+    out.vertex.push_back(g.right);
+  }
   std::sort(out.vertex.begin(), out.vertex.end());
   out.vertex.erase(std::unique(out.vertex.begin(), out.vertex.end()), out.vertex.end());
   out.circles.assign(out.vertex.size(), Circle{});
-  portals.clear();
+  out.portals.clear();
   for (const SearchGate& g : gates) {
     const SearchVertex& l = vertices[static_cast<std::size_t>(g.left)];
     const SearchVertex& r = vertices[static_cast<std::size_t>(g.right)];
@@ -274,22 +275,34 @@ void channel_circles(std::span<const SearchGate> gates, std::span<const SearchVe
     Circle& cr = out.circles[static_cast<std::size_t>(portal.right)];
     cl = {l.position, std::max(cl.radius, clearance_radius(l, r, clearance))};
     cr = {r.position, std::max(cr.radius, clearance_radius(r, l, clearance))};
-    portals.push_back(portal);
+    out.portals.push_back(portal);
   }
 }
 
 /// Gives the pedestrians `beside` circles of their own among `cc`'s (radius 0 until plan() sizes
-/// them; a gate end keeps its circle), keeping the order, and sets their slots.
+/// them; a gate end keeps its circle), keeping the order, and sets their slots. `scratch` is
+/// storage.
 void add_beside(std::vector<Beside>& beside, ChannelCircles& cc, ChannelCircles& scratch) {
-  scratch.vertex.assign(cc.vertex.begin(), cc.vertex.end());
-  for (const Beside& b : beside) scratch.vertex.push_back(b.vertex);
-  std::sort(scratch.vertex.begin(), scratch.vertex.end());
+  std::vector<int>& more = scratch.moved;
+  more.clear();
+  for (const Beside& b : beside) more.push_back(b.vertex);
+  std::sort(more.begin(), more.end());
+  scratch.vertex.clear();
+  std::set_union(cc.vertex.begin(), cc.vertex.end(), more.begin(), more.end(), std::back_inserter(scratch.vertex));
   scratch.vertex.erase(std::unique(scratch.vertex.begin(), scratch.vertex.end()), scratch.vertex.end());
+  // Both lists ascend: one walk finds where each old circle went.
   scratch.circles.assign(scratch.vertex.size(), Circle{});
-  for (std::size_t i = 0; i < cc.vertex.size(); ++i) {
-    scratch.circles[static_cast<std::size_t>(scratch.of(cc.vertex[i]))] = cc.circles[i];
+  cc.moved.resize(cc.vertex.size());
+  for (std::size_t i = 0, j = 0; i < cc.vertex.size(); ++i) {
+    while (scratch.vertex[j] != cc.vertex[i]) ++j;
+    cc.moved[i] = static_cast<int>(j);
+    scratch.circles[j] = cc.circles[i];
   }
-  std::swap(cc, scratch);
+  for (Portal& g : cc.portals) {  // in place: plan() holds spans of them
+    g = {cc.moved[static_cast<std::size_t>(g.left)], cc.moved[static_cast<std::size_t>(g.right)]};
+  }
+  std::swap(cc.vertex, scratch.vertex);
+  std::swap(cc.circles, scratch.circles);
   for (Beside& b : beside) b.slot = cc.of(b.vertex);
 }
 
@@ -337,9 +350,9 @@ struct ChannelPlanner::Workspace {
   Triangulation triangulation;
   SearchWorkspace search;
   SearchResult found;
-  std::vector<Portal> portals;
   std::vector<Beside> beside;          // Pedestrians beside the channel (see beside_channel).
   std::vector<Circle> beside_circles;  // Their circles.
+  std::vector<std::size_t> cut;        // Those the path cuts (indices into beside).
   std::vector<Portal> funnel_portals;  // The gates, with portals of their own for some of them.
   std::vector<std::size_t> gate_at;    // Index of each gate in funnel_portals.
   std::vector<PortalWaypoint> shifted;  // Waypoints indexed into funnel_portals.
@@ -414,12 +427,13 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   // funnel's path, and the two orders can differ: of the channels the search offers, the one whose
   // funnel path arrives first is planned.
   const auto t_funnel = Clock::now();
-  std::vector<Portal>& portals = ws.portals;
-  std::vector<Circle>& circles = ws.channel.circles;  // the chosen channel's (result.circles at the end)
+  // The chosen channel's circles and portals (result.circles at the end).
+  std::vector<Circle>& circles = ws.channel.circles;
+  const std::vector<Portal>& portals = ws.channel.portals;
   const auto pull = [&](std::span<const SearchGate> gates, ChannelCircles& cc, FunnelPath& path) {
-    channel_circles(gates, vs.search, problem.clearance, cc, portals);
-    make_circles_consistent(scene.robot.position, scene.goal, cc.circles, portals);
-    path = funnel_path(scene.robot.position, scene.goal, cc.circles, portals);
+    channel_circles(gates, vs.search, problem.clearance, cc);
+    make_circles_consistent(scene.robot.position, scene.goal, cc.circles, cc.portals);
+    path = funnel_path(scene.robot.position, scene.goal, cc.circles, cc.portals);
   };
   pull(found.gates, ws.channel, result.funnel);
   if (!found.alternatives.empty()) {
@@ -444,7 +458,6 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   }
   ws.gate_vertices.clear();
   for (const SearchGate& g : found.gates) ws.gate_vertices.push_back({g.left, g.right});
-  ws.channel.index(ws.gate_vertices, portals);  // the chosen channel's
   for (const int f : found.faces) result.channel.push_back(tri.faces()[static_cast<std::size_t>(f)].v);
   for (const SearchGate& g : found.gates) {
     result.gates.push_back({result.vertices[static_cast<std::size_t>(g.left)].id,
@@ -501,7 +514,6 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   if (portals.size() > kMaxBesideGates) beside.clear();
   if (!beside.empty()) {
     add_beside(beside, ws.channel, ws.candidate);
-    ws.channel.index(ws.gate_vertices, portals);
   }
   for (Beside& b : beside) b.had = circles[static_cast<std::size_t>(b.slot)].radius;
   // A pedestrian's circle beside the channel: like make_circles_consistent, it keeps off the start
@@ -514,19 +526,13 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   // Gives a portal to the pedestrians whose circle the path cuts (a gate end keeps its own circle);
   // true if there is one.
   const auto mark_cut = [&] {
-    ws.beside_circles.clear();  // one pass over the path for all of them first: it usually keeps them
+    ws.beside_circles.clear();  // one pass over the path for all of them
     for (const Beside& b : beside) ws.beside_circles.push_back(b.passed ? Circle{} : circle_of(b));
-    if (keeps_circles(result.path.points, ws.beside_circles, kCircleTolerance_m)) return false;
-    bool any = false;
-    for (Beside& b : beside) {
-      if (b.passed) continue;
-      const Circle circle = circle_of(b);
-      if (!(circle.radius > kCircleTolerance_m) ||
-          keeps_circles(result.path.points, std::span(&circle, 1), kCircleTolerance_m)) {
-        continue;
-      }
+    cut_circles(result.path.points, ws.beside_circles, kCircleTolerance_m, ws.cut);
+    for (const std::size_t k : ws.cut) {
+      Beside& b = beside[k];
+      const Circle circle = ws.beside_circles[k];
       b.passed = true;
-      any = true;
       Circle& own = circles[static_cast<std::size_t>(b.slot)];
       if (own.radius <= 0.0) own = circle;
       if (b.side == 0) {  // the side of the path's nearest sample it lies on
@@ -538,7 +544,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
         b.side = cross(dir, c - pts[i]) > 0.0 ? 1 : -1;
       }
     }
-    return any;
+    return !ws.cut.empty();
   };
   // The circles of the pedestrians given a portal, or the radii they had before.
   const auto show_beside = [&](bool shown) {

@@ -786,6 +786,44 @@ TEST(KeepsCircles, FindsAPointInsideACircleBeyondTheTolerance) {
   EXPECT_FALSE(keeps_circles(fine, circles, 1e-6));
 }
 
+TEST(CutCircles, NamesTheCirclesThePathEntersAsBruteForceDoes) {
+  // Against every point tested against every circle, and keeps_circles(), on seeded random polylines (a few points to
+  // thousands, so from one run of boxes to many) and circles (some of radius 0 or within the
+  // tolerance).
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = testkit::test_count(200);
+  std::vector<std::size_t> cut{99};
+  for (int k = 0; k < count; ++k) {
+    testkit::Random rng(seed + static_cast<std::uint64_t>(k));
+    std::vector<Vec2> polyline;
+    const int points = static_cast<int>(rng.uniform(0, 2000));
+    Vec2 p{rng.uniform(0, 20), rng.uniform(0, 20)};
+    for (int i = 0; i < points; ++i) {
+      polyline.push_back(p);
+      p = p + Vec2{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)};
+    }
+    std::vector<Circle> circles;
+    const int n = static_cast<int>(rng.uniform(0, 40));
+    for (int i = 0; i < n; ++i) {
+      const double r = rng.uniform(0, 1) < 0.2 ? rng.uniform(0, 2e-6) : rng.uniform(0, 1.5);
+      circles.push_back({{rng.uniform(-2, 22), rng.uniform(-2, 22)}, r});
+    }
+    std::vector<std::size_t> expected;  // by brute force: every point against every circle
+    for (std::size_t i = 0; i < circles.size(); ++i) {
+      const double keep = circles[i].radius - 1e-6;
+      if (keep > 0.0 && std::any_of(polyline.begin(), polyline.end(), [&](Vec2 q) {
+            return norm_sq(q - circles[i].center) < keep * keep;
+          })) {
+        expected.push_back(i);
+      }
+    }
+    cut_circles(polyline, circles, 1e-6, cut);
+    ASSERT_EQ(cut, expected) << "seed " << seed + static_cast<std::uint64_t>(k) << ": " << points << " points, "
+                             << n << " circles";
+    EXPECT_EQ(cut.empty(), keeps_circles(polyline, circles, 1e-6)) << "seed " << seed + static_cast<std::uint64_t>(k);
+  }
+}
+
 TEST(FreeWaypoints, PutsOneInTheMiddleOfEachPortalsLongestFreeStretch) {
   // The first gate runs from (2, 1) down to (2, -1), its own circles cover 0.3 m at each end, and
   // a third circle covers y in [-0.0317, 0.6317]: the longest free stretch is y in [-0.7, -0.0317].
