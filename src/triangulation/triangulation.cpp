@@ -31,6 +31,7 @@ using Point = Kernel::Point_2;
 struct Triangulation::Impl {
   Delaunay dt;
   std::vector<std::pair<Point, int>> input;  // the points with their indices, in insertion order
+  std::vector<Delaunay::Face_handle> finite;  // the finite faces, in the order they are numbered
 };
 
 Triangulation::Triangulation() : impl_(std::make_unique<Impl>()) {}
@@ -88,10 +89,19 @@ void Triangulation::assign(std::span<const Vec2> points) {
   if (dt.dimension() < 2) return;
   faces_.reserve(dt.number_of_faces());
   // Number the finite faces; infinite ones get kOuterFace, so that a neighbour's number needs no
-  // infiniteness test.
-  int next = 0;
-  for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) f->info() = dt.is_infinite(f) ? kOuterFace : next++;
-  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+  // infiniteness test. The finite ones are kept in that order, so that copying them needs no
+  // second walk through CGAL's face container.
+  std::vector<Delaunay::Face_handle>& finite = impl_->finite;
+  finite.clear();
+  for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) {
+    if (dt.is_infinite(f)) {
+      f->info() = kOuterFace;
+    } else {
+      f->info() = static_cast<int>(finite.size());
+      finite.push_back(f);
+    }
+  }
+  for (const Delaunay::Face_handle f : finite) {
     Face face;
     for (int i = 0; i < 3; ++i) {
       face.v[static_cast<std::size_t>(i)] = f->vertex(i)->info();
