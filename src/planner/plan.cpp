@@ -246,7 +246,7 @@ struct ChannelCircles {
   std::vector<int> vertex;      // The vertex of each circle, ascending.
   std::vector<Circle> circles;
   std::vector<Portal> portals;  // The channel's gates, as indices of circles.
-  std::vector<int> moved;       // Scratch: where each circle went (add_beside).
+  std::vector<int> work;        // add_beside's storage: where each circle went; on its scratch, the new vertices.
 
   /// Index of vertex v's circle (v must have one).
   [[nodiscard]] int of(int v) const {
@@ -283,7 +283,7 @@ void channel_circles(std::span<const SearchGate> gates, std::span<const SearchVe
 /// them; a gate end keeps its circle), keeping the order, and sets their slots. `scratch` is
 /// storage.
 void add_beside(std::vector<Beside>& beside, ChannelCircles& cc, ChannelCircles& scratch) {
-  std::vector<int>& more = scratch.moved;
+  std::vector<int>& more = scratch.work;
   more.clear();
   for (const Beside& b : beside) more.push_back(b.vertex);
   std::sort(more.begin(), more.end());
@@ -292,14 +292,14 @@ void add_beside(std::vector<Beside>& beside, ChannelCircles& cc, ChannelCircles&
   scratch.vertex.erase(std::unique(scratch.vertex.begin(), scratch.vertex.end()), scratch.vertex.end());
   // Both lists ascend: one walk finds where each old circle went.
   scratch.circles.assign(scratch.vertex.size(), Circle{});
-  cc.moved.resize(cc.vertex.size());
+  cc.work.resize(cc.vertex.size());
   for (std::size_t i = 0, j = 0; i < cc.vertex.size(); ++i) {
     while (scratch.vertex[j] != cc.vertex[i]) ++j;
-    cc.moved[i] = static_cast<int>(j);
+    cc.work[i] = static_cast<int>(j);
     scratch.circles[j] = cc.circles[i];
   }
   for (Portal& g : cc.portals) {  // in place: plan() holds spans of them
-    g = {cc.moved[static_cast<std::size_t>(g.left)], cc.moved[static_cast<std::size_t>(g.right)]};
+    g = {cc.work[static_cast<std::size_t>(g.left)], cc.work[static_cast<std::size_t>(g.right)]};
   }
   std::swap(cc.vertex, scratch.vertex);
   std::swap(cc.circles, scratch.circles);
@@ -313,7 +313,8 @@ void report_circles(const ChannelCircles& cc, std::size_t vertices, std::vector<
   for (std::size_t i = 0; i < cc.vertex.size(); ++i) out[static_cast<std::size_t>(cc.vertex[i])] = cc.circles[i];
   const auto m = static_cast<int>(cc.vertex.size());
   for (PathPiece& p : funnel.pieces) {
-    if (p.circle >= 0) p.circle = p.circle < m ? cc.vertex[static_cast<std::size_t>(p.circle)] : p.circle - m + static_cast<int>(vertices);
+    if (p.circle < 0) continue;
+    p.circle = p.circle < m ? cc.vertex[static_cast<std::size_t>(p.circle)] : p.circle - m + static_cast<int>(vertices);
   }
 }
 
