@@ -187,12 +187,12 @@ struct Beside {
   int slot = 0;          // Index of its circle among the channel's (ChannelCircles).
 };
 
-/// The pedestrians beside the channel `faces` (gates `portals` between them), in channel order.
-void beside_channel(const Triangulation& tri, std::span<const int> faces, std::span<const Portal> portals,
+/// The pedestrians beside the channel `faces` (`gates` between them), in channel order.
+void beside_channel(const Triangulation& tri, std::span<const int> faces, std::span<const SearchGate> gates,
                     std::span<const SearchVertex> vertices, const ClearanceModel& model, std::vector<Beside>& out) {
   out.clear();
-  if (portals.empty()) return;
-  const auto is_gate = [](const Portal* g, int a, int b) {
+  if (gates.empty()) return;
+  const auto is_gate = [](const SearchGate* g, int a, int b) {
     return g != nullptr && ((g->left == a && g->right == b) || (g->left == b && g->right == a));
   };
   // Its clearance as for a gate end, with its velocity projected on the way into the channel: towards
@@ -209,10 +209,10 @@ void beside_channel(const Triangulation& tri, std::span<const int> faces, std::s
   for (std::size_t j = 0; j < faces.size(); ++j) {
     if (faces[j] < 0 || static_cast<std::size_t>(faces[j]) >= tri.faces().size()) continue;
     const Face& f = tri.faces()[static_cast<std::size_t>(faces[j])];
-    const Portal* in = j > 0 ? &portals[j - 1] : nullptr;
-    const Portal* out_gate = j < portals.size() ? &portals[j] : nullptr;
+    const SearchGate* in = j > 0 ? &gates[j - 1] : nullptr;
+    const SearchGate* out_gate = j < gates.size() ? &gates[j] : nullptr;
     // The start's or the goal's face: its vertex off the face's one gate is beside the path too.
-    if (const Portal* only = in == nullptr ? out_gate : (out_gate == nullptr ? in : nullptr)) {
+    if (const SearchGate* only = in == nullptr ? out_gate : (out_gate == nullptr ? in : nullptr)) {
       for (const int v : f.v) {
         if (v != only->left && v != only->right) add(v, j, 0, only->left, only->right);
       }
@@ -357,7 +357,6 @@ struct ChannelPlanner::Workspace {
   std::vector<Portal> funnel_portals;  // The gates, with portals of their own for some of them.
   std::vector<std::size_t> gate_at;    // Index of each gate in funnel_portals.
   std::vector<PortalWaypoint> shifted;  // Waypoints indexed into funnel_portals.
-  std::vector<Portal> gate_vertices;  // The chosen channel's gates, by their vertices.
   ChannelCircles channel;             // Its circles (see ChannelCircles).
   ChannelCircles candidate;           // A candidate channel's circles (the channel choice in plan()).
   FunnelPath candidate_funnel;            // Its funnel path.
@@ -457,8 +456,6 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
       std::swap(result.funnel, ws.candidate_funnel);
     }
   }
-  ws.gate_vertices.clear();
-  for (const SearchGate& g : found.gates) ws.gate_vertices.push_back({g.left, g.right});
   for (const int f : found.faces) result.channel.push_back(tri.faces()[static_cast<std::size_t>(f)].v);
   for (const SearchGate& g : found.gates) {
     result.gates.push_back({result.vertices[static_cast<std::size_t>(g.left)].id,
@@ -511,7 +508,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     result.funnel = funnel_path(scene.robot.position, scene.goal, circles, funnel_portals, at);
   };
   std::vector<Beside>& beside = ws.beside;
-  beside_channel(tri, found.faces, ws.gate_vertices, vs.search, problem.clearance, beside);
+  beside_channel(tri, found.faces, found.gates, vs.search, problem.clearance, beside);
   if (portals.size() > kMaxBesideGates) beside.clear();
   if (!beside.empty()) {
     add_beside(beside, ws.channel, ws.candidate);
