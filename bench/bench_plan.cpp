@@ -40,12 +40,8 @@ void BM_BareTriangulation(benchmark::State& state) {
 // copy into the project's own face arrays.
 void BM_Triangulation(benchmark::State& state) {
   const auto scenes = scenes_of(static_cast<int>(state.range(0)));
-  std::vector<std::vector<dynchan::Vec2>> points(scenes.size());
-  for (std::size_t s = 0; s < scenes.size(); ++s) {
-    for (const auto& p : scenes[s].pedestrians) points[s].push_back(p.position);
-    const dynchan::Workspace w = scenes[s].workspace.value();
-    points[s].insert(points[s].end(), {w.min, {w.max.x, w.min.y}, w.max, {w.min.x, w.max.y}});
-  }
+  std::vector<std::vector<dynchan::Vec2>> points;
+  for (const auto& scene : scenes) points.push_back(dynchan::bench::anchored_points(scene));
   dynchan::Triangulation t;
   std::size_t i = 0;
   for (auto _ : state) {

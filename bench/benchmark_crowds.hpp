@@ -23,4 +23,14 @@ inline std::vector<Scene> benchmark_crowds(int n) {
   return scenes;
 }
 
+/// What plan() triangulates for one of these crowds: the pedestrians' positions, then the
+/// workspace's corners (its anchors).
+inline std::vector<Vec2> anchored_points(const Scene& scene) {
+  std::vector<Vec2> points;
+  for (const auto& p : scene.pedestrians) points.push_back(p.position);
+  const Workspace w = scene.workspace.value();
+  points.insert(points.end(), {w.min, {w.max.x, w.min.y}, w.max, {w.min.x, w.max.y}});
+  return points;
+}
+
 }  // namespace dynchan::bench

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Plans the benchmark's crowds of N pedestrians CALLS times with one ChannelPlanner (after one
-// warm-up pass over them), or with `bare` triangulates their positions CALLS times with CGAL alone
-// (the floor bench_plan compares plan() with), for counting instructions with callgrind, which the
-// machine's noise does not disturb. scripts/count_plan_instructions.sh runs it twice (CALLS and 0)
-// and prints the difference per call. Usage: plan_instructions N CALLS [bare | NAME=VALUE...], where
-// NAME=VALUE overrides a planner parameter (as `dynchan plan --param` does).
+// warm-up pass over them); or with `bare` triangulates their positions CALLS times with CGAL alone
+// (the floor bench_plan compares plan() with); or with `triangulation` runs the project's
+// triangulation layer CALLS times on what plan() triangulates (the pedestrians and the workspace's
+// corners, one object reused, as bench_plan's BM_Triangulation). For counting instructions with
+// callgrind, which the machine's noise does not disturb: scripts/count_plan_instructions.sh runs it
+// twice (CALLS and 0) and prints the difference per call.
+// Usage: plan_instructions N CALLS [bare | triangulation | NAME=VALUE...], where NAME=VALUE
+// overrides a planner parameter (as `dynchan plan --param` does).
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -16,6 +19,7 @@
 
 #include "benchmark_crowds.hpp"
 #include "dynchan/plan.hpp"
+#include "dynchan/triangulation.hpp"
 
 namespace {
 
@@ -36,6 +40,19 @@ double run_bare(const std::vector<dynchan::Scene>& scenes, long calls) {
   return checksum;
 }
 
+double run_triangulation(const std::vector<dynchan::Scene>& scenes, long calls) {
+  std::vector<std::vector<dynchan::Vec2>> points;
+  for (const auto& scene : scenes) points.push_back(dynchan::bench::anchored_points(scene));
+  dynchan::Triangulation t;
+  for (const auto& p : points) t.assign(p);  // warm-up, as run_plan's
+  double checksum = 0.0;
+  for (long i = 0; i < calls; ++i) {
+    t.assign(points[static_cast<std::size_t>(i) % points.size()]);
+    checksum += static_cast<double>(t.faces().size());
+  }
+  return checksum;
+}
+
 double run_plan(const std::vector<dynchan::Scene>& scenes, long calls, const dynchan::PlannerConfig& config) {
   dynchan::ChannelPlanner planner(config);
   dynchan::PlanResult r;
@@ -51,13 +68,15 @@ double run_plan(const std::vector<dynchan::Scene>& scenes, long calls, const dyn
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool bare = argc == 4 && std::string(argv[3]) == "bare";
+  const std::string mode = argc == 4 ? argv[3] : "";
+  const bool bare = mode == "bare";
+  const bool triangulation = mode == "triangulation";
   if (argc < 3) {
-    std::fprintf(stderr, "usage: plan_instructions PEDESTRIANS CALLS [bare | NAME=VALUE...]\n");
+    std::fprintf(stderr, "usage: plan_instructions PEDESTRIANS CALLS [bare | triangulation | NAME=VALUE...]\n");
     return 2;
   }
   dynchan::PlannerConfig config;
-  for (int a = 3; a < argc && !bare; ++a) {
+  for (int a = 3; a < argc && !bare && !triangulation; ++a) {
     const std::string arg = argv[a];
     const auto eq = arg.find('=');
     const auto params = dynchan::planner_params();
@@ -67,7 +86,7 @@ int main(int argc, char** argv) {
     char* end = nullptr;
     const double value = info == params.end() ? 0.0 : std::strtod(arg.c_str() + eq + 1, &end);
     if (info == params.end() || end == arg.c_str() + eq + 1 || *end != '\0') {
-      std::fprintf(stderr, "plan_instructions: '%s' is not bare or NAME=VALUE with a planner parameter's name\n",
+      std::fprintf(stderr, "plan_instructions: '%s' is not bare, triangulation or NAME=VALUE with a planner parameter's name\n",
                    arg.c_str());
       return 2;
     }
@@ -91,6 +110,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto scenes = dynchan::bench::benchmark_crowds(n);
-  std::printf("%.6f\n", bare ? run_bare(scenes, calls) : run_plan(scenes, calls, config));
+  const double checksum = bare            ? run_bare(scenes, calls)
+                          : triangulation ? run_triangulation(scenes, calls)
+                                          : run_plan(scenes, calls, config);
+  std::printf("%.6f\n", checksum);
   return 0;
 }
