@@ -21,7 +21,7 @@ for a in "$@"; do
   esac
 done
 [ ${#sizes[@]} -gt 0 ] || sizes=(10 30 100 300 1000 3000)
-count() {  # total instructions of one run: PEDESTRIANS CALLS [bare]
+count() {  # total instructions of one run: PEDESTRIANS CALLS [bare | triangulation | NAME=VALUE...]
   valgrind --tool=callgrind --callgrind-out-file=/dev/null build/bench/plan_instructions "$@" 2>&1 |
     awk '/refs:/ {gsub(",", "", $NF); print $NF}'
 }
