@@ -223,6 +223,9 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
   state.heading_rad = spec.heading_rad;
   std::vector<Pedestrian> present;
   std::vector<Pedestrian> sensed;
+  TruthPredictor truth(crowd);
+  const Predictor* predictor =
+      config.prediction == Prediction::truth ? static_cast<const Predictor*>(&truth) : &constant_velocity_predictor();
   double peds_sum = 0.0;
   double plan_sum = 0.0;
   const auto finish = [&](Outcome o, int cycle, std::string reason = {}) {
@@ -262,7 +265,8 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
     for (const Pedestrian& p : present) {
       if (distance(p.position, state.position) <= config.sensor_range_m) sensed.push_back(p);
     }
-    Observation obs{t, state, config.robot, spec.goal, sensed, crowd.workspace()};
+    truth.set_now(spec.start_time_s + t);
+    Observation obs{t, state, config.robot, spec.goal, sensed, crowd.workspace(), predictor};
     Decision decision;
     const auto t0 = std::chrono::steady_clock::now();
     try {

@@ -14,6 +14,7 @@
 
 #include "dynchan/plan.hpp"
 #include "dynchan/scene.hpp"
+#include "dynchan/sim/prediction.hpp"
 #include "dynchan/sim/robot.hpp"
 
 namespace dynchan::sim {
@@ -26,7 +27,13 @@ struct Observation {
   Vec2 goal;                                ///< Goal position (m).
   std::span<const Pedestrian> pedestrians;  ///< Pedestrians within sensor range.
   Workspace workspace;                      ///< The trial's workspace.
+  const Predictor* predictor = nullptr;     ///< Where the pedestrians will be; nullptr: constant velocity.
 };
+
+/// The observation's predictor, or the constant-velocity one when it names none.
+inline const Predictor& predictor_of(const Observation& observation) {
+  return observation.predictor != nullptr ? *observation.predictor : constant_velocity_predictor();
+}
 
 /// What a planner answers: a time-stamped path for the pure-pursuit controller, or a command.
 struct Decision {

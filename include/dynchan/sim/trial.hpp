@@ -107,6 +107,7 @@ struct SimConfig {
   double collision_distance_m = 1.0;  ///< Collision when a pedestrian centre is closer (m), as in the paper. [Limit: > 0]
   double personal_space_m = 1.2;      ///< Time spent closer than this to someone is reported (m). [Limit: > 0]
   double sensor_range_m = std::numeric_limits<double>::infinity();  ///< Pedestrians beyond are not given to the planner (m). [Limit: > 0]
+  Prediction prediction = Prediction::constant_velocity;  ///< What the planner is told of the future.
   RobotLimits robot;                  ///< The car-like robot.
   PurePursuitConfig pursuit;          ///< Its path tracker.
 };
