@@ -159,6 +159,17 @@ struct LoadOptions {
 /// Largest data file load_dataset() reads (bytes); it reads each file whole.
 inline constexpr std::uintmax_t kMaxDataFileBytes = std::uintmax_t{256} << 20;
 
+/// The files load_dataset() reads for a path and options.
+struct DatasetFiles {
+  DatasetFormat format = DatasetFormat::auto_detect;  ///< The format, detected (never auto_detect).
+  std::filesystem::path data;                         ///< obsmat.txt, annotation.vsp or the text file.
+  std::optional<std::filesystem::path> homography;    ///< The homography file, for UCY data (or when given).
+};
+
+/// Which files load_dataset(path, options) would read, without reading them. Throws DatasetError
+/// when the path does not exist or a folder holds no data file of the format.
+[[nodiscard]] DatasetFiles dataset_files(const std::filesystem::path& path, const LoadOptions& options = {});
+
 /// Loads a data set from a folder (holding obsmat.txt or annotation.vsp) or from a file.
 /// Throws DatasetError naming the file and line for missing files and any bad data, for a file
 /// that is not a regular file or is larger than kMaxDataFileBytes, and for a frame rate or a

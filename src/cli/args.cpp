@@ -203,6 +203,14 @@ bool same_output(const std::string& a, const std::string& b) {
   }
 }
 
+void reject_output_over_inputs(const std::string& output, const std::string& option, const std::vector<std::string>& inputs) {
+  for (const std::string& input : inputs) {
+    if (input == "-" || output.empty()) continue;
+    if (same_output(input, output))
+      throw UsageError(option + " '" + output + "' is the input file '" + input + "': writing it would destroy the input");
+  }
+}
+
 void Outputs::add(const std::string& path, std::string text) {
   if (path == "-" || is_device_or_pipe(path)) {
     direct_.emplace_back(path, std::move(text));

@@ -79,6 +79,11 @@ void check_output_path(const std::string& path, const std::string& option);
 /// "-" or /dev/stdout), or the same file to be made once symbolic links are followed.
 bool same_output(const std::string& a, const std::string& b);
 
+/// Throws UsageError when `output` (given as `option`) is one of the files the command reads: the
+/// same file by identity (links, hard links, "./" and ".." included), so that no command replaces its
+/// own input. Standard input ("-") among the inputs is skipped.
+void reject_output_over_inputs(const std::string& output, const std::string& option, const std::vector<std::string>& inputs);
+
 /// A command's outputs, written together: add() writes each file under a temporary name beside it
 /// (io::StagedFile); commit() first writes what goes to standard output ("-") or to a device or
 /// pipe (/dev/stdout, a FIFO), which cannot be staged, then renames the files into place. An output
@@ -133,6 +138,10 @@ void reject_data_options(const CLI::App& sub, const std::string& why);
 
 /// Loads the data set the options name; throws UsageError or DatasetError.
 Dataset load_data(const DataOptions& options);
+
+/// The files load_data() reads for these options (the track file, and the homography of UCY
+/// data), without reading them; throws as load_data() does when they cannot be found.
+std::vector<std::string> data_input_files(const DataOptions& options);
 
 /// `data` itself when it exists, else data_dir/data; throws UsageError naming both.
 std::filesystem::path resolve_dataset(const std::string& data, const std::string& data_dir);

@@ -71,9 +71,7 @@ Command add_plan_command(CLI::App& app) {
   return {sub, [options, sub] {
             if (sub->count("--output") > 0 && options->output_path.empty())
               throw UsageError("--output must not be empty (use - for standard output)");
-            if (!options->output_path.empty() && options->scene_path != "-" &&
-                same_output(options->scene_path, options->output_path))
-              throw UsageError("--output names the scene file itself");
+            reject_output_over_inputs(options->output_path, "--output", {options->scene_path});
             return run_plan(*options);
           }};
 }

@@ -100,9 +100,13 @@ Command add_render_command(CLI::App& app) {
               reject_data_options(*sub, why);
               for (const char* option : {"--trial", "--time", "--sensor-range-m"}) reject_if_given(*sub, option, why);
               reject_if_given(*sub, "--param", "applies only with --data (a SCENE file sets its parameters in \"params\")");
+              reject_output_over_inputs(o->out, "--output", {o->scene});
               return render_scene_file(*o);
             }
-            if (!o->source.data.empty()) return render_trial_moment(*o);
+            if (!o->source.data.empty()) {
+              reject_output_over_inputs(o->out, "--output", data_input_files(o->source));
+              return render_trial_moment(*o);
+            }
             throw UsageError("give a SCENE file or --data with --trial and --time");
           }};
 }

@@ -27,6 +27,11 @@ int run_replay(const ReplayOptions& o, const CLI::App& sub) {
   if (o.synthetic) reject_data_options(sub, "applies only with --data");
   if (o.out.empty()) throw UsageError("--output must not be empty (use - for standard output)");
   if (!o.json_out.empty() && same_output(o.out, o.json_out)) throw UsageError("--output and --json name the same file");
+  if (!o.synthetic) {
+    const std::vector<std::string> inputs = data_input_files(o.source);
+    reject_output_over_inputs(o.out, "--output", inputs);
+    reject_output_over_inputs(o.json_out, "--json", inputs);
+  }
   check_output_path(o.out, "--output");
   if (!o.json_out.empty()) check_output_path(o.json_out, "--json");
   sim::SimConfig config;

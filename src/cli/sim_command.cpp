@@ -79,8 +79,9 @@ void reject_data_options(const CLI::App& sub, const std::string& why) {
   for (const char* option : {"--data-dir", "--format", "--homography", "--fps"}) reject_if_given(sub, option, why);
 }
 
-Dataset load_data(const DataOptions& o) {
-  const fs::path path = resolve_dataset(o.data, o.data_dir);
+namespace {
+
+LoadOptions load_options(const DataOptions& o) {
   LoadOptions load;
   load.format = parse_format(o.format);
   if (!o.homography.empty()) load.homography = o.homography;
@@ -89,7 +90,20 @@ Dataset load_data(const DataOptions& o) {
     if (!fps || !std::isfinite(*fps) || !(*fps > 0.0)) throw UsageError("--fps must be a finite number > 0, got '" + o.fps + "'");
     load.fps = *fps;
   }
-  return load_dataset(path, load);
+  return load;
+}
+
+}  // namespace
+
+Dataset load_data(const DataOptions& o) {
+  return load_dataset(resolve_dataset(o.data, o.data_dir), load_options(o));
+}
+
+std::vector<std::string> data_input_files(const DataOptions& o) {
+  const DatasetFiles files = dataset_files(resolve_dataset(o.data, o.data_dir), load_options(o));
+  std::vector<std::string> inputs{files.data.string()};
+  if (files.homography) inputs.push_back(files.homography->string());
+  return inputs;
 }
 
 std::vector<sim::TrialSpec> paper_trials(const sim::CrowdSource& crowd, double interval_s, std::uint64_t seed,
@@ -153,6 +167,11 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
     throw UsageError("--out and --summary name the same file");
   if (!o.out.empty() && o.summary.empty() && same_output(o.out, "-"))
     throw UsageError("--out " + o.out + " needs --summary FILE: the summary goes to standard output otherwise");
+  if (!o.synthetic) {
+    const std::vector<std::string> inputs = data_input_files(o.source);
+    reject_output_over_inputs(o.out, "--out", inputs);
+    reject_output_over_inputs(o.summary, "--summary", inputs);
+  }
   if (!o.out.empty()) check_output_path(o.out, "--out");
   if (!o.summary.empty()) check_output_path(o.summary, "--summary");
   const std::vector<sim::NamedParam> params = parse_params(o.source.params);

@@ -365,14 +365,12 @@ Dataset load_dataset(const fs::path& path, DatasetFormat format) {
   return load_dataset(path, options);
 }
 
-Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
+DatasetFiles dataset_files(const fs::path& path, const LoadOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw DatasetError(path.string(), std::nullopt, "no such file or folder");
-  if (options.ucy_step_frames < 1) throw std::invalid_argument("LoadOptions::ucy_step_frames must be >= 1");
-  if (options.fps) check_option_fps(*options.fps);
-
-  DatasetFormat format = options.format;
-  fs::path file = path;
+  DatasetFiles files{options.format, path, {}};
+  DatasetFormat& format = files.format;
+  fs::path& file = files.data;
   if (fs::is_directory(path, ec)) {
     if (format == DatasetFormat::auto_detect) {
       if (fs::exists(path / "obsmat.txt", ec)) {
@@ -398,6 +396,20 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
       format = DatasetFormat::txt;
     }
   }
+  if (options.homography) {
+    files.homography = *options.homography;
+  } else if (format == DatasetFormat::ucy) {
+    files.homography = file.parent_path() / "H.txt";
+  }
+  return files;
+}
+
+Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
+  if (options.ucy_step_frames < 1) throw std::invalid_argument("LoadOptions::ucy_step_frames must be >= 1");
+  if (options.fps) check_option_fps(*options.fps);
+  const DatasetFiles files = dataset_files(path, options);
+  const DatasetFormat format = files.format;
+  const fs::path& file = files.data;
 
   if (options.fps && format != DatasetFormat::biwi) {
     throw DatasetError(file.string(), std::nullopt, "a frame rate applies only to ETH data (obsmat.txt), not to this " +
@@ -405,9 +417,7 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
                                                         " data (UCY is always 25 fps; plain text is in seconds)");
   }
   // Every file is read whole: a device, a pipe or a file of gigabytes would use memory without bound.
-  const fs::path h_file = options.homography ? *options.homography
-                        : format == DatasetFormat::ucy ? file.parent_path() / "H.txt"
-                                                       : fs::path();
+  const fs::path h_file = files.homography.value_or(fs::path());
   for (const fs::path& f : {file, h_file}) {
     if (f.empty()) continue;
     std::error_code ec;

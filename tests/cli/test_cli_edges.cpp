@@ -273,7 +273,7 @@ TEST_F(CliEdges, TwoOutputsNeverNameOneFile) {
   const std::string scene = shell_quote((dir_ / "scene.json").string());
   const std::string x = shell_quote((dir_ / "x").string());
   for (const Case& c : std::vector<Case>{
-           {"plan " + scene + " -o " + scene, "the scene file itself"},
+           {"plan " + scene + " -o " + scene, "is the input file"},
            {"sim --synthetic --trials 1 --out " + x + " --summary " + x, "name the same file"},
            {"sim --synthetic --trials 1 --out - --summary -", "name the same file"},
            {"sim --synthetic --trials 1 --out -", "--out - needs --summary"},
@@ -282,6 +282,45 @@ TEST_F(CliEdges, TwoOutputsNeverNameOneFile) {
   }
   EXPECT_EQ(testkit::read_file(dir_ / "scene.json"), testkit::read_file(example("corridor.json")));
   expect_directory_holds_only({"scene.json", "tracks.txt"});
+}
+
+TEST_F(CliEdges, NoOutputReplacesAnInputFileUnderAnyOfItsNames) {
+  // Every output option of every command against every file it reads, named as given, through
+  // "./", through a symbolic link and through a hard link: exit 2, and the input as it was.
+  fs::copy_file(example("corridor.json"), dir_ / "scene.json");
+  fs::create_directory(dir_ / "zara");
+  for (const char* name : {"annotation.vsp", "H.txt"})
+    fs::copy_file(fs::path(testkit::dataset_dir()) / "ucy_zara01" / name, dir_ / "zara" / name);
+  fs::create_symlink("tracks.txt", dir_ / "link.txt");
+  fs::create_hard_link(dir_ / "tracks.txt", dir_ / "hard.txt");
+  const std::vector<std::string> files = {"tracks.txt", "scene.json", "zara/annotation.vsp", "zara/H.txt"};
+  std::vector<std::string> before;
+  for (const std::string& f : files) before.push_back(testkit::read_file(dir_ / f));
+  const auto in = [&](const std::string& name) { return shell_quote((dir_ / name).string()); };
+  const std::string dotted = shell_quote((dir_ / "." / "tracks.txt").string());
+  const std::string zara = in("zara");
+  const std::string txt = "--data " + data_ + " --format txt";
+  for (const std::string& args : std::vector<std::string>{
+           "render " + in("scene.json") + " -o " + in("scene.json"),
+           "render " + in("scene.json") + " -o " + shell_quote((dir_ / "zara" / ".." / "scene.json").string()),
+           "render " + txt + " --trial 0 --time 1 -o " + dotted,
+           "render --data " + zara + " --trial 0 --time 1 -o " + in("zara/H.txt"),
+           "sim " + txt + " --trials 1 --out " + data_ + " --summary " + in("s.json"),
+           "sim " + txt + " --trials 1 --summary " + data_,
+           "sim " + txt + " --trials 1 --summary " + in("link.txt"),
+           "sim " + txt + " --trials 1 --summary " + in("hard.txt"),
+           "sim --data " + in("link.txt") + " --format txt --trials 1 --summary " + data_,
+           "sim --data " + zara + " --trials 1 --summary " + in("zara/annotation.vsp"),
+           "sim --data " + zara + " --homography " + in("zara/H.txt") + " --trials 1 --out " + in("zara/H.txt") +
+               " --summary " + in("s.json"),
+           "replay " + txt + " --trial 1 -o " + data_,
+           "replay " + txt + " --trial 1 -o " + in("e.html") + " --json " + dotted,
+           "plan " + in("scene.json") + " -o " + in("zara/../scene.json"),
+       }) {
+    expect_error(args, "is the input file");
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) EXPECT_EQ(testkit::read_file(dir_ / files[i]), before[i]) << files[i];
+  expect_directory_holds_only({"tracks.txt", "scene.json", "zara", "link.txt", "hard.txt"});
 }
 
 TEST_F(CliEdges, AnOutputThatCannotBeWrittenLeavesNoneOfTheCommandsOutputs) {
