@@ -69,6 +69,14 @@ double paper_schedule_size(const CrowdSource& crowd, double interval_s) {
 std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_s, std::uint64_t seed,
                                       std::size_t max_trials) {
   check_interval(interval_s);
+  if (!(crowd.t_last_s() > crowd.t_first_s())) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "every observation is at one time (t = %g s): a trial's time limit is the recording's span, "
+                  "which is zero",
+                  crowd.t_first_s());
+    throw std::invalid_argument(text);
+  }
   const double size = std::min(paper_schedule_size(crowd, interval_s), static_cast<double>(max_trials));
   if (size > static_cast<double>(kMaxScheduleTrials)) {
     char text[160];
@@ -100,7 +108,6 @@ std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_
       s.seed = seed + static_cast<std::uint64_t>(s.index);
       specs.push_back(s);
     }
-    if (span <= 0.0) break;
   }
   return specs;
 }

@@ -323,6 +323,21 @@ TEST_F(CliEdges, NoOutputReplacesAnInputFileUnderAnyOfItsNames) {
   expect_directory_holds_only({"tracks.txt", "scene.json", "zara", "link.txt", "hard.txt"});
 }
 
+TEST_F(CliEdges, ADataSetRecordedAtASingleInstantIsRefusedByEveryCommandThatRunsTrials) {
+  testkit::write_file(dir_ / "instant.txt", "4.5 1 1 1\n4.5 2 5 5\n4.5 3 9 1\n");
+  const std::string data = "--data " + shell_quote((dir_ / "instant.txt").string()) + " --format txt";
+  for (const std::string& args : std::vector<std::string>{
+           "sim " + data + " --trials 4",
+           "sim " + data + " --out " + shell_quote((dir_ / "t.csv").string()) + " --summary " +
+               shell_quote((dir_ / "s.json").string()),
+           "replay " + data + " -o " + shell_quote((dir_ / "e.html").string()),
+           "render " + data + " -o " + shell_quote((dir_ / "m.svg").string()),
+       }) {
+    expect_error(args, "instant: every observation is at one time (t = 4.5 s)");
+  }
+  expect_directory_holds_only({"tracks.txt", "instant.txt"});
+}
+
 TEST_F(CliEdges, AnOutputThatCannotBeWrittenLeavesNoneOfTheCommandsOutputs) {
   // The summary goes to a full device, which only fails when written, after the run: the trials'
   // CSV, staged beside it, is not left behind either.

@@ -169,9 +169,12 @@ TEST(Schedule, OnlyTheTrialsAskedForAreBuiltAndAnAbsurdScheduleIsRefused) {
   EXPECT_DOUBLE_EQ(paper_schedule_size(crowd, 1e-6), 4e8);
   EXPECT_THROW(paper_schedule(crowd, 1e-6), std::invalid_argument);
   EXPECT_EQ(paper_schedule(crowd, 1e-6, 1, 3).size(), 3u);
-  const LinearCrowd instant({}, {{0, 0}, {20, 10}}, 0.0);  // a single frame: one start time
-  EXPECT_DOUBLE_EQ(paper_schedule_size(instant, 3.0), 4.0);
-  EXPECT_EQ(paper_schedule(instant, 3.0).size(), 4u);
+}
+
+TEST(Schedule, ACrowdRecordedAtASingleInstantHasNoScheduleBecauseNoTrialCouldLast) {
+  const LinearCrowd instant({}, {{0, 0}, {20, 10}}, 0.0);  // a single frame: a time limit of 0 s
+  EXPECT_THROW(paper_schedule(instant, 3.0), std::invalid_argument);
+  EXPECT_THROW(paper_schedule(instant, 3.0, 1, 1), std::invalid_argument);
 }
 
 std::filesystem::path data_dir() {

@@ -91,8 +91,9 @@ inline constexpr double kMaxTrialCycles = 1e9;
 /// The paper's schedule: start times every interval_s over the crowd's timeline, and at each four
 /// trials, from the four midpoints of the workspace boundary to the antipodal midpoint. The time
 /// limit is one whole cycle of the timeline. Only the first `max_trials` trials are built; throws
-/// std::invalid_argument for a bad interval, or when more than kMaxScheduleTrials would be built
-/// (a tiny interval or a timeline of years).
+/// std::invalid_argument for a bad interval, for a crowd whose timeline spans zero seconds (every
+/// observation at one time: no trial could last), or when more than kMaxScheduleTrials would be
+/// built (a tiny interval or a timeline of years).
 std::vector<TrialSpec> paper_schedule(const CrowdSource& crowd, double interval_s = 3.0, std::uint64_t seed = 1,
                                       std::size_t max_trials = std::numeric_limits<std::size_t>::max());
 
