@@ -86,6 +86,7 @@ dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim
                       src/sim/dc_planner.cpp src/sim/trial.cpp
                       src/sim/planner_registry.cpp src/sim/velocity_tracking.cpp src/sim/gvo.cpp
                       src/sim/wait_and_go.cpp src/sim/dc_static.cpp src/sim/orca.cpp src/sim/social_force.cpp
+                      src/sim/evasion.cpp
                   DEPS dynchan::core dynchan::datasets Threads::Threads)
 
 # Result files (CSV, JSON with provenance) sit on top of the simulator. The commit they name is

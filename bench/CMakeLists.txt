@@ -6,3 +6,6 @@ target_link_libraries(bench_plan PRIVATE dynchan::core CGAL::CGAL benchmark::ben
 # (scripts/count_plan_instructions.sh).
 add_executable(plan_instructions plan_instructions.cpp)
 target_link_libraries(plan_instructions PRIVATE dynchan::core CGAL::CGAL)
+# The evasive manoeuvre (docs/performance.md, "Evasive manoeuvre").
+add_executable(bench_evasion bench_evasion.cpp)
+target_link_libraries(bench_evasion PRIVATE dynchan::sim benchmark::benchmark)

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// The evasive manoeuvre (sim::Evasion::choose) with its default config (3 s horizon on a 0.1 s
+// prediction grid) among the benchmark crowds of 10, 50 and 200 pedestrians, the robot at the
+// crowd's centre; with nobody around, which is the crowd-independent part (the rollouts); and with
+// fewer and more sampled levels. Run:
+//   build/bench/bench_evasion --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "benchmark_crowds.hpp"
+#include "dynchan/sim/evasion.hpp"
+#include "dynchan/sim/prediction.hpp"
+
+namespace {
+
+using namespace dynchan;
+
+constexpr double kGridStepS = 0.1;  ///< The prediction grid's step (s).
+constexpr int kGridSteps = 30;      ///< Rows after the present one: the default 3 s horizon.
+
+/// One call's input: the robot at the crowd's centre in a seeded state, the crowd predicted at
+/// constant velocity, and a preferred command at full speed towards the goal.
+struct Input {
+  sim::CarState robot;
+  PredictedCrowd crowd;
+  sim::Command preferred;
+};
+
+std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits) {
+  std::vector<Input> inputs;
+  Random rng(77);
+  for (const Scene& scene : bench::benchmark_crowds(n)) {
+    Input in;
+    const Workspace w = scene.workspace.value();
+    in.robot.position = (w.min + w.max) * 0.5;
+    in.robot.heading_rad = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    in.robot.speed_mps = rng.uniform(0.0, limits.max_speed_mps);
+    in.robot.steering_rad = rng.uniform(-limits.max_steering_rad, limits.max_steering_rad);
+    const Vec2 to_goal = scene.goal - in.robot.position;
+    const double error = std::remainder(std::atan2(to_goal.y, to_goal.x) - in.robot.heading_rad, 2 * std::numbers::pi);
+    in.preferred = {limits.max_speed_mps, error};  // clamped to the steering limit by choose()
+    sim::predict_crowd(sim::constant_velocity_predictor(), n == 0 ? std::span<const Pedestrian>{} : scene.pedestrians,
+                       kGridStepS, kGridSteps, in.crowd);
+    inputs.push_back(std::move(in));
+  }
+  return inputs;
+}
+
+/// Calls `evasion` on the inputs of n pedestrians, cycling through the sixteen crowds, one Evasion
+/// reused from call to call as a planner holds it.
+void run(benchmark::State& state, sim::Evasion& evasion, int n) {
+  const sim::RobotLimits limits;
+  const auto inputs = inputs_of(n, limits);
+  std::size_t i = 0;
+  int free = 0;
+  for (auto _ : state) {
+    const Input& in = inputs[i % inputs.size()];
+    const sim::EvasionChoice c = evasion.choose(in.robot, limits, in.crowd, in.preferred);
+    benchmark::DoNotOptimize(c);
+    free += c.status == sim::EvasionStatus::free ? 1 : 0;
+    ++i;
+  }
+  state.counters["candidates"] = static_cast<double>(evasion.candidates().size());
+  state.counters["free_share"] = static_cast<double>(free) / static_cast<double>(i);
+  state.counters["calls_per_s"] = benchmark::Counter(static_cast<double>(i), benchmark::Counter::kIsRate);
+}
+
+// The default config among range(0) pedestrians.
+void BM_Evasion(benchmark::State& state) {
+  sim::Evasion evasion;
+  run(state, evasion, static_cast<int>(state.range(0)));
+}
+
+// Among 50 pedestrians with range(0) steering and range(1) speed levels: what the sampling costs.
+void BM_EvasionLevels(benchmark::State& state) {
+  sim::EvasionConfig config;
+  config.steering_levels = static_cast<int>(state.range(0));
+  config.speed_levels = static_cast<int>(state.range(1));
+  sim::Evasion evasion(config);
+  run(state, evasion, 50);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Evasion)->Arg(0)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvasionLevels)->Args({3, 1})->Args({5, 1})->Args({7, 3})->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();

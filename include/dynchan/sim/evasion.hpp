@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: MIT
+// Evasion and passive safety: when no safe continuation of the planned path exists, an evasive
+// manoeuvre for the car-like robot, chosen by its predicted time to collision and clearance over
+// the next seconds.
+//
+// The car model (sim::step) has no reverse and cannot turn in place, so every manoeuvre is a
+// forward arc at a constant desired speed and steering angle, or braking to rest at a steering
+// angle; reverse and sideways motion are not among them.
+#pragma once
+
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "dynchan/predicted_crowd.hpp"
+#include "dynchan/sim/baselines.hpp"
+#include "dynchan/sim/robot.hpp"
+
+namespace dynchan::sim {
+
+/// Parameters of the evasive manoeuvre. Validated by validate(); the table fields() lists them.
+struct EvasionConfig {
+  /// Collision when a predicted pedestrian centre is closer than this to the robot (m); the trial's
+  /// 1 m. [Limit: > 0, <= 100]
+  double collision_distance_m = 1.0;
+  /// Safety margin added to collision_distance_m for the present instant (m). [Limit: >= 0, <= 10]
+  double margin_m = 0.1;
+  /// Growth of the margin per second of look-ahead, as the prediction's error grows (m/s): the
+  /// margin at t is margin_m + margin_growth_mps * t, 0.4 m at 2 s by default (the prediction's
+  /// error over 2 s has a median of 0.26 m and a 90th percentile of 0.68 m). [Limit: >= 0, <= 10]
+  double margin_growth_mps = 0.15;
+  /// Look-ahead (s): each manoeuvre is held and checked this long, on the prediction's grid.
+  /// [Limit: > 0, <= 60]
+  double horizon_s = 3.0;
+  /// Steering angles sampled, evenly over [-max_steering, max_steering] (0 alone for 1). [Limit: 1..51]
+  int steering_levels = 5;
+  /// Forward speeds sampled, evenly over (0, max_speed]; braking to rest (speed 0) is sampled at
+  /// every steering angle besides. [Limit: 1..20]
+  int speed_levels = 2;
+  /// Clearance beyond collision_distance_m + margin a manoeuvre free of collisions is preferred to
+  /// keep (m); clearances are measured up to this value and reported capped at it. [Limit: >= 0, <= 10]
+  double comfort_clearance_m = 0.3;
+  /// A free manoeuvre that never strays further than this from the preferred command's route, at
+  /// the same distance travelled, follows that route (m): it is preferred to one that leaves it,
+  /// so the robot slows down on its route rather than swerving off it. [Limit: >= 0, <= 100]
+  double route_tolerance_m = 0.25;
+
+  /// The fields by name.
+  static std::span<const ConfigField<EvasionConfig>> fields();
+};
+
+/// Throws std::invalid_argument naming the first field out of range, e.g.
+/// "EvasionConfig.horizon_s = 0.000000 is out of range (0.000000, 60.000000] (s)".
+void validate(const EvasionConfig& config);
+
+/// Required distance between robot and predicted pedestrian t seconds ahead (m):
+/// collision_distance_m + margin_m + margin_growth_mps * t.
+double required_distance_m(const EvasionConfig& config, double ahead_s);
+
+/// Most prediction rows one choice may check: ceil(horizon_s / crowd.dt_s) beyond this is misuse.
+inline constexpr int kMaxEvasionRows = 1000;
+
+/// Whether the chosen manoeuvre keeps the required distance over the whole horizon.
+enum class EvasionStatus {
+  free,         ///< No predicted pedestrian comes within the required distance within the horizon.
+  best_effort,  ///< Every manoeuvre comes too close; the least bad one (see Evasion).
+};
+/// "free" or "best_effort".
+std::string_view to_string(EvasionStatus status);
+
+/// One candidate manoeuvre, evaluated against the prediction.
+struct Manoeuvre {
+  Command command;                  ///< Desired speed and steering, held over the horizon.
+  /// First prediction time k * dt (k >= 1) at which some pedestrian is closer than
+  /// required_distance_m(k * dt); +infinity when none is within the horizon (s).
+  double time_to_collision_s = 0.0;
+  /// Smallest predicted distance minus required_distance_m over the rows k >= 1 of the horizon,
+  /// capped at comfort_clearance_m (m): < 0 exactly when time_to_collision_s is finite.
+  double min_clearance_m = 0.0;
+  bool ends_at_rest = false;        ///< The speed is 0 at the end of the horizon.
+};
+
+/// The chosen manoeuvre and whether it is free.
+struct EvasionChoice {
+  Manoeuvre manoeuvre;                           ///< Its command, time to collision, clearance, rest.
+  EvasionStatus status = EvasionStatus::best_effort;
+};
+
+/// Chooses evasive manoeuvres. Candidates, in this order: the preferred command (clamped to the
+/// limits), then every sampled steering angle with braking to rest and with every sampled speed.
+/// Each is held from the robot's state for the horizon and simulated with sim::step at the
+/// prediction's times k * dt, k = 1..ceil(horizon_s / dt); its positions are tested against every
+/// pedestrian the prediction puts near any candidate at that time (the pedestrians outside the box
+/// around all candidates' positions, grown by the required distance and comfort_clearance_m,
+/// cannot matter).
+///
+/// Progress is measured against the preferred command's own rollout, its route: a manoeuvre's
+/// route deviation is the largest distance, over the rows, between its position and the route's
+/// point at the same distance travelled (the route goes on straight past its end); its deviation
+/// is the mean distance, over the rows, between its position and the preferred command's at the
+/// same time (m). The choice is lexicographic:
+///   1. a free manoeuvre beats any other;
+///   2. among free ones, one with min_clearance_m >= comfort_clearance_m beats one without; then
+///      one whose route deviation is within route_tolerance_m (slowing down or stopping on the
+///      route) beats one leaving the route; then the smaller deviation (progress); then the larger
+///      clearance. (Deviation alone would not do: circling at full lock stays nearer, on average,
+///      to a straight run at full speed than braking on it does.)
+///   3. when none is free, the latest time to collision, then the largest min clearance; but when
+///      a manoeuvre that ends at rest has a time to collision within one prediction step of that
+///      best one, the best of those ending at rest is taken instead (passive safety). So a slow
+///      forward motion that shortens the time to collision is never chosen over standing when
+///      standing is no worse: motion wins only by meeting a collision more than a step later than
+///      every way of stopping;
+///   4. remaining ties: the smaller deviation, then the command nearest the preferred one by
+///      |v - v_pref| / max_speed + |delta - delta_pref| / (2 max_steering).
+/// The first candidate wins exact ties.
+class Evasion {
+ public:
+  explicit Evasion(EvasionConfig config = {});
+  /// The manoeuvre for a robot in `robot`, with `limits`, among pedestrians predicted by `crowd`,
+  /// given the planner's `preferred` command. Throws std::invalid_argument (one line naming the
+  /// problem) for invalid limits, a state that is not finite or outside the limits, a NaN in
+  /// `preferred`, a prediction whose size does not match its steps and count, whose dt_s is not a
+  /// finite positive number, that ends before the horizon, needs more than kMaxEvasionRows rows,
+  /// or holds a non-finite position among the rows used.
+  EvasionChoice choose(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd,
+                       const Command& preferred);
+  /// Every candidate of the last choice, in candidate order.
+  [[nodiscard]] std::span<const Manoeuvre> candidates() const { return candidates_; }
+  [[nodiscard]] const EvasionConfig& config() const { return config_; }
+
+ private:
+  EvasionConfig config_;
+  std::vector<Manoeuvre> candidates_;
+  std::vector<int> collision_row_;  // per candidate: first row in collision, or rows + 1
+  std::vector<Vec2> positions_;     // row-major: rows x candidates, rows 1..rows
+  std::vector<double> deviation_;   // per candidate: mean distance from the preferred command's rollout
+  std::vector<double> route_deviation_;  // per candidate: largest distance from its route
+  std::vector<Vec2> route_;              // the preferred command's positions, rows 0..rows
+  std::vector<double> route_length_;     // distance travelled along route_ at each row
+};
+
+/// One-shot Evasion(config).choose(robot, limits, crowd, preferred).
+EvasionChoice choose_evasion(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd,
+                             const Command& preferred, const EvasionConfig& config = {});
+
+}  // namespace dynchan::sim
