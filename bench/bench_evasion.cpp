@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The evasive manoeuvre (sim::Evasion::choose) with its default config (3 s horizon on a 0.1 s
 // prediction grid) among the benchmark crowds of 10, 50 and 200 pedestrians, the robot at the
-// crowd's centre; with nobody around, which is the crowd-independent part (the rollouts); and with
-// fewer and more sampled levels. Run:
+// crowd's centre; with nobody around, which is the crowd-independent part (the rollouts); with
+// fewer and more sampled levels; and on coarser prediction grids. Run:
 //   build/bench/bench_evasion --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -19,7 +19,7 @@ namespace {
 using namespace dynchan;
 
 constexpr double kGridStepS = 0.1;  ///< The prediction grid's step (s).
-constexpr int kGridSteps = 30;      ///< Rows after the present one: the default 3 s horizon.
+constexpr double kHorizonS = 3.0;   ///< The default horizon (s), which the grid covers.
 
 /// One call's input: the robot at the crowd's centre in a seeded state, the crowd predicted at
 /// constant velocity, and a preferred command at full speed towards the goal.
@@ -29,7 +29,7 @@ struct Input {
   sim::Command preferred;
 };
 
-std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits) {
+std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits, double grid_step_s = kGridStepS) {
   std::vector<Input> inputs;
   Random rng(77);
   for (const Scene& scene : bench::benchmark_crowds(n)) {
@@ -43,7 +43,7 @@ std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits) {
     const double error = std::remainder(std::atan2(to_goal.y, to_goal.x) - in.robot.heading_rad, 2 * std::numbers::pi);
     in.preferred = {limits.max_speed_mps, error};  // clamped to the steering limit by choose()
     sim::predict_crowd(sim::constant_velocity_predictor(), n == 0 ? std::span<const Pedestrian>{} : scene.pedestrians,
-                       kGridStepS, kGridSteps, in.crowd);
+                       grid_step_s, static_cast<int>(std::ceil(kHorizonS / grid_step_s - 1e-9)), in.crowd);
     inputs.push_back(std::move(in));
   }
   return inputs;
@@ -51,9 +51,9 @@ std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits) {
 
 /// Calls `evasion` on the inputs of n pedestrians, cycling through the sixteen crowds, one Evasion
 /// reused from call to call as a planner holds it.
-void run(benchmark::State& state, sim::Evasion& evasion, int n) {
+void run(benchmark::State& state, sim::Evasion& evasion, int n, double grid_step_s = kGridStepS) {
   const sim::RobotLimits limits;
-  const auto inputs = inputs_of(n, limits);
+  const auto inputs = inputs_of(n, limits, grid_step_s);
   std::size_t i = 0;
   int free = 0;
   for (auto _ : state) {
@@ -83,8 +83,15 @@ void BM_EvasionLevels(benchmark::State& state) {
   run(state, evasion, 50);
 }
 
+// Among 50 pedestrians on a prediction grid of range(0) ms: the rows checked, and simulated.
+void BM_EvasionGrid(benchmark::State& state) {
+  sim::Evasion evasion;
+  run(state, evasion, 50, static_cast<double>(state.range(0)) * 1e-3);
+}
+
 }  // namespace
 
 BENCHMARK(BM_Evasion)->Arg(0)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvasionLevels)->Args({3, 1})->Args({5, 1})->Args({7, 3})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvasionGrid)->Arg(200)->Arg(300)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

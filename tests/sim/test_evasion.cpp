@@ -79,6 +79,12 @@ class EvadingPlanner final : public Planner {
 
 Command stand_still(const Observation&) { return {0.0, 0.0}; }
 
+/// Full speed, steering at the goal.
+Command towards_goal(const Observation& obs) {
+  const Vec2 to_goal = obs.goal - obs.robot.position;
+  return track_velocity(obs.robot, to_goal * (obs.limits.max_speed_mps / norm(to_goal)), obs.limits, {});
+}
+
 // ---------------------------------------------------------------------------------------------
 // Hand-made encounters.
 
@@ -129,6 +135,19 @@ TEST(Evasion, AMovingRobotBrakesForAWalkerCrossingJustAhead) {
   EXPECT_EQ(c.status, EvasionStatus::free);
   EXPECT_EQ(c.manoeuvre.command.speed_mps, 0.0);
   EXPECT_TRUE(c.manoeuvre.ends_at_rest);
+}
+
+TEST(Evasion, ADrivingRobotLetsWalkersCrossingAheadPassAndArrives) {
+  // From rest, driving on at full speed would reach x = 3 m at t = 3.1 s, as three walkers abreast
+  // cross y = 0 there. Replanned every cycle towards its goal, the robot lets them pass first.
+  std::vector<Pedestrian> walkers;
+  for (int i = 0; i < 3; ++i) walkers.push_back({PedId{i + 1}, {2.5 + i, -3.72}, {0.0, 1.2}});
+  const SimConfig sim;
+  const auto crowd = testkit::linear_crowd(walkers, {{-10.0, -10.0}, {20.0, 10.0}});
+  EvadingPlanner planner(towards_goal);
+  const TrialResult r = run_trial(*crowd, planner, testkit::straight_task({0.0, 0.0}, {12.0, 0.0}, 30.0), sim);
+  EXPECT_EQ(r.outcome, Outcome::success) << r.reason;
+  EXPECT_GE(r.min_distance_m, sim.collision_distance_m);
 }
 
 TEST(Evasion, WithNobodyAroundThePreferredCommandIsTaken) {
