@@ -206,6 +206,13 @@ TEST(Evasion, AmongFreeManoeuvresOneKeepingItsComfortClearanceWins) {
   EXPECT_EQ(plain.manoeuvre.command.steering_rad, 0.0);
 }
 
+TEST(Evasion, TheRequiredDistanceGrowsWithTheLookAhead) {
+  const EvasionConfig config;  // 1 m + 0.1 m + 0.15 m/s
+  EXPECT_DOUBLE_EQ(required_distance_m(config, 0.0), 1.1);
+  EXPECT_DOUBLE_EQ(required_distance_m(config, 2.0), 1.4);
+  EXPECT_DOUBLE_EQ(required_distance_m(config, 3.0), 1.55);
+}
+
 TEST(Evasion, StatusNamesReadAsWords) {
   EXPECT_EQ(to_string(EvasionStatus::free), "free");
   EXPECT_EQ(to_string(EvasionStatus::best_effort), "best_effort");
@@ -285,6 +292,23 @@ TEST(Evasion, BadStatesCommandsAndPredictionsAreRefusedWithTheProblemNamed) {
   g = ok;
   g.positions[7] = {kInf, 0.0};
   expect_error(choose(car_at_origin(0.0), limits, g, {}), "non-finite");
+}
+
+TEST(Evasion, HugeButFiniteCoordinatesGiveFiniteAnswers) {
+  // Far from the origin, and a pedestrian at the edge of the double range: no overflow into NaN.
+  CarState robot = car_at_origin(0.8, 0.2);
+  robot.position = {1e9, -1e9};
+  const std::vector<Pedestrian> peds{{PedId{1}, {1e9 + 2.0, -1e9}, {-0.5, 0.0}},
+                                     {PedId{2}, {1e300, -1e300}, {0.0, 0.0}}};
+  const RobotLimits limits;
+  Evasion evasion;
+  const EvasionChoice c = evasion.choose(robot, limits, predicted(peds), {1.2, 0.0});
+  for (const Manoeuvre& m : evasion.candidates()) {
+    EXPECT_FALSE(std::isnan(m.time_to_collision_s));
+    EXPECT_TRUE(std::isfinite(m.min_clearance_m));
+  }
+  EXPECT_TRUE(std::isfinite(c.manoeuvre.command.speed_mps) && std::isfinite(c.manoeuvre.command.steering_rad));
+  EXPECT_LT(evasion.candidates().front().time_to_collision_s, kInf) << "driving on meets pedestrian 1";
 }
 
 TEST(Evasion, APredictionLongerOrCoarserThanTheHorizonIsRead) {

@@ -86,8 +86,10 @@ struct EvasionChoice {
   EvasionStatus status = EvasionStatus::best_effort;
 };
 
-/// Chooses evasive manoeuvres. Candidates, in this order: the preferred command (clamped to the
-/// limits), then every sampled steering angle with braking to rest and with every sampled speed.
+/// Chooses evasive manoeuvres; one instance holds its working memory, so serves one thread.
+/// Candidates, in this order: the preferred command (clamped to the limits), then every sampled
+/// steering angle with braking to rest and with every sampled speed (one equal to the preferred
+/// command is not repeated).
 /// Each is held from the robot's state for the horizon and simulated with sim::step at the
 /// prediction's times k * dt, k = 1..ceil(horizon_s / dt); its positions are tested against every
 /// pedestrian the prediction puts near any candidate at that time (the pedestrians outside the box
