@@ -3,6 +3,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace dynchan {
@@ -26,7 +27,8 @@ struct PlannerConfig {
   /// v_max * max(turn_speed_floor, cos(phi / 2)) (dimensionless). [Limit: 0.001 <= x <= 1]
   double turn_speed_floor = 0.25;
   /// Beyond this ETA the gate feasibility check is released, as in the paper: the ETA no longer has
-  /// to fall in the gate's feasible set, but a gate that is never wide enough stays closed (s). [Limit: >= 0; +inf never releases it]
+  /// to fall in the gate's feasible set, but a gate that is never wide enough stays closed (s).
+  /// [Limit: 0 <= x <= 1e6, or +inf: never released]
   double horizon_s = 8.0;
   /// Clearance gain k: a channel vertex's circle has radius r_base + k * |v'|, where v' is the
   /// pedestrian's velocity projected on its gate, towards the channel (s). [Limit: 0 <= x <= 1e3]
@@ -37,15 +39,16 @@ struct PlannerConfig {
   /// Margin of the rectangular frame of static anchors put around start, goal and crowd so that
   /// the robot can always go around the crowd (m). [Limit: 0 < x <= 1e6]
   double frame_margin_m = 5.0;
-  /// Maximum number of A* expansions before giving up; 0 means unlimited. [Limit: 0 <= x <= 1e12]
+  /// Maximum number of A* expansions before giving up; 0 means unlimited (a count: whole numbers
+  /// only). [Limit: 0 <= x <= 1e12]
   double max_expansions = 0.0;
-  /// Times the search may expand one state (a face and the edge it was entered through); whole
-  /// number, fractions dropped. A state's cost depends on the path that reached it (the crossing
+  /// Times the search may expand one state (a face and the edge it was entered through); a count:
+  /// whole numbers only. A state's cost depends on the path that reached it (the crossing
   /// point, the direction and the speed), so the first arrival does not always lead on best; 1 is
   /// classic A*. [Limit: 1 <= x <= 16]
   double state_expansions = 3.0;
-  /// Channels the search hands to the funnel; the one whose path arrives first is kept (whole
-  /// number, fractions dropped). The search ranks channels by its crossing points, the funnel by the
+  /// Channels the search hands to the funnel; the one whose path arrives first is kept (a count:
+  /// whole numbers only). The search ranks channels by its crossing points, the funnel by the
   /// path the robot drives, and the two orders can differ. 1: the search's best only. [Limit: 1 <= x <= 16]
   double channel_candidates = 4.0;
   /// A channel is a candidate only if the search's ETA at the goal through it is at most
@@ -68,13 +71,27 @@ struct ParamInfo {
   double min;                     ///< Smallest valid value.
   bool min_exclusive;             ///< True when the value must be strictly greater than min.
   double max;                     ///< Largest valid value.
+  bool integer;                   ///< A count: only whole numbers are valid.
+  bool infinity_allowed;          ///< +inf is valid too (beyond max): no limit at all.
   std::string_view doc;           ///< One line of documentation.
 };
 
 /// All parameters of PlannerConfig, in declaration order.
 std::span<const ParamInfo> planner_params();
 
-/// Throws std::invalid_argument naming the first parameter out of its range.
+/// What is wrong with `value` for a number in [min, max] (or (min, max] when min_exclusive), a
+/// whole number when `integer`, +inf allowed when `infinity_allowed`: e.g. "expected a whole number
+/// in [1, 16], got 2.9" or "expected a number in (0, 1000] (m), got -1" (the unit in brackets
+/// unless it is "1" or empty); empty when it is valid. The one range check of every planner's
+/// parameters, the baselines' too.
+[[nodiscard]] std::string range_problem(double value, double min, bool min_exclusive, double max, bool integer,
+                                        bool infinity_allowed, std::string_view unit);
+
+/// range_problem() for parameter `p`.
+[[nodiscard]] std::string param_problem(const ParamInfo& p, double value);
+
+/// Throws std::invalid_argument naming the first parameter out of its range ("parameter
+/// channel_candidates: expected a whole number in [1, 16], got 2.9").
 void validate(const PlannerConfig& config);
 
 }  // namespace dynchan

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Text that goes into JSON, XML and one-line messages: valid UTF-8 only.
+// Text that goes into JSON, XML and one-line messages: valid UTF-8 only, numbers in their shortest form.
 #pragma once
 
+#include <charconv>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -39,6 +42,21 @@ inline std::string valid_utf8(std::string_view text) {
     }
   }
   return out;
+}
+
+/// Shortest decimal form that reads back to the same double ("1", "0.25", "1e+20", "inf"), for
+/// messages that quote a value: never "2.900000" for 2.9, nor 300 digits for 1e300.
+inline std::string format_number(double x) {
+  if (std::isnan(x)) return "NaN";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  // Integral values below 1e15 print in full ("1000000", not "1e+06").
+  if (std::trunc(x) == x && std::abs(x) < 1e15) {
+    const auto res = std::to_chars(buf, buf + sizeof buf, static_cast<std::int64_t>(x));
+    return std::string(buf, res.ptr);
+  }
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
 }
 
 }  // namespace dynchan

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dynchan/text.hpp"
+
 
 namespace dynchan::io {
 
@@ -27,20 +29,6 @@ InputError::InputError(std::string path, std::string problem)
 namespace {
 
 // --- messages ---------------------------------------------------------------------------------
-
-/// Shortest decimal form that reads back to the same double ("1", "0.25", "1e+20", "inf").
-std::string format_number(double x) {
-  if (std::isnan(x)) return "NaN";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  // Integral values below 1e15 print in full ("1000000", not "1e+06").
-  if (std::trunc(x) == x && std::abs(x) < 1e15) {
-    const auto res = std::to_chars(buf, buf + sizeof buf, static_cast<std::int64_t>(x));
-    return std::string(buf, res.ptr);
-  }
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
 
 std::string describe(const json& j) {
   switch (j.type()) {
@@ -149,12 +137,6 @@ PedId ped_id(const json& j, const std::string& path) {
     fail(path, "expected " + std::string(expected) + " (negative ids are reserved for anchors), got " +
                    std::to_string(value));
   return PedId{value};
-}
-
-std::string range_text(const ParamInfo& p) {
-  const std::string lo = format_number(p.min);
-  if (std::isinf(p.max)) return std::string(p.min_exclusive ? "> " : ">= ") + lo;
-  return std::string("in ") + (p.min_exclusive ? "(" : "[") + lo + ", " + format_number(p.max) + "]";
 }
 
 ordered_json vec2_json(Vec2 v) { return ordered_json::array({v.x, v.y}); }
@@ -303,11 +285,8 @@ void apply_params(const json& params, std::string_view path_view, PlannerConfig&
       fail(key_path, "unknown parameter (known: " + names + ")");
     }
     // JSON has no infinity: a parameter that may be +inf (horizon_s) is written as null, and read so.
-    const double x = value.is_null() && std::isinf(info->max) ? info->max : finite_number(value, key_path);
-    const bool above_min = info->min_exclusive ? x > info->min : x >= info->min;
-    if (!above_min || x > info->max)
-      fail(key_path, "expected a number " + range_text(*info) + " (" + std::string(info->unit) +
-                         "), got " + format_number(x));
+    const double x = value.is_null() && info->infinity_allowed ? HUGE_VAL : finite_number(value, key_path);
+    if (const std::string problem = param_problem(*info, x); !problem.empty()) fail(key_path, problem);
     config.*(info->member) = x;
   }
   try {

@@ -14,14 +14,19 @@ PlannerConfig dc_config(std::string_view planner, std::span<const NamedParam> ov
       throw std::invalid_argument("planner " + std::string(planner) +
                                   ": d_thresh is derived (2 (r_obs + s_safe)); set r_obs and s_safe instead");
     }
-    bool known = false;
+    const ParamInfo* info = nullptr;
+    std::string known;
     for (const ParamInfo& p : planner_params()) {
-      if (p.name == key) {
-        config.*(p.member) = value;
-        known = true;
-      }
+      if (p.name == key) info = &p;
+      known += (known.empty() ? "" : ", ") + std::string(p.name);
     }
-    if (!known) throw std::invalid_argument("planner " + std::string(planner) + " has no parameter '" + key + "'");
+    if (info == nullptr) {
+      throw std::invalid_argument("planner " + std::string(planner) + " has no parameter '" + key + "' (known: " + known +
+                                  ")");
+    }
+    if (const std::string problem = param_problem(*info, value); !problem.empty())
+      throw std::invalid_argument("planner " + std::string(planner) + ": parameter " + key + ": " + problem);
+    config.*(info->member) = value;
   }
   return config;
 }

@@ -338,6 +338,19 @@ TEST_F(CliEdges, ADataSetRecordedAtASingleInstantIsRefusedByEveryCommandThatRuns
   expect_directory_holds_only({"tracks.txt", "instant.txt"});
 }
 
+TEST_F(CliEdges, CountParametersRefuseFractionsAndEveryPlannerListsItsParameters) {
+  for (const Case& c : std::vector<Case>{
+           {"--param channel_candidates=2.9", "parameter channel_candidates: expected a whole number in [1, 16], got 2.9"},
+           {"--param state_expansions=2.5", "parameter state_expansions: expected a whole number in [1, 16], got 2.5"},
+           {"--param horizon_s=1e300", "parameter horizon_s: expected a number in [0, 1000000] or inf (s), got 1e+300"},
+           {"--param nope=1", "planner dc has no parameter 'nope' (known: r_obs, s_safe,"},
+           {"--planner gvo --param samples=1e9", "parameter samples: expected a whole number in [1, 10000], got 1000000000"},
+       }) {
+    expect_error("sim --synthetic --trials 1 " + c.args, c.expected);
+  }
+  expect_directory_holds_only({"tracks.txt"});
+}
+
 TEST_F(CliEdges, AnOutputThatCannotBeWrittenLeavesNoneOfTheCommandsOutputs) {
   // The summary goes to a full device, which only fails when written, after the run: the trials'
   // CSV, staged beside it, is not left behind either.

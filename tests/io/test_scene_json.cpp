@@ -410,14 +410,25 @@ TEST(SceneJsonErrors, ParamsAreCheckedByNameTypeAndRange) {
             "params.d_thresh: is derived as 2 (r_obs + s_safe); set r_obs and s_safe instead");
   EXPECT_EQ(with_params(json::parse(R"({"v_max": "1"})")), "params.v_max: expected a finite number, got a string");
   EXPECT_EQ(with_params(json::array()), "params: expected an object, got an array of 0 elements");
-  // Every parameter rejects a negative value, with its range and unit in the message.
+  // Every parameter rejects a negative value, with its range and unit in the message; a count says
+  // it takes whole numbers.
   for (const ParamInfo& p : planner_params()) {
     const std::string message = with_params(json{{std::string(p.name), -1.0}});
-    EXPECT_EQ(message.rfind("params." + std::string(p.name) + ": expected a number ", 0), 0u) << message;
-    std::string unit_and_value = "(";  // appended, not "(" + ...: GCC 12 warns falsely (-Wrestrict)
-    unit_and_value.append(p.unit).append("), got -1");
+    const std::string kind = p.integer ? "a whole number " : "a number ";
+    EXPECT_EQ(message.rfind("params." + std::string(p.name) + ": expected " + kind, 0), 0u) << message;
+    std::string unit_and_value = p.unit == "1" ? "" : " (";  // appended, not " (" + ...: GCC 12 warns falsely (-Wrestrict)
+    unit_and_value.append(p.unit == "1" ? "" : p.unit).append(p.unit == "1" ? ", got -1" : "), got -1");
     EXPECT_NE(message.find(unit_and_value), std::string::npos) << message;
   }
+  // A count takes whole numbers only; every parameter has a finite limit, and horizon_s may also be
+  // null (+inf: never released).
+  EXPECT_EQ(with_params(json{{"channel_candidates", 2.9}}), "params.channel_candidates: expected a whole number in [1, 16], got 2.9");
+  EXPECT_EQ(with_params(json{{"state_expansions", 1.5}}), "params.state_expansions: expected a whole number in [1, 16], got 1.5");
+  EXPECT_EQ(with_params(json{{"max_expansions", 10.25}}),
+            "params.max_expansions: expected a whole number in [0, 1000000000000], got 10.25");
+  EXPECT_EQ(with_params(json{{"horizon_s", 1e7}}), "params.horizon_s: expected a number in [0, 1000000] or inf (s), got 10000000");
+  EXPECT_EQ(with_params(json{{"horizon_s", nullptr}}), "(no error)");
+  for (const ParamInfo& p : planner_params()) EXPECT_TRUE(std::isfinite(p.max)) << p.name;
   // A value at an exclusive lower limit is rejected, at an inclusive one accepted.
   for (const ParamInfo& p : planner_params()) {
     if (!std::isfinite(p.min)) continue;

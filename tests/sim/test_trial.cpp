@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "dynchan/sim/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
@@ -291,11 +294,53 @@ TEST(MakePlanner, RejectsUnknownNamesAndParameters) {
   EXPECT_THROW(make_planner("dc", bad), std::invalid_argument);
   const std::vector<NamedParam> out_of_range{{"v_max", -1.0}};
   EXPECT_THROW(make_planner("dc", out_of_range), std::invalid_argument);
+  // An unknown name lists the valid ones, for dc as for every baseline.
+  for (const char* planner : {"dc", "dc-static", "gvo", "orca"}) {
+    try {
+      (void)make_planner(planner, bad);
+      ADD_FAILURE() << planner << " took no_such_param";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("(known: "), std::string::npos) << e.what();
+    }
+  }
   const std::vector<NamedParam> ok{{"horizon_s", 5.0}};
   const auto p = make_planner("dc", ok);
   bool found = false;
   for (const auto& [k, v] : p->params()) found = found || (k == "horizon_s" && v == 5.0);
   EXPECT_TRUE(found);
+}
+
+TEST(MakePlanner, CountParametersTakeWholeNumbersOnlyAndEveryParameterHasALimit) {
+  // Fractions were once dropped (2.9 channels ran as 2): every count now refuses them, naming the
+  // parameter, the range and the value as given.
+  for (const char* planner : {"dc", "dc-static"}) {
+    for (const auto& [name, value] : std::vector<NamedParam>{
+             {"channel_candidates", 2.9}, {"state_expansions", 1.5}, {"max_expansions", 100.5}}) {
+      const std::vector<NamedParam> fraction{{name, value}};
+      try {
+        (void)make_planner(planner, fraction);
+        ADD_FAILURE() << planner << " took " << name << " = " << value;
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("parameter " + name + ": expected a whole number in ["), std::string::npos)
+            << e.what();
+      }
+    }
+    const std::vector<NamedParam> whole{{"channel_candidates", 2.0}, {"state_expansions", 1.0}, {"max_expansions", 100.0}};
+    EXPECT_NO_THROW((void)make_planner(planner, whole)) << planner;
+    const std::vector<NamedParam> huge_horizon{{"horizon_s", 1e300}};
+    EXPECT_THROW((void)make_planner(planner, huge_horizon), std::invalid_argument) << planner;
+  }
+  const std::vector<NamedParam> fractional_samples{{"samples", 2.5}};
+  try {
+    (void)make_planner("gvo", fractional_samples);
+    ADD_FAILURE() << "gvo took samples = 2.5";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "parameter samples: expected a whole number in [1, 10000], got 2.5");
+  }
+  // The library may still ask for a horizon that never releases the check.
+  PlannerConfig never;
+  never.horizon_s = std::numeric_limits<double>::infinity();
+  EXPECT_NO_THROW(validate(never));
 }
 
 }  // namespace

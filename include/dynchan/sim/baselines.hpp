@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "dynchan/config.hpp"
 #include "dynchan/random_scene.hpp"
 #include "dynchan/sim/planner.hpp"
 
@@ -50,36 +51,37 @@ std::vector<NamedParam> config_params(const Config& config) {
   return out;
 }
 
+/// What is wrong with `value` for field `f` (range_problem(): its range, whole numbers for an int
+/// field); empty when it is valid.
+template <class Config>
+std::string field_problem(const ConfigField<Config>& f, double value) {
+  const bool integer = std::holds_alternative<int Config::*>(f.member);
+  return range_problem(value, f.min, f.min_exclusive, f.max, integer, std::isinf(f.max), f.unit);
+}
+
 /// Throws std::invalid_argument naming the first field of `config` out of its range, e.g.
-/// "GvoConfig.samples = 0 is out of range [1, 10000]".
+/// "GvoConfig.samples: expected a whole number in [1, 10000], got 0".
 template <class Config>
 void validate_fields(const Config& config, std::string_view config_name) {
   for (const auto& f : Config::fields()) {
-    const double v = field_value(config, f);
-    const bool low_ok = f.min_exclusive ? v > f.min : v >= f.min;
-    if (std::isnan(v) || !low_ok || v > f.max || (std::isinf(v) && !std::isinf(f.max))) {
-      throw std::invalid_argument(std::string(config_name) + "." + std::string(f.name) + " = " + std::to_string(v) +
-                                  " is out of range " + (f.min_exclusive ? "(" : "[") + std::to_string(f.min) +
-                                  ", " + std::to_string(f.max) + "] (" + std::string(f.unit) + ")");
-    }
+    if (const std::string problem = field_problem(f, field_value(config, f)); !problem.empty())
+      throw std::invalid_argument(std::string(config_name) + "." + std::string(f.name) + ": " + problem);
   }
 }
 
 /// Sets the field called `name` to `value`; false when there is no such field. Throws
-/// std::invalid_argument when an int field is given a value that is not a whole number in range.
+/// std::invalid_argument naming the parameter when the value is out of the field's range (or not a
+/// whole number for an int field): "parameter samples: expected a whole number in [1, 10000], got 2.5".
 template <class Config>
 bool set_config_param(Config& config, std::string_view name, double value) {
   for (const auto& f : Config::fields()) {
     if (f.name != name) continue;
+    if (const std::string problem = field_problem(f, value); !problem.empty())
+      throw std::invalid_argument("parameter " + std::string(name) + ": " + problem);
     if (const auto* dm = std::get_if<double Config::*>(&f.member)) {
       config.*(*dm) = value;
     } else {
-      const auto im = std::get<int Config::*>(f.member);
-      if (!(std::abs(value) <= 1e9) || value != std::floor(value)) {
-        throw std::invalid_argument("parameter " + std::string(name) + " must be a whole number, got " +
-                                    std::to_string(value));
-      }
-      config.*im = static_cast<int>(value);
+      config.*(std::get<int Config::*>(f.member)) = static_cast<int>(value);
     }
     return true;
   }
