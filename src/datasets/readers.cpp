@@ -39,6 +39,9 @@ struct TextFile {
   }
 };
 
+constexpr std::string_view kUtf8ByteOrderMark = "\xEF\xBB\xBF";
+
+/// Reads a whole text file (without its byte-order mark) and splits it into lines.
 TextFile read_text_file(const fs::path& path) {
   TextFile f;
   f.file = path.string();
@@ -51,6 +54,8 @@ TextFile read_text_file(const fs::path& path) {
   buffer << in.rdbuf();
   if (in.bad()) f.fail(std::nullopt, "cannot read the file");
   f.content = buffer.str();
+  // A UTF-8 byte-order mark, which some editors put at the start of a text file, is no data.
+  if (f.content.starts_with(kUtf8ByteOrderMark)) f.content.erase(0, kUtf8ByteOrderMark.size());
   const std::string_view all = f.content;
   std::size_t start = 0;
   std::size_t number = 1;

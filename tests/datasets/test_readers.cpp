@@ -373,6 +373,32 @@ TEST_F(DatasetFiles, UcyFrameGridSamplingMatchesResampling) {
   EXPECT_EQ(grid.tracks()[1].samples.size(), 1U);  // frame 40
 }
 
+TEST_F(DatasetFiles, AByteOrderMarkAtTheStartOfAnyTextFileIsNotData) {
+  const std::string bom = "\xEF\xBB\xBF";
+  const auto same = [](const Dataset& a, const Dataset& b) {
+    ASSERT_EQ(a.tracks().size(), b.tracks().size());
+    for (std::size_t i = 0; i < a.tracks().size(); ++i) {
+      ASSERT_EQ(a.tracks()[i].samples.size(), b.tracks()[i].samples.size());
+      for (std::size_t k = 0; k < a.tracks()[i].samples.size(); ++k) {
+        EXPECT_EQ(a.tracks()[i].samples[k].t_s, b.tracks()[i].samples[k].t_s);
+        EXPECT_EQ(a.tracks()[i].samples[k].position, b.tracks()[i].samples[k].position);
+      }
+    }
+  };
+  const std::string text = "0.00 1 0 0\r\n1.00 1 1 0\r\n";
+  same(load_dataset(write("bom/walk.txt", bom + text)), load_dataset(write("plain/walk.txt", text)));
+  same(load_dataset(write("bom/eth_univ/obsmat.txt", bom + biwi_row_1 + biwi_row_2)),
+       load_dataset(write("plain/eth_univ/obsmat.txt", biwi_row_1 + biwi_row_2)));
+  write("bom/u/annotation.vsp", bom + ucy_two_splines);
+  write("bom/u/H.txt", bom + "1 0 0\n0 1 0\n0.5 0 1\n");
+  write("plain/u/annotation.vsp", ucy_two_splines);
+  write("plain/u/H.txt", "1 0 0\n0 1 0\n0.5 0 1\n");
+  same(load_dataset(dir / "bom" / "u"), load_dataset(dir / "plain" / "u"));
+  // Only at the start: the same bytes inside a line are still bad data, named with the line.
+  const fs::path inner = write("inner/walk.txt", "0.00 1 0 0\n" + bom + "1.00 1 1 0\n");
+  expect_error([&] { (void)load_dataset(inner); }, inner, 2, "is not a number");
+}
+
 TEST_F(DatasetFiles, PlainTextAcceptsSpacesCommasCommentsAndAnyRowOrder) {
   const fs::path file = write("crowd.csv",
                               "# time_s, id, x, y\n"
