@@ -19,7 +19,9 @@ import sys
 EXPERIMENTS = ("comparison", "observability", "scaling")
 PLANNER_COLOURS = {"dc": "#2ca02c", "gvo": "#1f77b4", "wait-and-go": "#d62728", "dc-static": "#98df8a",
                    "orca": "#9467bd", "social-force": "#ff7f0e"}
-TRIAL_COLUMNS = ("trial", "outcome", "travel_time_s", "plan_time_mean_us", "peds_mean")
+TRIAL_COLUMNS = ("trial", "outcome", "travel_time_s", "plan_time_mean_us", "peds_mean", "collision_class")
+# The collision classes of include/dynchan/sim/collision_class.hpp, in their order of precedence.
+COLLISION_CLASSES = ("start_blocked", "appeared", "early", "prediction", "avoidable")
 SCALING_COLUMNS = ("n", "scene", "repeat", "ok", "decide_time_us")
 
 
@@ -174,6 +176,23 @@ def finite_number(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
+def check_classes(cell_id, summary, rows):
+    """Every collision and only a collision has a class; the summary counts them."""
+    problems = []
+    counts = dict.fromkeys(COLLISION_CLASSES, 0)
+    for r in rows:
+        k = r.get("collision_class", "")
+        if (r["outcome"] == "collision") != (k != ""):
+            problems.append("%s: trial %s: outcome %s with collision class '%s'" % (cell_id, r["trial"], r["outcome"], k))
+        elif k and k not in counts:
+            problems.append("%s: trial %s: unknown collision class '%s'" % (cell_id, r["trial"], k))
+        elif k:
+            counts[k] += 1
+    if summary.get("collision_classes") != counts:
+        problems.append("%s: summary's collision_classes %s, CSV %s" % (cell_id, summary.get("collision_classes"), counts))
+    return problems
+
+
 def check(out_dir):
     """Every cell of the manifest has a CSV and a summary; every aggregate is complete and sane."""
     problems = []
@@ -215,6 +234,7 @@ def check(out_dir):
             for k in ("travel_time_mean_s", "plan_time_mean_us", "peds_per_frame_mean"):
                 if not finite_number(s.get(k)):
                     problems.append("%s: %s is not a finite number" % (c["id"], k))
+            problems.extend(check_classes(c["id"], s, rows))
     experiments = [e for e in EXPERIMENTS if e in manifest["config"]]
     for e in experiments:
         agg = load(out_dir, e)

@@ -252,6 +252,63 @@ void figure(std::ostringstream& md, const ReportInput& in, const std::string& na
   md << "![" << caption << "](" << base << ".png)\n\n*" << caption << "* ([SVG](" << base << ".svg))\n\n";
 }
 
+// The collision classes of sim/collision_class.hpp, in their order of precedence.
+constexpr const char* kClassNames[] = {"start_blocked", "appeared", "early", "prediction", "avoidable"};
+
+// "N (x%)" of the cell's trials; "–" when the cell predates the taxonomy.
+std::string class_count(const json& cell, const char* name) {
+  if (!cell.contains("collision_classes") || !cell["collision_classes"].is_object()) return "–";
+  const json& classes = cell["collision_classes"];
+  const int n = classes.contains(name) && classes[name].is_number_integer() ? classes[name].get<int>() : 0;
+  const int trials = cell.value("trials", 0);
+  return std::to_string(n) + (trials > 0 ? " (" + pct(static_cast<double>(n) / trials) + ")" : std::string());
+}
+
+// One row per group and planner: success over every trial and over those not start_blocked, then
+// each outcome class (the collisions by class, then timeouts and errors) with its share of the trials.
+void taxonomy_table(std::ostringstream& md, const json& agg, const std::vector<std::pair<std::string, std::string>>& groups,
+                    const std::string& group_header) {
+  md << "| " << group_header << " | planner | trials | success | success (not start_blocked) |";
+  for (const char* name : kClassNames) md << " " << name << " |";
+  md << " timeout | error |\n|---|---|---|---|---|";
+  for (std::size_t i = 0; i < std::size(kClassNames) + 2; ++i) md << "---|";
+  md << "\n";
+  for (const auto& [group, label] : groups)
+    for (const std::string& p : config_list(agg, "planners")) {
+      const json* c = find_cell(agg, group, p);
+      if (!c) continue;
+      const double unblocked = num(*c, "success_rate_not_start_blocked");
+      const int trials = c->value("trials", 0);
+      md << "| " << label << " | " << p << " | " << trials << " | " << pct(num(*c, "success_rate")) << " | "
+         << (std::isfinite(unblocked) ? pct(unblocked) : std::string("–")) << " |";
+      for (const char* name : kClassNames) md << " " << class_count(*c, name) << " |";
+      for (const char* rate : {"timeout_rate", "error_rate"}) {
+        const double r = num(*c, rate);
+        md << " " << (std::isfinite(r) ? std::to_string(static_cast<int>(std::lround(r * trials))) + " (" + pct(r) + ")" : "–")
+           << " |";
+      }
+      md << "\n";
+    }
+  md << "\n";
+}
+
+// What the classes mean, once (the thresholds of sim/collision_class.hpp).
+void taxonomy_legend(std::ostringstream& md) {
+  md << "Each collision has one class, the first that matches: **start_blocked**, someone within 1.5 m of the start "
+        "at t = 0 and the hit within 2 s; **appeared**, the colliding pedestrian had been in the crowd for less than "
+        "2 s; **early**, the hit within the first 2 s; **prediction**, the pedestrian's position at the hit is more "
+        "than 1 m from the constant-velocity prediction made 2 s before; **avoidable**, everything else (seen for 2 s "
+        "or more, moving close to linearly). The per-trial classes are the `collision_class` column of each cell's "
+        "CSV (with `ped_seen_s`, `prediction_error_m`, `robot_speed_mps`, `ped_speed_mps`, `passive`); the "
+        "definitions are in `include/dynchan/sim/collision_class.hpp`.\n\n";
+}
+
+// The observability group of a sensor range (null: unlimited), and its label.
+std::string range_group(const json& range) {
+  return range.is_null() ? "range_inf" : "range_" + fmt("%g", range.get<double>()) + "m";
+}
+std::string range_label(const json& range) { return range.is_null() ? std::string("unlimited") : fmt("%g m", range.get<double>()); }
+
 void missing_note(std::ostringstream& md, const json& agg) {
   if (agg.value("complete", true)) return;
   md << "**Incomplete:** " << agg["missing"].size() << " cell(s) missing: ";
@@ -328,6 +385,11 @@ std::string report_markdown(const ReportInput& in) {
       }
     md << "\n";
     figure(md, in, "comparison", "Success rate, travel time, planning time per frame and pedestrians per frame, per data set and planner (bars: mean, whiskers: one standard deviation, cut at zero).");
+    md << "### Why trials fail\n\n";
+    taxonomy_legend(md);
+    std::vector<std::pair<std::string, std::string>> sets;
+    for (const std::string& d : config_list(comparison, "datasets")) sets.emplace_back(d, d);
+    taxonomy_table(md, comparison, sets, "data set");
   }
 
   // --- 2. Observability ---
@@ -342,11 +404,11 @@ std::string report_markdown(const ReportInput& in) {
     md << "| sensor range | planner | trials | success | collision | timeout | travel time (s) | planning (ms/frame) | pedestrians seen/frame |\n";
     md << "|---|---|---|---|---|---|---|---|---|\n";
     for (const json& r : cfg["ranges_m"]) {
-      const std::string g = r.is_null() ? "range_inf" : "range_" + fmt("%g", r.get<double>()) + "m";
+      const std::string g = range_group(r);
       for (const std::string& p : config_list(observability, "planners")) {
         const json* c = find_cell(observability, g, p);
         if (!c) continue;
-        md << "| " << (r.is_null() ? std::string("unlimited") : fmt("%g m", r.get<double>())) << " | " << p << " | "
+        md << "| " << range_label(r) << " | " << p << " | "
            << c->value("trials", 0) << " | " << pct(num(*c, "success_rate")) << " | " << pct(num(*c, "collision_rate")) << " | "
            << pct(num(*c, "timeout_rate")) << " | " << pm(num(*c, "travel_time_mean_s"), num(*c, "travel_time_std_s"), "%.1f")
            << " | " << pm(num(*c, "plan_time_mean_us") / 1000, num(*c, "plan_time_std_us") / 1000, "%.3g") << " | "
@@ -354,6 +416,15 @@ std::string report_markdown(const ReportInput& in) {
       }
     }
     md << "\n";
+    if (comparison.is_object()) {
+      md << "Outcome classes, as defined under *Why trials fail* in section 1:\n\n";
+    } else {
+      taxonomy_legend(md);
+    }
+    std::vector<std::pair<std::string, std::string>> ranges;
+    for (const json& r : cfg["ranges_m"])
+      ranges.emplace_back(range_group(r), range_label(r));
+    taxonomy_table(md, observability, ranges, "sensor range");
     figure(md, in, "observability", "Success rate, travel time, planning time and pedestrians seen against the sensor range (unlimited drawn at the right).");
   }
 

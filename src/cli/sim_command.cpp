@@ -223,6 +223,17 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
                "travel %.1f +- %.1f s, plan %.0f us/cycle\n",
                name.c_str(), o.planner.c_str(), s.trials, 100 * s.success_rate, 100 * s.collision_rate,
                100 * s.timeout_rate, 100 * s.error_rate, s.travel_time_mean_s, s.travel_time_std_s, s.plan_time_mean_us);
+  std::string classes;
+  for (std::size_t k = 0; k < sim::kCollisionClasses.size(); ++k) {
+    classes += (k ? ", " : "") + std::string(sim::to_string(sim::kCollisionClasses[k])) + " " +
+               std::to_string(s.collision_classes[k]);
+  }
+  char rate[32] = "none (every trial is)";
+  if (std::isfinite(s.success_rate_not_start_blocked)) {
+    std::snprintf(rate, sizeof rate, "%.1f%%", 100 * s.success_rate_not_start_blocked);
+  }
+  std::fprintf(stderr, "dynchan sim: collisions by class: %s; success over the trials not start_blocked: %s\n",
+               classes.c_str(), rate);
   return kExitOk;
 }
 

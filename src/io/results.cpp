@@ -21,7 +21,8 @@ const std::vector<std::string>& trial_csv_columns() {
       "trial",          "start_time_s",   "start_x",           "start_y",          "goal_x",
       "goal_y",         "outcome",        "travel_time_s",     "path_length_m",    "spl",
       "min_distance_m", "personal_space_s", "plan_time_mean_us", "plan_time_max_us", "peds_mean",
-      "cycles",         "no_solution_cycles", "reason"};
+      "cycles",         "no_solution_cycles", "reason",     "collision_class",  "ped_seen_s",
+      "prediction_error_m", "robot_speed_mps", "ped_speed_mps", "passive",       "planner_status"};
   return columns;
 }
 
@@ -59,7 +60,15 @@ std::string trials_csv(const std::vector<sim::TrialResult>& results) {
         << sim::to_string(r.outcome) << ',' << num(r.travel_time_s) << ',' << num(r.path_length_m) << ','
         << num(r.spl) << ',' << (r.min_distance_m >= 0.0 ? num(r.min_distance_m) : "") << ','
         << num(r.personal_space_s) << ',' << num(r.plan_time_mean_us) << ',' << num(r.plan_time_max_us) << ','
-        << num(r.peds_mean) << ',' << r.cycles << ',' << r.no_solution_cycles << ',' << csv_text(r.reason) << '\n';
+        << num(r.peds_mean) << ',' << r.cycles << ',' << r.no_solution_cycles << ',' << csv_text(r.reason) << ',';
+    if (const auto& c = r.collision) {
+      out << sim::to_string(c->collision_class) << ',' << num(c->ped_seen_s) << ','
+          << (c->prediction_error_m ? num(*c->prediction_error_m) : "") << ',' << num(c->robot_speed_mps) << ','
+          << num(c->ped_speed_mps) << ',' << (c->passive ? "true" : "false") << ',';
+    } else {
+      out << ",,,,,,";
+    }
+    out << csv_text(r.planner_status) << '\n';
   }
   return out.str();
 }
@@ -119,6 +128,15 @@ nlohmann::json summary_json(const std::string& dataset, const sim::Planner& plan
   j["collision_rate"] = s.collision_rate;
   j["timeout_rate"] = s.timeout_rate;
   j["error_rate"] = s.error_rate;
+  nlohmann::json classes;
+  for (std::size_t k = 0; k < sim::kCollisionClasses.size(); ++k) {
+    classes[std::string(sim::to_string(sim::kCollisionClasses[k]))] = s.collision_classes[k];
+  }
+  j["collision_classes"] = classes;
+  // null when every trial is start_blocked.
+  j["success_rate_not_start_blocked"] = std::isfinite(s.success_rate_not_start_blocked)
+                                            ? nlohmann::json(s.success_rate_not_start_blocked)
+                                            : nlohmann::json(nullptr);
   j["travel_time_mean_s"] = finite_or_zero(s.travel_time_mean_s);
   j["travel_time_std_s"] = finite_or_zero(s.travel_time_std_s);
   j["spl_mean"] = s.spl_mean;

@@ -256,6 +256,7 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
     r.min_distance_m = std::min(r.min_distance_m, nearest);
     if (nearest < config.collision_distance_m) {
       finish(Outcome::collision, cycle, collision_reason(state, *closest));
+      r.collision = classify_collision(crowd, CollisionEvent{spec.start_time_s, spec.start, t, dt, state, *closest});
       break;
     }
     if (distance(state.position, spec.goal) <= config.goal_tolerance_m) {
@@ -290,6 +291,7 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
     r.peds_per_cycle.push_back(static_cast<int>(sensed.size()));
     ++r.cycles;
     if (!decision.ok) ++r.no_solution_cycles;
+    r.planner_status = decision.status;
     if (observer) observer(StepRecord{t, &state, present, sensed, &decision, &planner});
 
     Command command = decision.command;
@@ -389,6 +391,9 @@ Summary summarize(const std::vector<TrialResult>& results) {
   std::vector<double> all_plan;
   int success = 0, collision = 0, timeout = 0, error = 0;
   for (const TrialResult& r : results) {
+    if (r.collision && r.collision->collision_class != CollisionClass::none) {
+      ++s.collision_classes[class_index(r.collision->collision_class)];
+    }
     switch (r.outcome) {
       case Outcome::success:
         ++success;
@@ -419,6 +424,8 @@ Summary summarize(const std::vector<TrialResult>& results) {
   s.collision_rate = collision / n;
   s.timeout_rate = timeout / n;
   s.error_rate = error / n;
+  const int playable = s.trials - s.collision_classes[class_index(CollisionClass::start_blocked)];
+  if (playable > 0) s.success_rate_not_start_blocked = success / static_cast<double>(playable);
   s.travel_time_mean_s = travel.mean();
   s.travel_time_std_s = travel.std();
   s.spl_mean = spl.mean();

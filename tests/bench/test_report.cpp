@@ -109,6 +109,34 @@ TEST(Report, HasTheCommandTheMachineTheTablesTheFiguresAndTheClaims) {
   EXPECT_EQ(md.find("## 2. Observability"), std::string::npos) << "no section for an experiment not run";
 }
 
+TEST(Report, TabulatesTheCollisionClassesAndTheSuccessOverTrialsNotStartBlocked) {
+  json agg = comparison(0.75, 10);
+  for (json& c : agg["cells"]) {
+    c["error_rate"] = 0.0;
+    c["collision_classes"] = {{"start_blocked", 2}, {"appeared", 1}, {"early", 0}, {"prediction", 0}, {"avoidable", 0}};
+    c["success_rate_not_start_blocked"] = 0.875;
+  }
+  agg["cells"][3]["collision_classes"] = {{"start_blocked", 0}, {"appeared", 0}, {"early", 0}, {"prediction", 1}, {"avoidable", 1}};
+  agg["cells"][3]["success_rate_not_start_blocked"] = 0.75;
+  agg["cells"][3]["timeout_rate"] = 0.1;
+  ReportInput in;
+  in.aggregates = {agg};
+  const std::string md = report_markdown(in);
+  for (const char* s : {"### Why trials fail", "**start_blocked**",
+                        "| data set | planner | trials | success | success (not start_blocked) | start_blocked | appeared | early | "
+                        "prediction | avoidable | timeout | error |",
+                        "| a | dc | 10 | 90.0% | 87.5% | 2 (20.0%) | 1 (10.0%) | 0 (0.0%) | 0 (0.0%) | 0 (0.0%) | 0 (0.0%) | 0 (0.0%) |",
+                        "| b | dc | 10 | 75.0% | 75.0% | 0 (0.0%) | 0 (0.0%) | 0 (0.0%) | 1 (10.0%) | 1 (10.0%) | 1 (10.0%) | 0 (0.0%) |"})
+    EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
+}
+
+TEST(Report, MarksTheClassesOfCellsWithoutATaxonomyAsUnknown) {
+  ReportInput in;
+  in.aggregates = {comparison(0.75, 10)};
+  const std::string md = report_markdown(in);
+  EXPECT_NE(md.find("| a | dc | 10 | 90.0% | – | – | – | – | – | – |"), std::string::npos) << md;
+}
+
 TEST(Report, SaysWhichCellsAreMissing) {
   json agg = comparison(0.75, 10);
   agg["complete"] = false;

@@ -18,10 +18,15 @@ using nlohmann::json;
 
 std::string data_dir() { return dataset_dir(); }
 
+// Fields of a CSV line; a separator between double quotes is part of its field.
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> out(1);
+  bool quoted = false;
   for (char c : line) {
-    if (c == sep) {
+    if (c == '"') {
+      quoted = !quoted;
+      out.back() += c;
+    } else if (c == sep && !quoted) {
       out.emplace_back();
     } else {
       out.back() += c;
@@ -43,9 +48,13 @@ TEST_F(CliTest, SimWritesTheTrialsCsvAndSummaryJsonContract) {
   const auto cols = split(header, ',');
   for (const char* c : {"trial", "start_time_s", "start_x", "start_y", "goal_x", "goal_y", "outcome", "travel_time_s",
                         "path_length_m", "spl", "min_distance_m", "personal_space_s", "plan_time_mean_us",
-                        "plan_time_max_us", "peds_mean"}) {
+                        "plan_time_max_us", "peds_mean", "collision_class", "ped_seen_s", "prediction_error_m",
+                        "robot_speed_mps", "ped_speed_mps", "passive", "planner_status"}) {
     EXPECT_NE(std::find(cols.begin(), cols.end(), c), cols.end()) << c;
   }
+  const auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
   int rows = 0;
   for (std::string line; std::getline(lines, line);) {
     ++rows;
@@ -54,12 +63,17 @@ TEST_F(CliTest, SimWritesTheTrialsCsvAndSummaryJsonContract) {
     const std::set<std::string> outcomes{"success", "collision", "timeout", "error"};
     EXPECT_EQ(outcomes.count(fields[6]), 1u) << line;
     EXPECT_EQ(line.find("nan"), std::string::npos);
+    ASSERT_EQ(fields.size(), cols.size()) << line;
+    const std::set<std::string> classes{"start_blocked", "appeared", "early", "prediction", "avoidable"};
+    EXPECT_EQ(classes.count(fields[column("collision_class")]), fields[6] == "collision" ? 1u : 0u) << line;
+    EXPECT_EQ(fields[column("passive")].empty(), fields[6] != "collision") << line;
   }
   EXPECT_EQ(rows, 6);
   const json s = json::parse(read_file(summary));
   for (const char* k : {"dataset", "planner", "params", "trials", "success_rate", "collision_rate", "timeout_rate",
                         "travel_time_mean_s", "travel_time_std_s", "spl_mean", "min_distance_mean_m", "plan_time_mean_us",
-                        "plan_time_p99_us", "peds_per_frame_mean", "provenance"}) {
+                        "plan_time_p99_us", "peds_per_frame_mean", "provenance", "collision_classes",
+                        "success_rate_not_start_blocked"}) {
     EXPECT_TRUE(s.contains(k)) << k;
   }
   EXPECT_EQ(s["dataset"], "ucy_zara01");

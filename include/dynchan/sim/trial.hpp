@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dynchan/datasets.hpp"
+#include "dynchan/sim/collision_class.hpp"
 #include "dynchan/sim/planner.hpp"
 #include "dynchan/sim/pure_pursuit.hpp"
 #include "dynchan/sim/robot.hpp"
@@ -136,6 +137,8 @@ struct TrialResult {
   double peds_mean = 0.0;           ///< Pedestrians given to the planner per cycle, mean.
   int cycles = 0;                   ///< Control cycles run.
   int no_solution_cycles = 0;       ///< Cycles where the planner found no solution.
+  std::string planner_status;       ///< The planner's status word in the last cycle ("" when none ran).
+  std::optional<CollisionAnalysis> collision;  ///< For Outcome::collision: its class and circumstances.
   std::vector<double> plan_times_us;  ///< Every cycle's planner time (for percentiles).
   std::vector<int> peds_per_cycle;    ///< Pedestrians given to the planner, every cycle.
 };
@@ -189,6 +192,10 @@ struct Summary {
   double plan_time_p99_us = 0.0;
   double peds_per_frame_mean = 0.0; ///< Over all cycles.
   double peds_per_frame_std = 0.0;
+  std::array<int, kCollisionClasses.size()> collision_classes{};  ///< Collisions per class, in kCollisionClasses' order.
+  /// Successes over the trials that are not start_blocked (those are lost before any planner
+  /// acts); NaN when every trial is.
+  double success_rate_not_start_blocked = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Summarises trial results.
