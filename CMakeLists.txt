@@ -64,7 +64,7 @@ endfunction()
 dynchan_add_layer(triangulation SOURCES src/triangulation/triangulation.cpp PRIVATE_DEPS CGAL::CGAL)
 dynchan_add_layer(gates SOURCES src/gates/gates.cpp)
 dynchan_add_layer(funnel SOURCES src/funnel/funnel.cpp)
-dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_astar.cpp
+dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_astar.cpp src/search/speed_plan.cpp
                   DEPS dynchan::triangulation dynchan::gates)
 dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/path_timing.cpp src/planner/plan.cpp
                   DEPS dynchan::search dynchan::funnel)

@@ -25,7 +25,7 @@ endfunction()
 dynchan_add_test(test_gates SOURCES gates/test_gates.cpp)
 dynchan_add_test(test_triangulation SOURCES triangulation/test_triangulation.cpp)
 dynchan_add_test(test_funnel SOURCES funnel/test_funnel.cpp)
-dynchan_add_test(test_search SOURCES search/test_speed_profile.cpp search/test_timed_astar.cpp)
+dynchan_add_test(test_search SOURCES search/test_speed_profile.cpp search/test_timed_astar.cpp search/test_speed_plan.cpp)
 dynchan_add_test(test_planner SOURCES planner/test_plan.cpp planner/test_plan_properties.cpp planner/test_channel_planner.cpp
                  planner/test_path_timing.cpp)
 dynchan_add_test(test_io SOURCES io/test_scene_json.cpp DEPS dynchan::io)

@@ -14,6 +14,7 @@
 #include "dynchan/gates.hpp"
 #include "dynchan/geometry.hpp"
 #include "dynchan/scene.hpp"
+#include "dynchan/timed_path.hpp"
 
 namespace dynchan {
 
@@ -41,14 +42,6 @@ struct GateCrossing {
   double eta_s;          ///< Estimated time of arrival at the gate (s from now).
   FeasibleSet feasible;  ///< Times at which the gate is wide enough.
   bool checked;          ///< False when eta_s lay beyond the horizon and the check was released.
-};
-
-/// A time-stamped path for a controller.
-struct TimedPath {
-  std::vector<Vec2> points;     ///< Polyline from start to goal (m).
-  std::vector<double> times_s;  ///< Time of each point from now (s), non-decreasing.
-  double length_m = 0.0;        ///< Length of the exact segments-and-arcs path.
-  double duration_s = 0.0;      ///< Time to drive it under the speed profile.
 };
 
 /// Wall-clock time of each stage of one call, microseconds.
