@@ -59,4 +59,15 @@ inline std::string format_number(double x) {
   return std::string(buf, res.ptr);
 }
 
+/// A JSON library's error message without its internal identifier: "[json.exception.parse_error.101]
+/// parse error at line 2, ..." becomes "parse error at line 2, ...".
+inline std::string json_error_message(std::string_view what) {
+  constexpr std::string_view prefix = "[json.exception.";
+  if (what.starts_with(prefix)) {
+    const std::size_t end = what.find("] ");
+    if (end != std::string_view::npos) what.remove_prefix(end + 2);
+  }
+  return std::string(what);
+}
+
 }  // namespace dynchan

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "dynchan/io/atomic_file.hpp"
+#include "dynchan/text.hpp"
 #include "dynchan/io/results.hpp"
 #include "dynchan/random_scene.hpp"
 
@@ -392,7 +393,9 @@ std::string read_text(const fs::path& path) {
 }
 
 void write_text(const fs::path& path, const std::string& text) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  std::error_code ec;
+  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+  if (ec) throw io::WriteError("cannot make the folder '" + path.parent_path().string() + "': " + ec.message());
   io::write_file_atomically(path, text);
 }
 
@@ -550,7 +553,7 @@ json read_manifest(const fs::path& dir) {
     }
     return m;
   } catch (const std::exception& e) {
-    throw std::runtime_error("'" + p.string() + "' is not a bench manifest: " + e.what());
+    throw std::runtime_error("'" + p.string() + "' is not a bench manifest: " + json_error_message(e.what()));
   }
 }
 

@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "dynchan/text.hpp"
 
 namespace dynchan::cli {
 
@@ -50,7 +51,28 @@ bool is_device_or_pipe(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
 }
 
+/// A file system error in the user's words: "cannot create directories 'out/x': Not a directory"
+/// rather than the library's "filesystem error: cannot create directories: Not a directory [out/x]".
+std::string filesystem_message(const std::filesystem::filesystem_error& e) {
+  std::string what = e.what();
+  const std::string prefix = "filesystem error: ";
+  if (what.starts_with(prefix)) what.erase(0, prefix.size());
+  const std::string reason = e.code().message();
+  const std::size_t at = what.find(": " + reason);
+  std::string operation = at == std::string::npos ? std::string() : what.substr(0, at);
+  if (operation.empty()) operation = "cannot use";
+  std::string text = operation;
+  for (const std::filesystem::path* p : {&e.path1(), &e.path2()})
+    if (!p->empty()) text += (p == &e.path1() ? " '" : " and '") + p->string() + "'";
+  return text + ": " + reason;
+}
+
 }  // namespace
+
+std::string error_message(const std::exception& e) {
+  if (const auto* fe = dynamic_cast<const std::filesystem::filesystem_error*>(&e)) return filesystem_message(*fe);
+  return json_error_message(e.what());
+}
 
 std::optional<double> strict_real(const std::string& text) {
   if (blank_at_either_end(text)) return std::nullopt;
@@ -219,7 +241,7 @@ void Outputs::add(const std::string& path, std::string text) {
   try {
     staged_.emplace_back(path, text);
   } catch (const std::runtime_error& e) {  // names the path and the system's reason
-    throw UsageError(e.what());
+    throw UsageError(error_message(e));
   }
 }
 
@@ -244,7 +266,7 @@ void Outputs::commit() {
   try {
     for (io::StagedFile& f : staged_) f.commit();
   } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
+    throw UsageError(error_message(e));
   }
   staged_.clear();
 }

@@ -120,7 +120,7 @@ auto reading_back(const fs::path& out, F&& f) {
   try {
     return f();
   } catch (const json::exception& e) {
-    throw UsageError("the bench output in '" + out.string() + "' is not what this version writes: " + e.what());
+    throw UsageError("the bench output in '" + out.string() + "' is not what this version writes: " + error_message(e));
   }
 }
 
@@ -248,7 +248,7 @@ int run_bench(const BenchOptions& o, const CLI::App& sub) {
   try {
     bench::write_text(out / "manifest.json", manifest.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   } catch (const std::exception& e) {
-    throw UsageError(e.what());
+    throw UsageError(error_message(e));
   }
 
   const auto cells = bench::shard_cells(bench::all_cells(config), static_cast<int>(shard_k), static_cast<int>(shard_n));
@@ -284,7 +284,7 @@ int run_merge(const BenchOptions& o, const CLI::App& sub) {
     check_report_options(o, sub);
     manifest = reading_back(o.out, [&] { return bench::merge(parts, o.out); });
   } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
+    throw UsageError(error_message(e));
   }
   write_report(o, manifest, o.out);
   return kExitOk;
@@ -296,7 +296,7 @@ int run_report(const BenchOptions& o, const CLI::App& sub) {
   try {
     manifest = bench::read_manifest(out);
   } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
+    throw UsageError(error_message(e));
   }
   check_report_options(o, sub);
   write_report(o, manifest, out);

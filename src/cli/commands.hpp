@@ -45,6 +45,10 @@ inline constexpr std::size_t kMaxInputBytes = std::size_t{256} << 20;
 /// larger than kMaxInputBytes.
 std::string read_input(const std::string& path);
 
+/// An error's message in the user's words: a file system error as "cannot create directories
+/// 'out/x': Not a directory", a JSON error without the library's "[json.exception...]" tag.
+std::string error_message(const std::exception& e);
+
 // --- Arguments (args.cpp) ---
 
 /// A number written as the whole text, with no blanks around it; nullopt otherwise.

@@ -107,25 +107,25 @@ int main(int argc, char** argv) {
     report("error", "no subcommand given (run with --help for usage)");
     return kExitUsage;
   } catch (const UsageError& e) {
-    report("error", e.what());
+    report("error", error_message(e));
     return kExitUsage;
   } catch (const std::invalid_argument& e) {  // dynchan::io::InputError, plan() on bad input
-    report("error", e.what());
+    report("error", error_message(e));
     return kExitUsage;
   } catch (const dynchan::DatasetError& e) {  // bad trajectory data: names file and line
-    report("error", e.what());
+    report("error", error_message(e));
     return kExitUsage;
   } catch (const dynchan::io::WriteError& e) {  // an output the user named cannot be written (bench's cells too)
-    report("error", e.what());
+    report("error", error_message(e));
     return kExitUsage;
   } catch (const std::filesystem::filesystem_error& e) {  // a path given that cannot be looked at: names it
-    report("error", e.what());
+    report("error", error_message(e));
     return kExitUsage;
   } catch (const std::bad_alloc&) {
     report("error", "out of memory");
     return kExitFailure;
   } catch (const std::exception& e) {
-    report("internal error", e.what());
+    report("internal error", error_message(e));
     return kExitFailure;
   }
 }

@@ -433,6 +433,11 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
       throw DatasetError(f.string(), std::nullopt, "larger than " + std::to_string(kMaxDataFileBytes >> 20) + " MiB");
     }
   }
+  if (std::error_code ec; format == DatasetFormat::ucy && !options.homography && !fs::exists(h_file, ec)) {
+    throw DatasetError(h_file.string(), std::nullopt, "file not found: UCY data (" + file.filename().string() +
+                                                          ") is mapped to metres by the homography H.txt beside it, or by "
+                                                          "the one given (--homography)");
+  }
   if (options.homography && format != DatasetFormat::ucy) {
     throw DatasetError(file.string(), std::nullopt, "a homography applies only to UCY data (annotation.vsp), not to this " +
                                                         std::string(format == DatasetFormat::biwi ? "ETH obsmat" : "plain text") +
@@ -464,7 +469,7 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
         } else {
           throw DatasetError(file.string(), std::nullopt,
                              "cannot infer the video frame rate from the folder name " + in_quotes(folder) +
-                                 " (eth_univ/seq_eth: 15 fps, *hotel*: 25 fps); give it (LoadOptions::fps, dynchan --fps)");
+                                 " (eth_univ/seq_eth: 15 fps, *hotel*: 25 fps); give the frame rate (--fps)");
         }
       }
       return read_biwi(file, fps, std::move(name));

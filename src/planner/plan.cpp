@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "dynchan/path_timing.hpp"
+#include "dynchan/text.hpp"
 #include "dynchan/speed_profile.hpp"
 #include "dynchan/timed_astar.hpp"
 #include "dynchan/triangulation.hpp"
@@ -482,8 +483,8 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
     double samples = 1.0;
     for (const PathPiece& p : result.funnel.pieces) samples += std::ceil(p.length() / config.sample_step_m) + 1.0;
     if (!(samples <= kMaxPathSamples)) {  // a path of a million kilometres: too many points to return
-      no_path_after_funnel("the path is " + std::to_string(result.funnel.length_m) + " m long: more than 1e6 points at "
-                           "sample_step_m = " + std::to_string(config.sample_step_m) + " m (raise sample_step_m)");
+      no_path_after_funnel("the path is " + format_number(result.funnel.length_m) + " m long: more than 1e6 points at "
+                           "sample_step_m = " + format_number(config.sample_step_m) + " m (raise sample_step_m)");
       return false;
     }
     result.path.points = sample_path(result.funnel, config.sample_step_m);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "dynchan/sim/trial.hpp"
 
+#include "dynchan/text.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -192,7 +194,7 @@ bool finite_path(const TimedPath& p) {
 int trial_cycles(const TrialSpec& spec, const SimConfig& config) {
   const double cycles = std::ceil(spec.time_limit_s / (1.0 / config.control_hz));  // as the step counts time
   if (!(cycles >= 0.0 && cycles <= kMaxTrialCycles)) {
-    throw std::invalid_argument("a trial of " + std::to_string(spec.time_limit_s) + " s at " + std::to_string(config.control_hz) +
+    throw std::invalid_argument("a trial of " + format_number(spec.time_limit_s) + " s at " + format_number(config.control_hz) +
                                 " Hz would run more than 1e9 control cycles");
   }
   return static_cast<int>(cycles);

@@ -351,6 +351,33 @@ TEST_F(CliEdges, CountParametersRefuseFractionsAndEveryPlannerListsItsParameters
   expect_directory_holds_only({"tracks.txt"});
 }
 
+TEST_F(CliEdges, MessagesSpeakTheUsersWordsNotTheLibrarysInternals) {
+  // The option or the file, the value as given and what is allowed: never a C++ name, a library's
+  // error tag, six decimals of a whole number or hundreds of digits.
+  fs::create_directories(dir_ / "other");
+  testkit::write_file(dir_ / "other" / "obsmat.txt", "1500 4 1.0 0 2.0 0 0 0\n1510 4 1.5 0 2.0 0 0 0\n");
+  testkit::write_file(dir_ / "afile", "");
+  fs::create_directories(dir_ / "broken");
+  testkit::write_file(dir_ / "broken" / "manifest.json", "{\n");
+  const std::string eth = shell_quote((fs::path(testkit::dataset_dir()) / "eth_univ").string());
+  const auto in = [&](const std::string& name) { return shell_quote((dir_ / name).string()); };
+  for (const Case& c : std::vector<Case>{
+           {"sim --synthetic --trials 1 --planner gvo --param samples=1e9", "samples: expected a whole number in [1, 10000], got 1000000000"},
+           {"sim --data " + in("other") + " --trials 1", "give the frame rate (--fps)"},
+           {"sim --data " + eth + " --fps 1e-300 --trials 1", "s at 10 Hz would run more than 1e9 control cycles"},
+           {"sim " "--data " + data_ + " --format ucy --trials 1", "H.txt: file not found: UCY data (tracks.txt) is mapped"},
+           {"bench scaling --quick --no-report --out " + shell_quote((dir_ / "afile" / "sub").string()),
+            "cannot make the folder '" + (dir_ / "afile" / "sub").string() + "': Not a directory"},
+           {"bench report --out " + in("broken"), "is not a bench manifest: parse error at line 2"},
+       }) {
+    expect_error(c.args, c.expected);
+    const RunResult r = run(c.args);
+    for (const char* internal : {"Config.", "LoadOptions", "::", "filesystem error", "json.exception", ".000000", "0000000000000000"})
+      EXPECT_EQ(r.err.find(internal), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_LT(r.err.size(), 400u) << r.err;
+  }
+}
+
 TEST_F(CliEdges, AnOutputThatCannotBeWrittenLeavesNoneOfTheCommandsOutputs) {
   // The summary goes to a full device, which only fails when written, after the run: the trials'
   // CSV, staged beside it, is not left behind either.
