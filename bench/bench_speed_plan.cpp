@@ -53,7 +53,7 @@ void run(benchmark::State& state, const dynchan::SpeedPlanConfig& config) {
   dynchan::SpeedPlanner planner(config);
   dynchan::SpeedPlan plan;
   std::size_t i = 0;
-  double reaches_end = 0.0, clear = 0.0, conflict = 0.0;
+  double reaches_end = 0.0, clear = 0.0, conflict = 0.0, at_start = 0.0;
   for (auto _ : state) {
     const SpeedCase& c = cases[i % cases.size()];
     planner.plan(c.path, c.v0, limits, c.crowd, plan);
@@ -61,6 +61,7 @@ void run(benchmark::State& state, const dynchan::SpeedPlanConfig& config) {
     reaches_end += plan.status == dynchan::SpeedPlanStatus::reaches_end ? 1.0 : 0.0;
     clear += plan.status == dynchan::SpeedPlanStatus::clear_to_horizon ? 1.0 : 0.0;
     conflict += plan.status == dynchan::SpeedPlanStatus::conflict ? 1.0 : 0.0;
+    at_start += plan.conflict_s == 0.0 ? 1.0 : 0.0;
     ++i;
   }
   const double n = static_cast<double>(i);
@@ -68,6 +69,7 @@ void run(benchmark::State& state, const dynchan::SpeedPlanConfig& config) {
   state.counters["reaches_end_frac"] = reaches_end / n;
   state.counters["clear_frac"] = clear / n;
   state.counters["conflict_frac"] = conflict / n;
+  state.counters["at_start_frac"] = at_start / n;  // conflicts already at t = 0: the costlier search
 }
 
 // The default config (1.3 m growing by 0.3 m/s). In these dense crowds (0.2 per m^2) most calls

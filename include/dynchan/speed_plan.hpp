@@ -103,8 +103,14 @@ struct SpeedPlan {
   double dt_s = 0.0;                 ///< Time step of the profile (s).
   std::vector<double> s_m;           ///< Distance along the path at k * dt_s, k = 0..steps (m).
   std::vector<double> v_mps;         ///< Speed at k * dt_s (m/s).
-  std::optional<double> arrival_s;   ///< reaches_end: when the robot comes to rest at the end (s).
+  /// When the robot comes to rest at the end, to stay there to the horizon (s): always set for
+  /// reaches_end, and for conflict when only conflicts before clear_from_s stand in the way.
+  std::optional<double> arrival_s;
   std::optional<double> conflict_s;  ///< conflict: this profile's first predicted conflict (s).
+  /// conflict at t = 0 (the robot already within someone's clearance): the earliest time from which
+  /// a profile is conflict-free to the horizon, when one is; this profile is, and is the best of
+  /// those by the objective (s).
+  std::optional<double> clear_from_s;
   double command_speed_mps = 0.0;    ///< v(dt_s): the speed to command for the next step (m/s).
   /// Where the robot is when: every grid time's point, and every path vertex passed, up to the
   /// arrival (reaches_end) or the horizon.
@@ -119,7 +125,9 @@ struct SpeedPlan {
 /// positions between the crowd's rows are interpolated linearly. Objective: the earliest arrival at
 /// the end; otherwise the greatest distance at the horizon, ties broken towards the lower final
 /// speed; otherwise the latest first conflict (ties: the lowest, then the farthest state before it,
-/// then braking at once). Exact on the grid (SpeedGrid).
+/// then braking at once). When the robot is within someone's clearance already at t = 0, every
+/// profile conflicts then: the one returned is conflict-free from the earliest step that any can be
+/// (clear_from_s), and the best by the objective from there. Exact on the grid (SpeedGrid).
 /// Throws std::invalid_argument for an empty path, non-finite or huge (> 1e9) numbers, v0 outside
 /// [0, v_max], a malformed crowd or one whose prediction ends before the horizon, or an invalid config.
 SpeedPlan plan_speed(std::span<const Vec2> path, double v0_mps, const SpeedLimits& limits,

@@ -171,48 +171,8 @@ std::string_view to_string(SpeedPlanStatus status) {
   return "unknown";
 }
 
-struct SpeedPlanner::Workspace {
-  // The path without repeated points and with collinear runs merged, and its distances.
-  std::vector<Vec2> points;
-  std::vector<double> dist;
-  std::vector<Segment> segments;  // the pieces within the horizon's reach
-  // Per level: cells braking at once to rest takes.
-  std::vector<long> stop_cells;
-  // Per step: the fewest and most cells reachable (braking at once, accelerating at once).
-  std::vector<long> reach_lo;
-  std::vector<long> reach_hi;
-  std::vector<RowTime> rows;
-  // Reachable states per (step, level), indexed by m (n = level + 2 m), the same words each.
-  std::vector<Word> reach;
-  std::vector<char> nonempty;                  // per (step, level)
-  std::vector<std::pair<int, int>> step_words;  // per step: the words its states may occupy
-  std::vector<Word> shifted;                    // per level: the previous step's states, shifted
-  std::vector<const Word*> sources;             // the shifted states a level is reached from
-  std::vector<Word> free;  // the cells the current step leaves free, even then odd
-  std::vector<std::array<bool, 2>> end_free;  // per step: are the two end cells free?
-  // Pedestrians near the path's reach, and the segments each may come within clearance of.
-  std::vector<std::size_t> near_peds;
-  std::vector<std::size_t> near_first;  // into near_segs, one more entry than near_peds
-  std::vector<int> near_segs;
-  // The chosen profile: level and cell per step.
-  std::vector<int> level;
-  std::vector<long> cell;
-};
 
 namespace {
-
-/// The grid and the path's extent in cells, for one call.
-struct Frame {
-  SpeedGrid g;
-  double v0 = 0.0;
-  double offset = 0.0;   // distance after the first step is offset + n * cell
-  long n_end = 0;        // the last cell at or before the (possibly continued) path end
-  long cells = 0;        // cells searched: 0..cells-1
-  int levels = 0;        // top_level + 1
-  int first_lo = 0;      // levels reachable by the first step
-  int first_hi = 0;
-  double end_m = 0.0;    // the path's end (continued if the robot cannot stop before it)
-};
 
 bool test_bit(const Word* bits, long n) { return ((bits[n / kWordBits] >> (n % kWordBits)) & 1u) != 0; }
 
@@ -240,25 +200,6 @@ void shift_up(const Word* src, int pa, int pb, int shift, Word* out, int a, int 
     out[w] = r == 0 ? hi : (hi << r) | (word(w - q - 1) >> (kWordBits - r));
   }
 }
-
-}  // namespace
-
-SpeedPlanner::SpeedPlanner(const SpeedPlanConfig& config) : config_(config), ws_(std::make_unique<Workspace>()) {
-  validate(config_);
-}
-SpeedPlanner::~SpeedPlanner() = default;
-SpeedPlanner::SpeedPlanner(SpeedPlanner&&) noexcept = default;
-SpeedPlanner& SpeedPlanner::operator=(SpeedPlanner&&) noexcept = default;
-
-SpeedPlan plan_speed(std::span<const Vec2> path, double v0_mps, const SpeedLimits& limits,
-                     const PredictedCrowd& crowd, const SpeedPlanConfig& config) {
-  SpeedPlanner planner(config);
-  SpeedPlan out;
-  planner.plan(path, v0_mps, limits, crowd, out);
-  return out;
-}
-
-namespace {
 
 void validate_input(std::span<const Vec2> path, double v0, const SpeedLimits& limits, const PredictedCrowd& crowd,
                     const SpeedGrid& g) {
@@ -331,358 +272,477 @@ double time_into_step(double ds, double v_a, double v_b, double dt) {
 
 }  // namespace
 
-void SpeedPlanner::plan(std::span<const Vec2> path, double v0_mps, const SpeedLimits& limits,
-                        const PredictedCrowd& crowd, SpeedPlan& out) {
-  if (!ws_) throw std::logic_error("SpeedPlanner: plan() on a moved-from planner");
-  Workspace& ws = *ws_;
-  Frame f;
-  f.g = speed_grid(limits, config_);
-  const SpeedGrid& g = f.g;
-  validate_input(path, v0_mps, limits, crowd, g);
-  const int K = g.steps;
-  const int J = g.top_level;
-  f.v0 = v0_mps;
-  f.levels = J + 1;
-  f.offset = v0_mps * g.dt_s / 2.0;
+/// One call's problem and the search's working memory, kept from call to call.
+struct SpeedPlanner::Workspace {
+  /// What the sweep found and what the profile is made of.
+  struct Outcome {
+    SpeedPlanStatus status = SpeedPlanStatus::conflict;  // of the profile, t = 0 aside
+    int first_checked = 1;  // the first step whose conflicts count
+    int k_fail = 0;         // the first checked step no profile passes conflict-free (0: none)
+    int k_arrival = -1;     // reaches_end: the step from which the robot rests at the end
+    int k_last = 0;         // the chosen state's step: traced back before it, completed after it
+  };
 
-  // --- The first step's levels, braking distances and the path's end. ---
-  f.first_lo = std::max(0, static_cast<int>(std::ceil((v0_mps - limits.brake_mps2 * g.dt_s) / g.dv_mps - kLevelSlack)));
-  f.first_hi = std::min(J, static_cast<int>(std::floor((v0_mps + limits.accel_mps2 * g.dt_s) / g.dv_mps + kLevelSlack)));
-  ws.stop_cells.assign(static_cast<std::size_t>(f.levels), 0);
+  // --- The call's problem. ---
+  SpeedGrid g;
+  SpeedPlanConfig config;
+  const PredictedCrowd* crowd = nullptr;
+  double v0 = 0.0;
+  double offset = 0.0;   // every distance after the first step is offset + n * cell
+  int first_lo = 0;      // the levels the first step can reach
+  int first_hi = 0;
+  double end_m = 0.0;    // the path's end (continued if the robot cannot stop before it)
+  long n_end = 0;        // the last cell at or before end_m
+  long cells = 0;        // cells searched: 0 .. cells - 1
+  int words = 0;         // words of a bitset over m (n = level + 2 m)
+  bool conflict_now = false;  // the robot is within someone's clearance at t = 0
+  // The path without repeated points and with collinear runs merged, its distances, the pieces
+  // within the horizon's reach and their bounding box.
+  std::vector<Vec2> points;
+  std::vector<double> dist;
+  std::vector<Segment> segments;
+  Box window;
+  std::vector<long> stop_cells;  // per level: cells braking at once to rest takes
+  std::vector<long> reach_lo;    // per step: the fewest cells reachable (braking at once)
+  std::vector<long> reach_hi;    // per step: the most (accelerating at once)
+  std::vector<RowTime> rows;     // per step: where it falls among the crowd's rows
+  // Pedestrians near the path's reach, and the segments each may come within clearance of.
+  std::vector<std::size_t> near_peds;
+  std::vector<std::size_t> near_first;  // into near_segs, one more entry than near_peds
+  std::vector<int> near_segs;
+
+  // --- The sweep. ---
+  std::vector<Word> free;        // per step: the free cells n = 2 c, then n = 2 c + 1, by bit c
+  int free_steps = 0;            // steps whose free cells are computed (1 .. free_steps)
+  std::vector<std::array<bool, 2>> end_free;  // per step: are cells n_end - 1 and n_end free?
+  std::vector<Word> reach;       // per (step, level): the reachable m, `words` words
+  std::vector<char> nonempty;    // per (step, level)
+  std::vector<std::pair<int, int>> step_words;  // per step: the words its states may occupy
+  std::vector<Word> shifted;     // per level: the previous step's states, shifted
+  std::vector<const Word*> sources;  // the shifted states a level is reached from
+  int unchecked_steps = 0;       // leading steps whose states are those of a sweep checking none
+  // The chosen profile: level and cell per step.
+  std::vector<int> level;
+  std::vector<long> cell;
+
+  void prepare(std::span<const Vec2> path, double v0_mps, const SpeedLimits& limits);
+  void prepare_crowd();
+  [[nodiscard]] double clearance(int k) const { return config.clearance_m + config.clearance_growth_mps * k * g.dt_s; }
+  [[nodiscard]] std::size_t slot(int k, int j) const { return static_cast<std::size_t>(k) * (g.top_level + 1) + j; }
+  [[nodiscard]] Word* bits(int k, int j) { return reach.data() + slot(k, j) * static_cast<std::size_t>(words); }
+  [[nodiscard]] const Word* bits(int k, int j) const {
+    return reach.data() + slot(k, j) * static_cast<std::size_t>(words);
+  }
+  /// The last cell level j may occupy: from it the robot still stops at or before the end.
+  [[nodiscard]] long last_cell(int j) const { return std::min(cells - 1, n_end - stop_cells[j]); }
+  /// The free cells of step k, of parity p (computed on first use).
+  const Word* free_cells(int k, int p);
+  bool cell_free(int k, long n) { return test_bit(free_cells(k, static_cast<int>(n % 2)), n / 2); }
+  void compute_free(int k);
+  int sweep(int first_checked);
+  void sweep_step(int k, bool checked);
+  [[nodiscard]] bool reachable(int k, int j, long n) const;
+  [[nodiscard]] long farthest(int k, int j) const;
+  Outcome search();
+  void choose(Outcome& o);
+  void trace_back(const Outcome& o);
+  void write(const Outcome& o, SpeedPlan& out) const;
+};
+
+void SpeedPlanner::Workspace::prepare(std::span<const Vec2> path, double v0_mps, const SpeedLimits& limits) {
+  const int K = g.steps, J = g.top_level;
+  v0 = v0_mps;
+  offset = v0 * g.dt_s / 2.0;
+  // The first step goes from v0 to any level within the limits.
+  first_lo = std::max(0, static_cast<int>(std::ceil((v0 - limits.brake_mps2 * g.dt_s) / g.dv_mps - kLevelSlack)));
+  first_hi = std::min(J, static_cast<int>(std::floor((v0 + limits.accel_mps2 * g.dt_s) / g.dv_mps + kLevelSlack)));
+  stop_cells.assign(static_cast<std::size_t>(J) + 1, 0);
   for (int j = 1; j <= J; ++j) {
     const int next = std::max(0, j - g.down_levels);
-    ws.stop_cells[j] = j + next + ws.stop_cells[next];
+    stop_cells[j] = j + next + stop_cells[next];
   }
-  // --- The cells each step can reach at all. ---
-  ws.reach_lo.assign(static_cast<std::size_t>(K) + 1, 0);
-  ws.reach_hi.assign(static_cast<std::size_t>(K) + 1, 0);
-  {
-    int jl = f.first_lo, jh = f.first_hi;
-    ws.reach_lo[1] = jl;
-    ws.reach_hi[1] = jh;
-    for (int k = 2; k <= K; ++k) {
-      const int nl = std::max(0, jl - g.down_levels), nh = std::min(J, jh + g.up_levels);
-      ws.reach_lo[k] = ws.reach_lo[k - 1] + jl + nl;
-      ws.reach_hi[k] = ws.reach_hi[k - 1] + jh + nh;
-      jl = nl;
-      jh = nh;
-    }
+  reach_lo.assign(static_cast<std::size_t>(K) + 1, 0);
+  reach_hi.assign(static_cast<std::size_t>(K) + 1, 0);
+  int jl = first_lo, jh = first_hi;
+  reach_lo[1] = jl;
+  reach_hi[1] = jh;
+  for (int k = 2; k <= K; ++k) {
+    const int nl = std::max(0, jl - g.down_levels), nh = std::min(J, jh + g.up_levels);
+    reach_lo[k] = reach_lo[k - 1] + jl + nl;
+    reach_hi[k] = reach_hi[k - 1] + jh + nh;
+    jl = nl;
+    jh = nh;
   }
-  // The path up to where it matters: beyond the farthest reach and the braking from there, its
-  // end no longer constrains the profile.
-  const double beyond_reach = static_cast<double>(ws.reach_hi[K] + ws.stop_cells[J]) + 2.0;
-  clean_path(path, f.offset + (beyond_reach + 2.0) * g.cell_m, ws.points, ws.dist);
-  const double length = ws.dist.back();
-  const double shortest_stop = f.offset + (f.first_lo + ws.stop_cells[f.first_lo]) * g.cell_m;
-  f.end_m = std::max(length, shortest_stop);
-  if (f.end_m > length && ws.points.size() >= 2) {
+
+  // The path up to where it matters: beyond the farthest reach and the braking from there, its end
+  // no longer constrains the profile.
+  const double beyond_reach = static_cast<double>(reach_hi[K] + stop_cells[J]) + 2.0;
+  clean_path(path, offset + (beyond_reach + 2.0) * g.cell_m, points, dist);
+  const double length = dist.back();
+  const double shortest_stop = offset + (first_lo + stop_cells[first_lo]) * g.cell_m;
+  end_m = std::max(length, shortest_stop);
+  if (end_m > length && points.size() >= 2) {
     // The robot cannot stop before the end: continue the last segment straight to where it can.
-    const std::size_t m = ws.points.size();
-    const Vec2 u = normalized(ws.points[m - 1] - ws.points[m - 2]);
-    ws.points.back() = ws.points.back() + u * (f.end_m - length);
-    ws.dist.back() = f.end_m;
+    const std::size_t m = points.size();
+    points.back() = points.back() + normalized(points[m - 1] - points[m - 2]) * (end_m - length);
+    dist.back() = end_m;
   }
   // The last cell at or before the end (clamped in floating point first: the cells are tiny for
   // tiny limits), at least where braking at once stops.
-  const double end_cell = std::floor((f.end_m - f.offset) / g.cell_m + kLevelSlack);
-  f.n_end = static_cast<long>(std::min(end_cell, beyond_reach));
-  f.n_end = std::max(f.n_end, static_cast<long>(f.first_lo) + ws.stop_cells[f.first_lo]);
-  f.cells = std::min(f.n_end, ws.reach_hi[K]) + 1;
-  const double reach_m = f.offset + static_cast<double>(f.cells - 1) * g.cell_m;
+  const double end_cell = std::floor((end_m - offset) / g.cell_m + kLevelSlack);
+  n_end = static_cast<long>(std::min(end_cell, beyond_reach));
+  n_end = std::max(n_end, static_cast<long>(first_lo) + stop_cells[first_lo]);
+  cells = std::min(n_end, reach_hi[K]) + 1;
+  words = static_cast<int>((cells / 2 + 1 + kWordBits - 1) / kWordBits);  // m = 0 .. cells / 2
+  const double reach_m = offset + static_cast<double>(cells - 1) * g.cell_m;
 
-  // --- The path's segments within reach, and their bounding box. ---
-  ws.segments.clear();
-  Box window;
-  for (std::size_t i = 0; i + 1 < ws.points.size() && ws.dist[i] <= reach_m + g.cell_m; ++i) {
-    Segment s;
-    s.a = ws.points[i];
-    s.len = ws.dist[i + 1] - ws.dist[i];
-    s.u = (ws.points[i + 1] - s.a) / s.len;
-    s.s0 = ws.dist[i];
-    const Vec2 b = ws.points[i + 1];
-    s.lo = {std::min(s.a.x, b.x), std::min(s.a.y, b.y)};
-    s.hi = {std::max(s.a.x, b.x), std::max(s.a.y, b.y)};
-    window.add(s.lo);
-    window.add(s.hi);
-    ws.segments.push_back(s);
+  segments.clear();
+  window = Box{};
+  for (std::size_t i = 0; i + 1 < points.size() && dist[i] <= reach_m + g.cell_m; ++i) {
+    Segment sg;
+    sg.a = points[i];
+    sg.len = dist[i + 1] - dist[i];
+    sg.u = (points[i + 1] - sg.a) / sg.len;
+    sg.s0 = dist[i];
+    const Vec2 b = points[i + 1];
+    sg.lo = {std::min(sg.a.x, b.x), std::min(sg.a.y, b.y)};
+    sg.hi = {std::max(sg.a.x, b.x), std::max(sg.a.y, b.y)};
+    window.add(sg.lo);
+    window.add(sg.hi);
+    segments.push_back(sg);
   }
-  if (ws.segments.empty()) {
+  if (segments.empty()) {
     // A path without length: every distance is its one point.
-    Segment s;
-    s.a = ws.points[0];
-    s.len = f.end_m + g.cell_m;
-    s.lo = s.hi = s.a;
-    window.add(s.a);
-    ws.segments.push_back(s);
+    Segment sg;
+    sg.a = points[0];
+    sg.len = end_m + g.cell_m;
+    sg.lo = sg.hi = sg.a;
+    window.add(sg.a);
+    segments.push_back(sg);
   }
+}
 
-  // --- Where each grid time falls among the crowd's rows. ---
-  ws.rows.assign(static_cast<std::size_t>(K) + 1, RowTime{});
-  for (int k = 0; k <= K && crowd.count > 0; ++k) {
-    const double r = k * g.dt_s / crowd.dt_s;
+void SpeedPlanner::Workspace::prepare_crowd() {
+  const int K = g.steps;
+  const PredictedCrowd& c = *crowd;
+  rows.assign(static_cast<std::size_t>(K) + 1, RowTime{});
+  for (int k = 0; k <= K && c.count > 0; ++k) {
+    const double r = k * g.dt_s / c.dt_s;
     RowTime rt;
     rt.i0 = static_cast<int>(std::floor(r + kLevelSlack));
     rt.f = r - rt.i0;
-    if (rt.f < kLevelSlack || rt.i0 >= crowd.steps) {
+    if (rt.f < kLevelSlack || rt.i0 >= c.steps) {
       rt.f = 0.0;
-      rt.i0 = std::min(rt.i0, crowd.steps);
+      rt.i0 = std::min(rt.i0, c.steps);
     }
-    ws.rows[k] = rt;
+    rows[k] = rt;
   }
-  // A cell index from a floating-point one, clamped to just beyond the cells searched.
-  const auto to_cell = [&](double x) { return static_cast<long>(std::clamp(x, -2.0, static_cast<double>(f.cells) + 2.0)); };
-  const auto clearance = [&](int k) { return config_.clearance_m + config_.clearance_growth_mps * k * g.dt_s; };
-
-  // --- Pedestrians that may come within clearance of the reachable path, and of which segments. ---
-  ws.near_peds.clear();
-  ws.near_segs.clear();
-  ws.near_first.assign(1, 0);
-  const int last_row = crowd.count > 0 ? std::min(crowd.steps, ws.rows[K].i0 + (ws.rows[K].f > 0.0 ? 1 : 0)) : 0;
+  // Pedestrians whose predicted sweep comes within the largest clearance of the reachable path, and
+  // for each the segments near that sweep.
+  near_peds.clear();
+  near_segs.clear();
+  near_first.assign(1, 0);
+  conflict_now = false;
+  const int last_row = c.count > 0 ? std::min(c.steps, rows[K].i0 + (rows[K].f > 0.0 ? 1 : 0)) : 0;
   const double r_max = clearance(K);
-  bool conflict_now = false;
-  for (std::size_t i = 0; i < crowd.count; ++i) {
+  for (std::size_t i = 0; i < c.count; ++i) {
     Box sweep;
     for (int row = 0; row <= last_row; ++row) {
-      const Vec2 p = crowd.at(row, i);
+      const Vec2 p = c.at(row, i);
       if (!is_finite(p) || std::abs(p.x) > kMaxValue || std::abs(p.y) > kMaxValue) {
         throw std::invalid_argument("speed plan: predicted position of pedestrian " + std::to_string(i) + " at row " +
                                     std::to_string(row) + " is not finite or beyond 1e9 m");
       }
       sweep.add(p);
     }
-    if (distance(crowd.at(0, i), ws.points[0]) < config_.clearance_m) conflict_now = true;
+    if (distance(c.at(0, i), points[0]) < config.clearance_m) conflict_now = true;
     if (!window.overlaps(sweep.lo, sweep.hi, r_max)) continue;
-    const std::size_t before = ws.near_segs.size();
-    for (std::size_t s = 0; s < ws.segments.size(); ++s) {
-      if (sweep.overlaps(ws.segments[s].lo, ws.segments[s].hi, r_max)) ws.near_segs.push_back(static_cast<int>(s));
+    const std::size_t before = near_segs.size();
+    for (std::size_t sg = 0; sg < segments.size(); ++sg) {
+      if (sweep.overlaps(segments[sg].lo, segments[sg].hi, r_max)) near_segs.push_back(static_cast<int>(sg));
     }
-    if (ws.near_segs.size() == before) continue;
-    ws.near_peds.push_back(i);
-    ws.near_first.push_back(ws.near_segs.size());
+    if (near_segs.size() == before) continue;
+    near_peds.push_back(i);
+    near_first.push_back(near_segs.size());
   }
+}
 
-  // --- The sweep over time. ---
-  // A profile at level j covers n = j + 2 m cells, m the sum of the levels before (the distance of
-  // a step from level i to level j is i + j cells). So the states at one level are indexed by m,
-  // half as many as the cells, and a step from level i shifts them by i whatever the level it
-  // goes to: each level's states are shifted once, and the states at level j are the OR of the
-  // shifted states of levels j - up .. j + down, ANDed with the cells of that parity left free
-  // (shifted down by j / 2).
-  const std::size_t L = static_cast<std::size_t>(f.levels);
-  const long m_cells = f.cells / 2 + 1;  // m = 0 .. m_cells - 1 covers every n < cells
-  const int W = static_cast<int>((m_cells + kWordBits - 1) / kWordBits);
-  const std::size_t WS = static_cast<std::size_t>(W);
-  ws.reach.resize((static_cast<std::size_t>(K) + 1) * L * WS);
-  ws.shifted.resize(L * WS);
-  ws.nonempty.assign((static_cast<std::size_t>(K) + 1) * L, 0);
-  ws.step_words.assign(static_cast<std::size_t>(K) + 1, {0, -1});
-  ws.free.resize(2 * WS);
-  ws.end_free.assign(static_cast<std::size_t>(K) + 1, {true, true});
-  const auto bits = [&](int k, int j) { return ws.reach.data() + (static_cast<std::size_t>(k) * L + j) * WS; };
-  const auto slot = [&](int k, int j) { return static_cast<std::size_t>(k) * L + j; };
-  Word* free_even = ws.free.data();  // cell n = 2 c is free: bit c
-  Word* free_odd = free_even + W;    // cell n = 2 c + 1 is free: bit c
-  const auto cell_free = [&](long n) { return test_bit(n % 2 == 0 ? free_even : free_odd, n / 2); };
-  const auto reachable = [&](int k, int j, long n) {
-    if (n < j || n >= f.cells || (n - j) % 2 != 0 || !ws.nonempty[slot(k, j)]) return false;
-    const long m = (n - j) / 2;
-    const auto [a, b] = ws.step_words[k];
-    return m / kWordBits >= a && m / kWordBits <= b && test_bit(bits(k, j), m);
-  };
-  // The last cell level j may occupy: it must still stop at or before the end.
-  const auto last_cell = [&](int j) { return std::min(f.cells - 1, f.n_end - ws.stop_cells[j]); };
+const Word* SpeedPlanner::Workspace::free_cells(int k, int p) {
+  while (free_steps < k) compute_free(++free_steps);
+  return free.data() + (static_cast<std::size_t>(k) * 2 + p) * static_cast<std::size_t>(words);
+}
 
-  int k_fail = 0;  // the first step at which no profile is conflict-free (0: none)
-  for (int k = 1; k <= K; ++k) {
-    // The cells step k leaves free, by parity.
-    std::fill(ws.free.begin(), ws.free.end(), ~Word{0});
-    const long even_cells = (f.cells + 1) / 2, odd_cells = f.cells / 2;
-    clear_range(free_even, even_cells, static_cast<long>(W) * kWordBits - 1);
-    clear_range(free_odd, odd_cells, static_cast<long>(W) * kWordBits - 1);
-    const double r = clearance(k);
-    const double r_sq = r * r;
-    const double s_lo = f.offset + ws.reach_lo[k] * g.cell_m - g.cell_m;
-    const double s_hi = f.offset + std::min(ws.reach_hi[k], f.cells - 1) * g.cell_m + g.cell_m;
-    for (std::size_t q = 0; q < ws.near_peds.size(); ++q) {
-      const Vec2 p = crowd_at(crowd, ws.rows[k], ws.near_peds[q]);
-      if (box_distance_sq(p, window.lo, window.hi) >= r_sq) continue;
-      for (std::size_t e = ws.near_first[q]; e < ws.near_first[q + 1]; ++e) {
-        const Segment& sg = ws.segments[ws.near_segs[e]];
-        if (sg.s0 > s_hi || sg.s0 + sg.len < s_lo) continue;
-        const Vec2 w = p - sg.a;
-        double lo_m, hi_m;  // the open interval of the segment's line within clearance
-        if (sg.u == Vec2{}) {
-          if (norm_sq(w) >= r_sq) continue;
-          lo_m = sg.s0 - 1.0;
-          hi_m = sg.s0 + sg.len + 1.0;
-        } else {
-          const double across = cross(sg.u, w);
-          if (across * across >= r_sq) continue;
-          const double along = dot(sg.u, w);
-          const double h = std::sqrt(r_sq - across * across);
-          lo_m = sg.s0 + along - h;
-          hi_m = sg.s0 + along + h;
-        }
-        // Cells strictly inside (lo_m, hi_m) and on the closed segment [s0, s0 + len] (its ends
-        // taken with a little slack: the path's end often falls on a cell by construction).
-        const long from = std::max({to_cell(std::floor((lo_m - f.offset) / g.cell_m)) + 1,
-                                    to_cell(std::ceil((sg.s0 - f.offset) / g.cell_m - kLevelSlack)), 0L});
-        const long to = std::min({to_cell(std::ceil((hi_m - f.offset) / g.cell_m)) - 1,
-                                  to_cell(std::floor((sg.s0 + sg.len - f.offset) / g.cell_m + kLevelSlack)),
-                                  f.cells - 1});
-        if (from > to) continue;
-        clear_range(free_even, (from + 1) / 2, to / 2);
-        if (to >= 1) clear_range(free_odd, from / 2, (to - 1) / 2);
+void SpeedPlanner::Workspace::compute_free(int k) {
+  const std::size_t W = static_cast<std::size_t>(words);
+  Word* free_even = free.data() + static_cast<std::size_t>(k) * 2 * W;
+  Word* free_odd = free_even + W;
+  std::fill(free_even, free_even + 2 * W, ~Word{0});
+  clear_range(free_even, (cells + 1) / 2, static_cast<long>(words) * kWordBits - 1);
+  clear_range(free_odd, cells / 2, static_cast<long>(words) * kWordBits - 1);
+  // A cell index from a floating-point one, clamped to just beyond the cells searched.
+  const auto to_cell = [&](double x) { return static_cast<long>(std::clamp(x, -2.0, static_cast<double>(cells) + 2.0)); };
+  const double r = clearance(k);
+  const double r_sq = r * r;
+  const double s_lo = offset + reach_lo[k] * g.cell_m - g.cell_m;
+  const double s_hi = offset + std::min(reach_hi[k], cells - 1) * g.cell_m + g.cell_m;
+  for (std::size_t q = 0; q < near_peds.size(); ++q) {
+    const Vec2 p = crowd_at(*crowd, rows[k], near_peds[q]);
+    if (box_distance_sq(p, window.lo, window.hi) >= r_sq) continue;
+    for (std::size_t e = near_first[q]; e < near_first[q + 1]; ++e) {
+      const Segment& sg = segments[near_segs[e]];
+      if (sg.s0 > s_hi || sg.s0 + sg.len < s_lo) continue;
+      const Vec2 w = p - sg.a;
+      double lo_m, hi_m;  // the open interval of the segment's line within clearance
+      if (sg.u == Vec2{}) {
+        if (norm_sq(w) >= r_sq) continue;
+        lo_m = sg.s0 - 1.0;
+        hi_m = sg.s0 + sg.len + 1.0;
+      } else {
+        const double across = cross(sg.u, w);
+        if (across * across >= r_sq) continue;
+        const double along = dot(sg.u, w);
+        const double h = std::sqrt(r_sq - across * across);
+        lo_m = sg.s0 + along - h;
+        hi_m = sg.s0 + along + h;
       }
+      // Cells strictly inside (lo_m, hi_m) and on the closed segment [s0, s0 + len] (its ends taken
+      // with a little slack: the path's end often falls on a cell by construction).
+      const long from = std::max({to_cell(std::floor((lo_m - offset) / g.cell_m)) + 1,
+                                  to_cell(std::ceil((sg.s0 - offset) / g.cell_m - kLevelSlack)), 0L});
+      const long to = std::min({to_cell(std::ceil((hi_m - offset) / g.cell_m)) - 1,
+                                to_cell(std::floor((sg.s0 + sg.len - offset) / g.cell_m + kLevelSlack)), cells - 1});
+      if (from > to) continue;
+      clear_range(free_even, (from + 1) / 2, to / 2);
+      if (to >= 1) clear_range(free_odd, from / 2, (to - 1) / 2);
     }
-    for (int e = 0; e < 2; ++e) {
-      const long n = f.n_end - 1 + e;
-      if (n >= 0 && n < f.cells) ws.end_free[k][e] = cell_free(n);
-    }
+  }
+  for (int e = 0; e < 2; ++e) {
+    const long n = n_end - 1 + e;
+    if (n >= 0 && n < cells) end_free[k][e] = test_bit(n % 2 == 0 ? free_even : free_odd, n / 2);
+  }
+}
 
-    // The states of step k.
+bool SpeedPlanner::Workspace::reachable(int k, int j, long n) const {
+  if (n < j || n >= cells || (n - j) % 2 != 0 || !nonempty[slot(k, j)]) return false;
+  const long m = (n - j) / 2;
+  const auto [a, b] = step_words[k];
+  return m / kWordBits >= a && m / kWordBits <= b && test_bit(bits(k, j), m);
+}
+
+long SpeedPlanner::Workspace::farthest(int k, int j) const {
+  if (!nonempty[slot(k, j)]) return -1;
+  const Word* row = bits(k, j);
+  int w = step_words[k].second;
+  while (row[w] == 0) --w;
+  const long m = static_cast<long>(w) * kWordBits + (kWordBits - 1 - std::countl_zero(row[w]));
+  return j + 2 * m;
+}
+
+int SpeedPlanner::Workspace::sweep(int first_checked) {
+  // The steps before first_checked are the same in every sweep: those a previous sweep left are kept.
+  const int from = std::min(unchecked_steps, first_checked - 1) + 1;
+  std::fill(nonempty.begin() + static_cast<std::ptrdiff_t>(slot(from, 0)), nonempty.end(), 0);
+  unchecked_steps = first_checked - 1;
+  for (int k = from; k <= g.steps; ++k) {
+    sweep_step(k, k >= first_checked);
     bool any = false;
-    if (k == 1) {
-      ws.step_words[1] = {0, 0};
-      for (int j = f.first_lo; j <= f.first_hi; ++j) {
-        if (j > last_cell(j) || !cell_free(j)) continue;
-        bits(1, j)[0] = 1;  // m = 0
-        ws.nonempty[slot(1, j)] = 1;
-        any = true;
-      }
-    } else {
-      // The words step k can occupy, from the cells it can reach.
-      const int pa = ws.step_words[k - 1].first, pb = ws.step_words[k - 1].second;
-      const int a = static_cast<int>(std::max(0L, (ws.reach_lo[k] - J) / 2) / kWordBits);
-      const int b = static_cast<int>(std::min(static_cast<long>(W) - 1, ws.reach_hi[k] / 2 / kWordBits));
-      ws.step_words[k] = {a, b};
-      for (int i = 0; i <= J; ++i) {
-        if (!ws.nonempty[slot(k - 1, i)]) continue;
-        shift_up(bits(k - 1, i), pa, pb, i, ws.shifted.data() + static_cast<std::size_t>(i) * WS, a, b);
-      }
-      for (int j = 0; j <= J; ++j) {
-        const long limit = last_cell(j);
-        if (limit < j) continue;
-        const int i_lo = std::max(0, j - g.up_levels), i_hi = std::min(J, j + g.down_levels);
-        ws.sources.clear();
-        for (int i = i_lo; i <= i_hi; ++i) {
-          if (ws.nonempty[slot(k - 1, i)]) ws.sources.push_back(ws.shifted.data() + static_cast<std::size_t>(i) * WS);
-        }
-        if (ws.sources.empty()) continue;
-        // One pass: OR of the sources, AND the free cells of j's parity shifted down by j / 2,
-        // and nothing beyond the last cell from which the robot still stops before the end.
-        const long m_limit = (limit - j) / 2;
-        const long w_limit = m_limit / kWordBits;
-        const Word last_mask = (m_limit % kWordBits == kWordBits - 1) ? ~Word{0} : (Word{2} << (m_limit % kWordBits)) - 1;
-        const Word* mask = j % 2 == 0 ? free_even : free_odd;
-        const int q = (j / 2) / kWordBits, r = (j / 2) % kWordBits;
-        Word* dst = bits(k, j);
-        Word seen = 0;
-        for (int w = a; w <= b; ++w) {
-          Word acc = 0;
-          for (const Word* src : ws.sources) acc |= src[w];
-          const Word lo = w + q < W ? mask[w + q] : Word{0};
-          const Word hi = w + q + 1 < W ? mask[w + q + 1] : Word{0};
-          acc &= r == 0 ? lo : (lo >> r) | (hi << (kWordBits - r));
-          acc &= w < w_limit ? ~Word{0} : (w == w_limit ? last_mask : Word{0});
-          dst[w] = acc;
-          seen |= acc;
-        }
-        ws.nonempty[slot(k, j)] = seen != 0;
-        any = any || seen != 0;
-      }
-    }
-    if (!any) {
-      k_fail = k;
-      break;
-    }
+    for (int j = 0; j <= g.top_level && !any; ++j) any = nonempty[slot(k, j)] != 0;
+    if (!any) return k;
   }
+  return 0;
+}
 
-  // --- The best final state, then the profile back to the start. ---
-  ws.level.assign(static_cast<std::size_t>(K) + 1, 0);
-  ws.cell.assign(static_cast<std::size_t>(K) + 1, 0);
-  int k_last = K;  // the step whose state is chosen; before it the profile is traced back
-  int k_arrival = -1;
-  // The farthest cell reachable at step k and level j, or -1.
-  const auto highest_bit = [&](int k, int j) -> long {
-    if (!ws.nonempty[slot(k, j)]) return -1;
-    const Word* row = bits(k, j);
-    int w = ws.step_words[k].second;
-    while (row[w] == 0) --w;
-    const long m = static_cast<long>(w) * kWordBits + (kWordBits - 1 - std::countl_zero(row[w]));
-    return j + 2 * m;
-  };
-  SpeedPlanStatus status = SpeedPlanStatus::conflict;
-  if (k_fail == 0) {
-    // The earliest arrival: at rest in one of the two end cells (a profile at rest covers an even
-    // number of cells, so one of any two neighbours is reachable), and free there to the horizon.
-    for (int e = 0; e < 2 && k_arrival != 0; ++e) {
-      const long n = f.n_end - 1 + e;
-      if (n < 0 || n >= f.cells || !reachable(K, 0, n)) continue;
-      int wait_from = 1;
-      for (int k = K; k >= 1; --k) {
-        if (!ws.end_free[k][e]) {
-          wait_from = k + 1;
-          break;
-        }
+// A profile at level j has covered n = j + 2 m cells, m the sum of the levels before (a step from
+// level i to level j covers i + j cells). So the states of one level are indexed by m, half as
+// many as the cells, and a step from level i shifts them by i whatever level it goes to: each
+// level's states are shifted once, and the states at level j are the OR of the shifted states of
+// levels j - up .. j + down, ANDed with the free cells of j's parity (shifted down by j / 2) when
+// the step's conflicts are checked.
+void SpeedPlanner::Workspace::sweep_step(int k, bool checked) {
+  const int J = g.top_level;
+  const std::size_t W = static_cast<std::size_t>(words);
+  if (k == 1) {
+    step_words[1] = {0, 0};
+    for (int j = first_lo; j <= first_hi; ++j) {
+      if (j > last_cell(j) || (checked && !cell_free(1, j))) continue;
+      bits(1, j)[0] = 1;  // m = 0
+      nonempty[slot(1, j)] = 1;
+    }
+    return;
+  }
+  // The words step k can occupy, from the cells it can reach.
+  const int pa = step_words[k - 1].first, pb = step_words[k - 1].second;
+  const int a = static_cast<int>(std::max(0L, (reach_lo[k] - J) / 2) / kWordBits);
+  const int b = static_cast<int>(std::min(static_cast<long>(words) - 1, reach_hi[k] / 2 / kWordBits));
+  step_words[k] = {a, b};
+  for (int i = 0; i <= J; ++i) {
+    if (nonempty[slot(k - 1, i)]) shift_up(bits(k - 1, i), pa, pb, i, shifted.data() + i * W, a, b);
+  }
+  const Word* free_even = checked ? free_cells(k, 0) : nullptr;
+  const Word* free_odd = checked ? free_cells(k, 1) : nullptr;
+  for (int j = 0; j <= J; ++j) {
+    const long limit = last_cell(j);
+    if (limit < j) continue;
+    sources.clear();
+    for (int i = std::max(0, j - g.up_levels); i <= std::min(J, j + g.down_levels); ++i) {
+      if (nonempty[slot(k - 1, i)]) sources.push_back(shifted.data() + i * W);
+    }
+    if (sources.empty()) continue;
+    // One pass: the OR of the sources, the free cells, and nothing beyond the last cell from which
+    // the robot still stops before the end.
+    const long m_limit = (limit - j) / 2;
+    const long w_limit = m_limit / kWordBits;
+    const Word last_mask =
+        (m_limit % kWordBits == kWordBits - 1) ? ~Word{0} : (Word{2} << (m_limit % kWordBits)) - 1;
+    const Word* mask = j % 2 == 0 ? free_even : free_odd;
+    const int q = (j / 2) / kWordBits, r = (j / 2) % kWordBits;
+    Word* dst = bits(k, j);
+    Word seen = 0;
+    for (int w = a; w <= b; ++w) {
+      Word acc = 0;
+      for (const Word* src : sources) acc |= src[w];
+      if (mask != nullptr) {
+        const Word lo = w + q < words ? mask[w + q] : Word{0};
+        const Word hi = w + q + 1 < words ? mask[w + q + 1] : Word{0};
+        acc &= r == 0 ? lo : (lo >> r) | (hi << (kWordBits - r));
       }
-      if (n == 0 && f.v0 == 0.0 && wait_from == 1) {
-        k_arrival = 0;  // already at rest at the end
-        ws.cell[K] = 0;
-        continue;
-      }
-      for (int k = wait_from; k <= K; ++k) {
-        if (k_arrival >= 0 && k >= k_arrival) break;
-        if (reachable(k, 0, n)) {
-          k_arrival = k;
-          ws.cell[K] = n;
-          break;
-        }
+      acc &= w < w_limit ? ~Word{0} : (w == w_limit ? last_mask : Word{0});
+      dst[w] = acc;
+      seen |= acc;
+    }
+    nonempty[slot(k, j)] = seen != 0;
+  }
+}
+
+SpeedPlanner::Workspace::Outcome SpeedPlanner::Workspace::search() {
+  const int K = g.steps;
+  const std::size_t W = static_cast<std::size_t>(words);
+  const std::size_t L = static_cast<std::size_t>(g.top_level) + 1;
+  reach.resize((static_cast<std::size_t>(K) + 1) * L * W);
+  shifted.resize(L * W);
+  nonempty.assign((static_cast<std::size_t>(K) + 1) * L, 0);
+  step_words.assign(static_cast<std::size_t>(K) + 1, {0, -1});
+  free.resize((static_cast<std::size_t>(K) + 1) * 2 * W);
+  free_steps = 0;
+  unchecked_steps = 0;
+  end_free.assign(static_cast<std::size_t>(K) + 1, {true, true});
+  Outcome o;
+  o.k_fail = sweep(1);
+  if (conflict_now && o.k_fail > 0) {
+    // Every profile conflicts at t = 0 (the robot is already within someone's clearance): the one
+    // kept leaves the conflicts soonest, and is the best from there on. The first step from which a
+    // profile can be conflict-free to the horizon: ignoring the conflicts of more steps never hurts,
+    // so probe steps 2, 4, 8, 16, ... (a failing probe stops where it fails, and each reuses the
+    // unchecked steps of the one before), then bisect.
+    int failed = 1, found = 0, last = 1;
+    for (int step = 1; found == 0 && failed < K; step *= 2) {
+      last = std::min(K, failed + step);
+      if (sweep(last) == 0) {
+        found = last;
+      } else {
+        failed = last;
       }
     }
-    if (k_arrival >= 0) {
-      status = SpeedPlanStatus::reaches_end;
-      k_last = std::max(k_arrival, 1);
-      ws.level[k_last] = 0;
-      ws.cell[k_last] = ws.cell[K];
+    while (found != 0 && found - failed > 1) {
+      const int mid = failed + (found - failed) / 2;
+      last = mid;
+      if (sweep(mid) == 0) {
+        found = mid;
+      } else {
+        failed = mid;
+      }
+    }
+    // The profile is read from the sweep of the step found (or, when none is, of step 1).
+    if (found == 0) {
+      if (last != 1) o.k_fail = sweep(1);
     } else {
-      status = SpeedPlanStatus::clear_to_horizon;
-      long best = -1;
-      for (int j = 0; j <= J; ++j) {
-        const long n = highest_bit(K, j);
-        if (n > best) {
-          best = n;
-          ws.level[K] = j;
-          ws.cell[K] = n;
-        }
+      o.first_checked = found;
+      o.k_fail = last == found ? 0 : sweep(found);
+    }
+  }
+  choose(o);
+  return o;
+}
+
+void SpeedPlanner::Workspace::choose(Outcome& o) {
+  const int K = g.steps, J = g.top_level;
+  level.assign(static_cast<std::size_t>(K) + 1, 0);
+  cell.assign(static_cast<std::size_t>(K) + 1, 0);
+  if (o.k_fail > 0) {
+    // No profile passes the checked steps conflict-free: the latest first conflict is at k_fail.
+    // Keep the slowest, then farthest, state before it (and brake from there).
+    o.status = SpeedPlanStatus::conflict;
+    o.k_last = o.k_fail - 1;
+    for (int j = 0; j <= J && o.k_last >= 1; ++j) {
+      const long n = farthest(o.k_last, j);
+      if (n >= 0) {
+        level[o.k_last] = j;
+        cell[o.k_last] = n;
+        break;
       }
     }
-  } else {
-    // No conflict-free profile: the latest first conflict is at k_fail. Keep the slowest, then
-    // farthest, state before it and brake from there.
-    k_last = k_fail - 1;
-    if (k_last >= 1) {
-      for (int j = 0; j <= J; ++j) {
-        const long n = highest_bit(k_last, j);
-        if (n >= 0) {
-          ws.level[k_last] = j;
-          ws.cell[k_last] = n;
-          break;
-        }
+    return;
+  }
+  // The earliest arrival: at rest in one of the two end cells (a profile at rest has covered an
+  // even number of cells, so one of any two neighbours is reachable), and free there to the horizon.
+  for (int e = 0; e < 2 && o.k_arrival != 0; ++e) {
+    const long n = n_end - 1 + e;
+    if (n < 0 || n >= cells || !reachable(K, 0, n)) continue;
+    int wait_from = 1;
+    for (int k = K; k >= o.first_checked; --k) {
+      (void)free_cells(k, 0);
+      if (!end_free[k][e]) {
+        wait_from = k + 1;
+        break;
+      }
+    }
+    if (n == 0 && v0 == 0.0 && wait_from == 1) {
+      o.k_arrival = 0;  // already at rest at the end
+      cell[K] = 0;
+      continue;
+    }
+    for (int k = wait_from; k <= K && (o.k_arrival < 0 || k < o.k_arrival); ++k) {
+      if (reachable(k, 0, n)) {
+        o.k_arrival = k;
+        cell[K] = n;
+        break;
       }
     }
   }
-  for (int k = k_last; k >= 2; --k) {
-    const int j = ws.level[k];
-    const long n = ws.cell[k];
+  if (o.k_arrival >= 0) {
+    o.status = SpeedPlanStatus::reaches_end;
+    o.k_last = std::max(o.k_arrival, 1);
+    level[o.k_last] = 0;
+    cell[o.k_last] = cell[K];
+    return;
+  }
+  // The farthest state at the horizon, the slowest among equals.
+  o.status = SpeedPlanStatus::clear_to_horizon;
+  o.k_last = K;
+  long best = -1;
+  for (int j = 0; j <= J; ++j) {
+    const long n = farthest(K, j);
+    if (n > best) {
+      best = n;
+      level[K] = j;
+      cell[K] = n;
+    }
+  }
+}
+
+void SpeedPlanner::Workspace::trace_back(const Outcome& o) {
+  const int K = g.steps, J = g.top_level;
+  for (int k = o.k_last; k >= 2; --k) {
+    const int j = level[k];
+    const long n = cell[k];
     // The predecessor nearest the same level (the smoothest), among those that reach (n, j).
     bool found = false;
     for (int d = 0; d <= std::max(g.up_levels, g.down_levels) && !found; ++d) {
       for (const int i : {j + d, j - d}) {
         if (i < 0 || i > J || i - j > g.down_levels || j - i > g.up_levels) continue;
         if (reachable(k - 1, i, n - i - j)) {
-          ws.level[k - 1] = i;
-          ws.cell[k - 1] = n - i - j;
+          level[k - 1] = i;
+          cell[k - 1] = n - i - j;
           found = true;
           break;
         }
@@ -690,37 +750,42 @@ void SpeedPlanner::plan(std::span<const Vec2> path, double v0_mps, const SpeedLi
     }
     if (!found) throw std::logic_error("speed plan: a chosen state has no predecessor");
   }
-  if (k_last == 0) {
+  int from = o.k_last;
+  if (from == 0) {
     // Not even the first step is conflict-free: brake at once.
-    ws.level[1] = f.first_lo;
-    ws.cell[1] = f.first_lo;
-    k_last = 1;
+    level[1] = first_lo;
+    cell[1] = first_lo;
+    from = 1;
   }
-  for (int k = k_last + 1; k <= K; ++k) {
+  for (int k = from + 1; k <= K; ++k) {
     // After arrival the robot stays at rest; after a conflict it brakes to rest.
-    const int j = status == SpeedPlanStatus::reaches_end ? 0 : std::max(0, ws.level[k - 1] - g.down_levels);
-    ws.level[k] = j;
-    ws.cell[k] = ws.cell[k - 1] + ws.level[k - 1] + j;
+    const int j = o.status == SpeedPlanStatus::reaches_end ? 0 : std::max(0, level[k - 1] - g.down_levels);
+    level[k] = j;
+    cell[k] = cell[k - 1] + level[k - 1] + j;
   }
+}
 
-  // --- The result. ---
-  out.status = conflict_now ? SpeedPlanStatus::conflict : status;
+void SpeedPlanner::Workspace::write(const Outcome& o, SpeedPlan& out) const {
+  const int K = g.steps;
+  out.status = conflict_now ? SpeedPlanStatus::conflict : o.status;
   out.dt_s = g.dt_s;
   out.s_m.resize(static_cast<std::size_t>(K) + 1);
   out.v_mps.resize(static_cast<std::size_t>(K) + 1);
   out.s_m[0] = 0.0;
-  out.v_mps[0] = f.v0;
+  out.v_mps[0] = v0;
   for (int k = 1; k <= K; ++k) {
-    out.s_m[k] = f.offset + static_cast<double>(ws.cell[k]) * g.cell_m;
-    out.v_mps[k] = ws.level[k] * g.dv_mps;
+    out.s_m[k] = offset + static_cast<double>(cell[k]) * g.cell_m;
+    out.v_mps[k] = level[k] * g.dv_mps;
   }
   out.arrival_s.reset();
   out.conflict_s.reset();
-  if (out.status == SpeedPlanStatus::reaches_end) out.arrival_s = k_arrival * g.dt_s;
+  out.clear_from_s.reset();
+  if (o.status == SpeedPlanStatus::reaches_end) out.arrival_s = o.k_arrival * g.dt_s;
   if (conflict_now) {
     out.conflict_s = 0.0;
-  } else if (status == SpeedPlanStatus::conflict) {
-    out.conflict_s = k_fail * g.dt_s;
+    if (o.k_fail == 0) out.clear_from_s = o.first_checked * g.dt_s;
+  } else if (o.status == SpeedPlanStatus::conflict) {
+    out.conflict_s = o.k_fail * g.dt_s;
   }
   out.command_speed_mps = out.v_mps[1];
 
@@ -729,23 +794,53 @@ void SpeedPlanner::plan(std::span<const Vec2> path, double v0_mps, const SpeedLi
   TimedPath& tp = out.path;
   tp.points.clear();
   tp.times_s.clear();
-  const int k_end = status == SpeedPlanStatus::reaches_end ? k_arrival : K;
+  const int k_end = o.status == SpeedPlanStatus::reaches_end ? o.k_arrival : K;
   std::size_t hint = 0;
   std::size_t vertex = 1;  // the next path vertex not yet passed
   for (int k = 0; k <= k_end; ++k) {
-    tp.points.push_back(point_at(ws.points, ws.dist, out.s_m[k], hint));
+    tp.points.push_back(point_at(points, dist, out.s_m[k], hint));
     tp.times_s.push_back(k * g.dt_s);
     if (k == k_end) break;
-    while (vertex + 1 < ws.points.size() && ws.dist[vertex] <= out.s_m[k]) ++vertex;
-    while (vertex + 1 < ws.points.size() && ws.dist[vertex] < out.s_m[k + 1]) {
-      const double tau = time_into_step(ws.dist[vertex] - out.s_m[k], out.v_mps[k], out.v_mps[k + 1], g.dt_s);
-      tp.points.push_back(ws.points[vertex]);
+    while (vertex + 1 < points.size() && dist[vertex] <= out.s_m[k]) ++vertex;
+    while (vertex + 1 < points.size() && dist[vertex] < out.s_m[k + 1]) {
+      const double tau = time_into_step(dist[vertex] - out.s_m[k], out.v_mps[k], out.v_mps[k + 1], g.dt_s);
+      tp.points.push_back(points[vertex]);
       tp.times_s.push_back(k * g.dt_s + tau);
       ++vertex;
     }
   }
   tp.length_m = out.s_m[static_cast<std::size_t>(k_end)];
   tp.duration_s = k_end * g.dt_s;
+}
+
+SpeedPlanner::SpeedPlanner(const SpeedPlanConfig& config) : config_(config), ws_(std::make_unique<Workspace>()) {
+  validate(config_);
+}
+SpeedPlanner::~SpeedPlanner() = default;
+SpeedPlanner::SpeedPlanner(SpeedPlanner&&) noexcept = default;
+SpeedPlanner& SpeedPlanner::operator=(SpeedPlanner&&) noexcept = default;
+
+SpeedPlan plan_speed(std::span<const Vec2> path, double v0_mps, const SpeedLimits& limits,
+                     const PredictedCrowd& crowd, const SpeedPlanConfig& config) {
+  SpeedPlanner planner(config);
+  SpeedPlan out;
+  planner.plan(path, v0_mps, limits, crowd, out);
+  return out;
+}
+
+void SpeedPlanner::plan(std::span<const Vec2> path, double v0_mps, const SpeedLimits& limits,
+                        const PredictedCrowd& crowd, SpeedPlan& out) {
+  if (!ws_) throw std::logic_error("SpeedPlanner: plan() on a moved-from planner");
+  Workspace& ws = *ws_;
+  ws.g = speed_grid(limits, config_);
+  validate_input(path, v0_mps, limits, crowd, ws.g);
+  ws.config = config_;
+  ws.crowd = &crowd;
+  ws.prepare(path, v0_mps, limits);
+  ws.prepare_crowd();
+  const Workspace::Outcome outcome = ws.search();
+  ws.trace_back(outcome);
+  ws.write(outcome, out);
 }
 
 }  // namespace dynchan

@@ -116,10 +116,11 @@ struct Instance {
 /// The best objective over every sequence of speed levels on the grid, by enumeration.
 struct BruteForce {
   SpeedPlanStatus status = SpeedPlanStatus::conflict;
-  double arrival_s = 0.0;   // reaches_end
-  double final_s = 0.0;     // clear_to_horizon: the greatest distance at the horizon
-  double final_v = 0.0;     //   and the lowest speed there
-  double conflict_s = 0.0;  // conflict: the latest first conflict
+  std::optional<double> arrival_s;  // the earliest arrival, among the profiles that count
+  double final_s = 0.0;             // otherwise the greatest distance at the horizon
+  double final_v = 0.0;             //   and the lowest speed there
+  double conflict_s = 0.0;          // conflict: the latest first conflict
+  std::optional<double> clear_from_s;  // conflict at t = 0: the earliest step from which any profile is clear
 };
 
 /// Distance braking at once from level j to rest takes on the grid.
@@ -139,14 +140,15 @@ BruteForce brute_force(const Instance& in) {
   struct Leaf {
     std::vector<double> s, v;
     int first_conflict;  // K + 1: none
+    int last_conflict;   // -1: none
   };
   std::vector<Leaf> leaves;
   std::vector<double> s(K + 1, 0.0), v(K + 1, in.v0);
   std::vector<int> lv(K + 1, -1);
   const bool conflict_now = in.conflicts(0.0, 0.0);
-  std::function<void(int, int)> extend = [&](int k, int first_conflict) {
+  std::function<void(int, int, int)> extend = [&](int k, int first_conflict, int last_conflict) {
     if (k > K) {
-      leaves.push_back({s, v, first_conflict});
+      leaves.push_back({s, v, first_conflict, last_conflict});
       return;
     }
     for (int j = 0; j <= g.top_level; ++j) {
@@ -160,50 +162,58 @@ BruteForce brute_force(const Instance& in) {
       lv[k] = j;
       v[k] = vj;
       s[k] = s[k - 1] + (v[k - 1] + vj) * g.dt_s / 2.0;
-      const int fc = first_conflict <= K ? first_conflict : (in.conflicts(s[k], k * g.dt_s) ? k : K + 1);
-      extend(k + 1, fc);
+      const bool c = in.conflicts(s[k], k * g.dt_s);
+      extend(k + 1, c ? std::min(first_conflict, k) : first_conflict, c ? k : last_conflict);
     }
   };
-  extend(1, conflict_now ? 0 : K + 1);
-  // The end: the path's, or where braking at once stops when that is beyond it.
+  extend(1, conflict_now ? 0 : K + 1, conflict_now ? 0 : -1);
+  // The end: the path's, or where braking at once stops when that is beyond it; the profiles that
+  // can still stop before it.
   const double length = path_length(in.path);
+  const auto stop_at = [&](const Leaf& l) {
+    return l.s[K] + grid_stop_m(g, static_cast<int>(std::lround(l.v[K] / g.dv_mps)));
+  };
   double soonest_stop = HUGE_VAL;
-  for (const Leaf& l : leaves) {
-    soonest_stop = std::min(soonest_stop, l.s[K] + grid_stop_m(g, static_cast<int>(std::lround(l.v[K] / g.dv_mps))));
-  }
+  for (const Leaf& l : leaves) soonest_stop = std::min(soonest_stop, stop_at(l));
   const double end = std::max(length, soonest_stop);
+  std::erase_if(leaves, [&](const Leaf& l) { return stop_at(l) > end + kDistanceTol; });
   const double cell = g.dv_mps * g.dt_s / 2.0;
   BruteForce best;
-  best.status = SpeedPlanStatus::conflict;
-  best.conflict_s = -1.0;
-  double best_arrival = HUGE_VAL;
-  double best_s = -1.0, best_v = HUGE_VAL;
-  for (const Leaf& l : leaves) {
-    if (l.s[K] + grid_stop_m(g, static_cast<int>(std::lround(l.v[K] / g.dv_mps))) > end + kDistanceTol) continue;
-    if (l.first_conflict <= K) {
-      best.conflict_s = std::max(best.conflict_s, l.first_conflict * g.dt_s);
-      continue;
+  // The objective over the profiles without conflicts from step `from` on.
+  const auto best_from = [&](int from) {
+    double arrival = HUGE_VAL, best_s = -1.0, best_v = HUGE_VAL;
+    for (const Leaf& l : leaves) {
+      if (l.last_conflict >= from) continue;
+      // At rest within two cells of the end from step a on.
+      int a = K + 1;
+      while (a > 0 && l.v[a - 1] == 0.0 && end - l.s[a - 1] < 2.0 * cell - kDistanceTol) --a;
+      if (a <= K) arrival = std::min(arrival, a * g.dt_s);
+      if (l.s[K] > best_s + kDistanceTol || (l.s[K] > best_s - kDistanceTol && l.v[K] < best_v)) {
+        best_s = l.s[K];
+        best_v = l.v[K];
+      }
     }
-    // At rest within two cells of the end from step a on.
-    int a = K + 1;
-    while (a > 0 && l.v[a - 1] == 0.0 && end - l.s[a - 1] < 2.0 * cell - kDistanceTol) --a;
-    if (a <= K) best_arrival = std::min(best_arrival, a * g.dt_s);
-    if (l.s[K] > best_s + kDistanceTol || (l.s[K] > best_s - kDistanceTol && l.v[K] < best_v)) {
-      best_s = l.s[K];
-      best_v = l.v[K];
-    }
-  }
+    if (arrival < HUGE_VAL) best.arrival_s = arrival;
+    best.final_s = best_s;
+    best.final_v = best_v;
+    return best_s >= 0.0;
+  };
   if (conflict_now) {
     best.status = SpeedPlanStatus::conflict;
     best.conflict_s = 0.0;
-  } else if (best_arrival < HUGE_VAL) {
-    best.status = SpeedPlanStatus::reaches_end;
-    best.arrival_s = best_arrival;
-  } else if (best_s >= 0.0) {
-    best.status = SpeedPlanStatus::clear_to_horizon;
-    best.final_s = best_s;
-    best.final_v = best_v;
+    int escape = K + 1;
+    for (const Leaf& l : leaves) {
+      if (l.last_conflict < K) escape = std::min(escape, l.last_conflict + 1);
+    }
+    if (escape <= K && best_from(escape)) best.clear_from_s = escape * g.dt_s;
+    return best;
   }
+  if (best_from(1)) {
+    best.status = best.arrival_s ? SpeedPlanStatus::reaches_end : SpeedPlanStatus::clear_to_horizon;
+    return best;
+  }
+  best.status = SpeedPlanStatus::conflict;
+  for (const Leaf& l : leaves) best.conflict_s = std::max(best.conflict_s, l.first_conflict * g.dt_s);
   return best;
 }
 
@@ -260,25 +270,45 @@ std::optional<double> first_conflict(const Instance& in, const SpeedPlan& plan) 
   return std::nullopt;
 }
 
+/// The last grid time at which the profile conflicts, or nothing.
+std::optional<double> last_conflict(const Instance& in, const SpeedPlan& plan) {
+  for (std::size_t k = plan.s_m.size(); k-- > 0;) {
+    if (in.conflicts(plan.s_m[k], k * plan.dt_s)) return k * plan.dt_s;
+  }
+  return std::nullopt;
+}
+
 /// The plan is valid, achieves the reference's optimum, and its own conflicts agree with its status.
 void expect_optimal(const Instance& in, const SpeedPlan& plan, const BruteForce& best) {
   expect_valid_profile(in, plan);
   ASSERT_EQ(to_string(plan.status), to_string(best.status));
   const std::optional<double> fc = first_conflict(in, plan);
-  switch (best.status) {
-    case SpeedPlanStatus::reaches_end:
-      EXPECT_NEAR(*plan.arrival_s, best.arrival_s, 1e-9);
-      EXPECT_FALSE(fc.has_value());
-      break;
-    case SpeedPlanStatus::clear_to_horizon:
+  // The arrival, or the final state, of the best profile among those that count.
+  const auto expect_best_end = [&] {
+    ASSERT_EQ(plan.arrival_s.has_value(), best.arrival_s.has_value());
+    if (best.arrival_s) {
+      EXPECT_NEAR(*plan.arrival_s, *best.arrival_s, 1e-9);
+    } else {
       EXPECT_NEAR(plan.s_m.back(), best.final_s, 1e-9);
       EXPECT_NEAR(plan.v_mps.back(), best.final_v, 1e-9);
+    }
+  };
+  switch (best.status) {
+    case SpeedPlanStatus::reaches_end:
+    case SpeedPlanStatus::clear_to_horizon:
+      expect_best_end();
       EXPECT_FALSE(fc.has_value());
       break;
     case SpeedPlanStatus::conflict:
       EXPECT_NEAR(*plan.conflict_s, best.conflict_s, 1e-9);
       ASSERT_TRUE(fc.has_value());
       EXPECT_NEAR(*fc, best.conflict_s, 1e-9);
+      ASSERT_EQ(plan.clear_from_s.has_value(), best.clear_from_s.has_value());
+      if (best.clear_from_s) {
+        EXPECT_NEAR(*plan.clear_from_s, *best.clear_from_s, 1e-9);
+        EXPECT_LT(*last_conflict(in, plan), *plan.clear_from_s - 1e-9);
+        expect_best_end();
+      }
       break;
   }
 }
@@ -329,17 +359,19 @@ Instance random_instance(Random& rng) {
 }
 
 /// Compares the plan of `count` seeded random instances with a reference's optimum, stopping at the
-/// first failure (whose input the trace prints); returns how many had each optimal status.
-std::array<int, 3> compare_with_reference(Instance (*make)(Random&), BruteForce (*reference)(const Instance&),
+/// first failure (whose input the trace prints); returns how many had each optimal status, and
+/// then how many started within a clearance but could leave it.
+std::array<int, 4> compare_with_reference(Instance (*make)(Random&), BruteForce (*reference)(const Instance&),
                                           int count, std::uint64_t stride) {
   const std::uint64_t seed = testkit::test_seed();
-  std::array<int, 3> by_status{0, 0, 0};
+  std::array<int, 4> by_status{0, 0, 0, 0};
   for (int c = static_cast<int>(testkit::test_first()); c < count; ++c) {
     Random rng(seed + stride * static_cast<std::uint64_t>(c));
     const Instance in = make(rng);
     SCOPED_TRACE("case " + std::to_string(c) + " (seed " + std::to_string(seed) + ")\n" + in.describe());
     const BruteForce best = reference(in);
     ++by_status[static_cast<std::size_t>(best.status)];
+    if (best.clear_from_s) ++by_status[3];
     expect_optimal(in, in.plan(), best);
     if (::testing::Test::HasFailure()) break;
   }
@@ -348,9 +380,9 @@ std::array<int, 3> compare_with_reference(Instance (*make)(Random&), BruteForce 
 
 TEST(SpeedPlan, MatchesTheBruteForceOptimumOnSmallInstances) {
   const int count = testkit::test_count(300);
-  const std::array<int, 3> by_status = compare_with_reference(random_instance, brute_force, count, 7919u);
-  // The instances exercise every outcome.
-  for (const int n : by_status) EXPECT_GT(n, count / 20);
+  const std::array<int, 4> by_status = compare_with_reference(random_instance, brute_force, count, 7919u);
+  // The instances exercise every outcome, and robots that start within a clearance.
+  for (const int n : by_status) EXPECT_GT(n, count / 50);
 }
 
 /// The same optimum by a plain dynamic programme over every (step, level, cell) state, with the
@@ -374,33 +406,53 @@ BruteForce reference_sweep(const Instance& in) {
     if (c < 0) c = in.conflicts(off + n * cell, k * g.dt_s) ? 1 : 0;
     return c == 1;
   };
-  // reach[k][j][n]: a conflict-free profile is at cell n and level j at step k.
+  // reach[k][j][n]: a profile without conflicts at the steps from `checked` on is at cell n and
+  // level j at step k. Returns the first step at which none is left, or 0.
   std::vector<std::vector<std::vector<char>>> reach(K + 1, std::vector<std::vector<char>>(J + 1, std::vector<char>(cells, 0)));
-  int k_fail = 0;
-  for (int k = 1; k <= K && k_fail == 0; ++k) {
-    bool any = false;
-    for (int j = 0; j <= J; ++j) {
-      for (long n = 0; n < cells; ++n) {
-        bool from = false;
-        if (k == 1) {
-          from = n == j && std::find(first.begin(), first.end(), j) != first.end();
-        } else {
-          for (int i = std::max(0, j - g.up_levels); i <= std::min(J, j + g.down_levels) && !from; ++i) {
-            from = n - i - j >= 0 && reach[k - 1][i][n - i - j];
+  const auto run = [&](int checked) {
+    for (int k = 1; k <= K; ++k) {
+      bool any = false;
+      for (int j = 0; j <= J; ++j) {
+        for (long n = 0; n < cells; ++n) {
+          bool from = false;
+          if (k == 1) {
+            from = n == j && std::find(first.begin(), first.end(), j) != first.end();
+          } else {
+            for (int i = std::max(0, j - g.up_levels); i <= std::min(J, j + g.down_levels) && !from; ++i) {
+              from = n - i - j >= 0 && reach[k - 1][i][n - i - j];
+            }
           }
+          reach[k][j][n] = from && feasible(n, j) && (k < checked || !conflicts(k, n));
+          any = any || reach[k][j][n];
         }
-        if (from && feasible(n, j) && !conflicts(k, n)) reach[k][j][n] = 1, any = true;
       }
+      if (!any) return k;
     }
-    if (!any) k_fail = k;
-  }
+    return 0;
+  };
   BruteForce best;
+  int checked = 1;
+  const int k_fail = run(1);
   if (in.conflicts(0.0, 0.0)) {
     best.status = SpeedPlanStatus::conflict;
     best.conflict_s = 0.0;
-    return best;
-  }
-  if (k_fail > 0) {
+    if (k_fail > 0) {
+      // The earliest step from which a profile can be clear to the horizon, by bisection.
+      if (K < 2 || run(K) > 0) return best;
+      int lo = 2, hi = K;
+      while (lo < hi) {
+        const int mid = (lo + hi) / 2;
+        if (run(mid) == 0) {
+          hi = mid;
+        } else {
+          lo = mid + 1;
+        }
+      }
+      checked = lo;
+      run(checked);
+    }
+    best.clear_from_s = checked * g.dt_s;
+  } else if (k_fail > 0) {
     best.status = SpeedPlanStatus::conflict;
     best.conflict_s = k_fail * g.dt_s;
     return best;
@@ -409,16 +461,16 @@ BruteForce reference_sweep(const Instance& in) {
   for (long n = 0; n < cells; ++n) {
     if (!(end - (off + n * cell) < 2.0 * cell - kDistanceTol) || !feasible(n, 0) || !reach[K][0][n]) continue;
     int a = K;
-    while (a > 1 && reach[a - 1][0][n] && !conflicts(a - 1, n)) --a;
+    while (a > 1 && reach[a - 1][0][n]) --a;
     if (a == 1 && n == 0 && in.v0 == 0.0) a = 0;
     arrival = std::min(arrival, a * g.dt_s);
   }
   if (arrival < HUGE_VAL) {
-    best.status = SpeedPlanStatus::reaches_end;
+    if (!best.clear_from_s) best.status = SpeedPlanStatus::reaches_end;
     best.arrival_s = arrival;
     return best;
   }
-  best.status = SpeedPlanStatus::clear_to_horizon;
+  if (!best.clear_from_s) best.status = SpeedPlanStatus::clear_to_horizon;
   best.final_s = -1.0;
   for (long n = cells - 1; n >= 0 && best.final_s < 0.0; --n) {
     for (int j = 0; j <= J; ++j) {
@@ -466,7 +518,7 @@ Instance larger_instance(Random& rng) {
 }
 
 TEST(SpeedPlan, MatchesAPlainSweepOfEveryStateOnLargerGrids) {
-  const std::array<int, 3> by_status =
+  const std::array<int, 4> by_status =
       compare_with_reference(larger_instance, reference_sweep, testkit::test_count(40), 104729u);
   // The instances exercise conflict-free profiles and conflicts.
   EXPECT_GT(by_status[0] + by_status[1], 0);
@@ -633,6 +685,22 @@ TEST(SpeedPlan, ARobotAlreadyInsideAClearanceReportsAConflictNow) {
   EXPECT_EQ(plan.conflict_s, 0.0);
 }
 
+TEST(SpeedPlan, ARobotStartingWithinAClearanceLeavesTheConflictSoonestThenDrivesOn) {
+  // A pedestrian 1.12 m away walks off the path at 1.3 m/s. At rest the robot keeps
+  // 1.3 + 0.3 t from them once 1.6 t^2 + 1.82 t - 0.44 >= 0, i.e. from t = 0.205 s: the third step;
+  // driving on first would only bring it nearer.
+  const Instance in = straight(20.0, 0.0, walking({{0.5, 1.0}}, {{0.0, 1.3}}, 0.1, 50));
+  const SpeedPlan plan = in.plan();
+  SCOPED_TRACE(in.describe());
+  expect_valid_profile(in, plan);
+  EXPECT_EQ(plan.status, SpeedPlanStatus::conflict);
+  EXPECT_EQ(plan.conflict_s, 0.0);
+  ASSERT_TRUE(plan.clear_from_s.has_value());
+  EXPECT_NEAR(*plan.clear_from_s, 0.3, 1e-9);
+  EXPECT_LT(*last_conflict(in, plan), 0.3 - 1e-9);
+  EXPECT_GT(plan.s_m.back(), 4.0) << "then it drives on";
+}
+
 TEST(SpeedPlan, AStandingPedestrianAtTheEndIsWaitedShortOf) {
   // The robot cannot rest at the end (inside the clearance): the best is to stop short of it.
   const Instance in = straight(3.0, 0.0, walking({{3.0, 0.5}}, {{0.0, 0.0}}, 0.1, 50));
@@ -725,6 +793,55 @@ TEST(SpeedPlan, BadInputIsRejectedWithAOneLineMessage) {
   bad.crowd.dt_s = 0.0;
   EXPECT_NE(run(bad).find("dt_s"), std::string::npos);
   for (const std::string& m : {run(bad)}) EXPECT_EQ(m.find('\n'), std::string::npos);
+}
+
+/// Every number of the plan is finite and its times never go back.
+void expect_finite(const SpeedPlan& plan) {
+  for (const double v : plan.s_m) EXPECT_TRUE(std::isfinite(v));
+  for (const double v : plan.v_mps) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_TRUE(std::isfinite(plan.command_speed_mps));
+  for (const Vec2 p : plan.path.points) EXPECT_TRUE(is_finite(p));
+  for (std::size_t i = 0; i < plan.path.times_s.size(); ++i) {
+    EXPECT_TRUE(std::isfinite(plan.path.times_s[i]));
+    if (i > 0) {
+      EXPECT_GE(plan.path.times_s[i], plan.path.times_s[i - 1]);
+    }
+  }
+  EXPECT_TRUE(std::isfinite(plan.path.length_m));
+  EXPECT_TRUE(std::isfinite(plan.path.duration_s));
+}
+
+TEST(SpeedPlan, ExtremeButValidInputGivesFinitePlans) {
+  struct Case {
+    const char* what;
+    std::vector<Vec2> path;
+    double v0;
+    SpeedLimits limits;
+    SpeedPlanConfig config;
+    std::vector<Vec2> peds;
+    std::vector<Vec2> vel;
+  };
+  const double big = 1e9;
+  const std::vector<Case> cases{
+      {"coordinates at 1e9 m", {{big, big}, {-big, big}}, 1.0, {}, {}, {{big - 1.0, big}}, {{0.0, 0.0}}},
+      {"a pedestrian 1e9 m away", {{0.0, 0.0}, {5.0, 0.0}}, 0.0, {}, {}, {{big, -big}}, {{-1.0, 1.0}}},
+      {"the fastest limits over the longest horizon", {{0.0, 0.0}, {1e5, 0.0}}, 1e3, {1e3, 1e3, 1e3},
+       {1.0, 0.0, 600.0, 1.0}, {{5e4, -10.0}}, {{0.0, 1.0}}},
+      {"the slowest limits", {{0.0, 0.0}, {0.01, 0.0}}, 0.0, {1e-3, 1e-3, 1e-3}, {1.0, 0.0, 5.0, 1.0},
+       {{0.005, 2.0}}, {{0.0, -1.0}}},
+      {"a tiny path and a pedestrian on it", {{0.0, 0.0}, {1e-12, 0.0}}, 0.5, {}, {}, {{0.0, 0.5}}, {{0.0, 0.0}}},
+      {"a huge clearance", {{0.0, 0.0}, {3.0, 4.0}}, 0.3, {}, {1e3, 1e3, 5.0, 0.1}, {{100.0, 100.0}}, {{0.0, 0.0}}},
+      {"braking weaker than accelerating by far", {{0.0, 0.0}, {30.0, 0.0}}, 1.2, {1.2, 100.0, 0.5}, {},
+       {{5.0, -2.0}}, {{0.0, 1.0}}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    const SpeedGrid g = speed_grid(c.limits, c.config);
+    const PredictedCrowd crowd = walking(c.peds, c.vel, g.dt_s, g.steps);
+    const SpeedPlan plan = plan_speed(c.path, c.v0, c.limits, crowd, c.config);
+    expect_finite(plan);
+    EXPECT_EQ(plan.s_m.size(), static_cast<std::size_t>(g.steps) + 1);
+  }
 }
 
 }  // namespace
