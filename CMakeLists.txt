@@ -109,7 +109,7 @@ dynchan_add_layer(bench SOURCES src/bench/experiments.cpp src/bench/report.cpp s
 if(DYNCHAN_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   add_executable(dynchan src/cli/main.cpp src/cli/args.cpp src/cli/plan_command.cpp src/cli/sim_command.cpp src/cli/render_command.cpp
-                         src/cli/bench_command.cpp src/cli/replay_command.cpp)
+                         src/cli/bench_command.cpp src/cli/replay_command.cpp src/cli/child_process.cpp)
   target_link_libraries(dynchan PRIVATE dynchan::io dynchan::results dynchan::render dynchan::bench CLI11::CLI11)
   target_compile_definitions(dynchan PRIVATE DYNCHAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(dynchan PRIVATE -Wall -Wextra -Wpedantic)

@@ -136,6 +136,16 @@ CLI::Validator nonnegative_real() {
       "NUMBER");
 }
 
+CLI::Validator positive_real() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::optional<double> v = strict_real(text);
+        if (v && std::isfinite(*v) && *v > 0.0) return {};
+        return "expected a finite number > 0, got '" + text + "'";
+      },
+      "NUMBER");
+}
+
 std::string option_name(const CLI::Option& option) {
   if (!option.get_lnames().empty()) return "--" + option.get_lnames().front();
   if (!option.get_snames().empty()) return "-" + option.get_snames().front();

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 // `dynchan bench`: the paper's experiments (src/bench/), resumable and shardable, with aggregate
 // JSON, figures (scripts/plot_results.py) and the Markdown report. This file only wires flags.
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -10,7 +9,6 @@
 #include <sstream>
 #include <string>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "commands.hpp"
@@ -26,6 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+/// Longest the plotting script may run (s): the paper's figures take about 20 s on two cores.
+constexpr double kPlotTimeLimitS = 600.0;
 
 struct BenchOptions {
   std::string which;  // paper, comparison, observability, scaling
@@ -43,6 +44,7 @@ struct BenchOptions {
   bool no_report = false;
   std::string python = "/usr/bin/python3";
   std::string plot_script;
+  double plot_time_limit_s = kPlotTimeLimitS;
   std::vector<std::string> parts;  // merge
 };
 
@@ -71,12 +73,6 @@ std::string plot_script(const BenchOptions& o) {
   return (fs::path(DYNCHAN_SOURCE_DIR) / "scripts" / "plot_results.py").string();
 }
 
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 bool is_executable_file(const std::string& path) {
   std::error_code ec;
   return fs::is_regular_file(path, ec) && ::access(path.c_str(), X_OK) == 0;
@@ -87,7 +83,7 @@ bool is_executable_file(const std::string& path) {
 /// script that exist when they were given.
 void check_report_options(const BenchOptions& o, const CLI::App& sub) {
   if (o.no_report) {
-    for (const char* option : {"--report", "--python", "--plot-script"})
+    for (const char* option : {"--report", "--python", "--plot-script", "--plot-time-limit-s"})
       reject_if_given(sub, option, "contradicts --no-report (which writes no report and no figures)");
     return;
   }
@@ -152,19 +148,19 @@ void write_report(const BenchOptions& o, const json& manifest, const fs::path& o
       for (const char* ext : {".png", ".svg"}) fs::remove(figures / (n + ext), ec);
   };
   const std::string script = plot_script(o);
-  const std::string cmd = quote(o.python) + " " + quote(script) + " " + quote(out.string()) + " --figures " + quote(figures.string());
   if (!fs::exists(script, ec)) {
     remove_figures();
     std::fprintf(stderr, "dynchan bench: no plotting script at %s: the report has no figures\n", script.c_str());
   } else if (!is_executable_file(o.python)) {
     remove_figures();
     std::fprintf(stderr, "dynchan bench: no Python at %s (--python): the report has no figures\n", o.python.c_str());
-  } else if (const int status = std::system(cmd.c_str()); status != 0) {
-    // std::system ignores SIGINT and SIGQUIT while the script runs: a Ctrl-C that killed it is
-    // passed on to this process (which then dies of it, leaving no temporary file).
-    if (status != -1 && WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGQUIT)) std::raise(WTERMSIG(status));
+  } else if (const ChildStatus status = run_child({o.python, script, out.string(), "--figures", figures.string()},
+                                                    o.plot_time_limit_s);
+             !status.ok()) {
+    // The script runs in a process group of its own that dies with this process (killed or
+    // interrupted), so that nothing writes into the output folder after the run has ended.
     remove_figures();
-    std::fprintf(stderr, "dynchan bench: the plotting script failed (%s): the report lists the figures as missing\n", cmd.c_str());
+    throw RunError("the plotting script '" + script + "' failed (" + status.describe() + "): no report written, figures removed");
   }
   for (const std::string& n : names)
     if (fs::exists(figures / (n + ".png"), ec) && fs::exists(figures / (n + ".svg"), ec)) input.figures.push_back(n);
@@ -308,6 +304,9 @@ void add_report_options(CLI::App* sub, BenchOptions& o) {
   sub->add_flag("--no-report", o.no_report, "Write the aggregate JSON only (no figures, no report)");
   sub->add_option("--python", o.python, "Python with matplotlib for the figures")->capture_default_str();
   sub->add_option("--plot-script", o.plot_script, "Plotting script (default: the source tree's scripts/plot_results.py, or $DYNCHAN_PLOT_SCRIPT)");
+  sub->add_option("--plot-time-limit-s", o.plot_time_limit_s, "Seconds the plotting script may run before it is killed")
+      ->capture_default_str()
+      ->check(positive_real());
 }
 
 }  // namespace

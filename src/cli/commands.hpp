@@ -22,7 +22,7 @@ namespace dynchan::cli {
 
 /// Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;       ///< Success (a plan with status no_path is a success too).
-inline constexpr int kExitFailure = 1;  ///< Internal error: a bug, or out of memory.
+inline constexpr int kExitFailure = 1;  ///< A run that failed (RunError), or an internal error: a bug, out of memory.
 inline constexpr int kExitUsage = 2;    ///< Bad input: arguments, files, or their contents.
 
 /// A problem with the user's arguments or files (exit code 2). Input errors from dynchan::io and
@@ -31,6 +31,35 @@ class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// A command that ran and failed for a reason other than its input (exit code 1): a plotting
+/// script that failed, say.
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// How a child process of run_child() ended.
+struct ChildStatus {
+  static constexpr int kExecFailed = 127;  ///< The exit status of a child that could not be started.
+  bool timed_out = false;                  ///< Killed at its time limit.
+  int exit_code = 0;                       ///< Its exit status, when it exited.
+  int signal = 0;                          ///< The signal that ended it, or 0.
+  double time_limit_s = 0.0;               ///< The time limit it had (s).
+  [[nodiscard]] bool ok() const { return !timed_out && signal == 0 && exit_code == 0; }
+  /// "exit status 3", "killed by signal 9 (Killed)", "no end within its time limit of 600 s: killed".
+  [[nodiscard]] std::string describe() const;
+};
+
+/// Runs argv (argv[0] a path to an executable) as a child in a process group of its own, and waits
+/// for it at most time_limit_s seconds (then kills the group). The child dies with this process
+/// whatever kills it; what it leaves running in its group is killed when it ends. Throws
+/// std::runtime_error when it cannot be started.
+ChildStatus run_child(const std::vector<std::string>& argv, double time_limit_s);
+
+/// Kills the process group of the running child, if any. Async-signal-safe: for the handlers of
+/// SIGINT, SIGTERM and SIGHUP.
+void kill_child_group();
 
 /// A registered subcommand: its CLI11 App, and what to run when the command line chose it.
 struct Command {
@@ -63,6 +92,8 @@ CLI::Validator seed_number();
 CLI::Validator whole_number(long long lo, long long hi);
 CLI::Validator real_number();
 CLI::Validator nonnegative_real();
+/// A finite number > 0.
+CLI::Validator positive_real();
 
 /// "--name" (or "-n") of an option.
 std::string option_name(const CLI::Option& option);

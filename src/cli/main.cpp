@@ -64,9 +64,10 @@ void report(const char* kind, const std::string& message) {
   std::fflush(stderr);
 }
 
-/// SIGINT, SIGTERM, SIGHUP: remove the temporary files of outputs not yet in place, then die of
+/// SIGINT, SIGTERM, SIGHUP: kill the child process (bench's plotting script), remove the temporary files of outputs not yet in place, then die of
 /// the signal as usual (exit status 128 + signal to the shell).
 extern "C" void on_interrupt(int sig) {
+  kill_child_group();
   dynchan::io::remove_staged_files();
   std::signal(sig, SIG_DFL);
   std::raise(sig);
@@ -109,6 +110,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     report("error", error_message(e));
     return kExitUsage;
+  } catch (const RunError& e) {
+    report("error", error_message(e));
+    return kExitFailure;
   } catch (const std::invalid_argument& e) {  // dynchan::io::InputError, plan() on bad input
     report("error", error_message(e));
     return kExitUsage;

@@ -2,6 +2,8 @@
 // `dynchan bench` and `dynchan replay` from the outside: outputs, resuming, shards merged into one
 // run, and bad input.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_fixture.hpp"
@@ -120,6 +122,41 @@ TEST_F(BenchCli, ReportHasTablesClaimsAndFiguresWhenMatplotlibIsThere) {
     EXPECT_EQ(std::system(check.c_str()), 0) << "the output checker accepts a good folder";
     fs::remove(out / "scaling" / "n_10" / "dc.csv");
     EXPECT_NE(std::system(check.c_str()), 0) << "and refuses one with a missing cell";
+  }
+}
+
+TEST_F(BenchCli, ThePlottingScriptDiesWithTheBenchAndMayNeitherFailNorHangUnnoticed) {
+  const fs::path out = dir_ / "bench";
+  ASSERT_EQ(run("bench scaling --quick --planners dc --no-report --out " + shell_quote(out.string())).exit_code, 0);
+  const auto script = [&](const std::string& name, const std::string& body) {
+    write_file(dir_ / name, body);
+    return " --python /bin/sh --plot-script " + shell_quote((dir_ / name).string());
+  };
+  const std::string report = "bench report --out " + shell_quote(out.string());
+  // A failing script: exit 1, naming the script and its status; no report.
+  RunResult r = run(report + script("fail.sh", "exit 3\n"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("fail.sh' failed (exit status 3)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "results.md"));
+  // A hanging one is killed at its time limit.
+  r = run(report + script("hang.sh", "sleep 50\n") + " --plot-time-limit-s 1");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("hang.sh' failed (no end within its time limit of 1 s: killed)"), std::string::npos) << r.err;
+  // Killed or terminated while the script runs, the bench takes the script with it: nothing is
+  // written into the output folder afterwards.
+  const std::string late = script("late.sh", "touch \"$1/started\"; sleep 2; touch \"$1/late\"\n");
+  for (const int sig : {SIGKILL, SIGTERM}) {
+    fs::remove(out / "started");
+    const fs::path pid_file = dir_ / "pid";
+    const std::string cmd = "( exec " + shell_quote(exe_) + " " + report + late + " ) >/dev/null 2>&1 & echo $! > " +
+                            shell_quote(pid_file.string());
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    for (int i = 0; i < 500 && !fs::exists(out / "started"); ++i) ::usleep(20000);
+    ASSERT_TRUE(fs::exists(out / "started")) << "the plotting script never started";
+    const pid_t pid = std::stoi(read_file(pid_file));
+    ASSERT_EQ(::kill(pid, sig), 0);
+    ::sleep(3);
+    EXPECT_FALSE(fs::exists(out / "late")) << "the plotting script outlived the bench killed by signal " << sig;
   }
 }
 
