@@ -63,7 +63,12 @@ endfunction()
 
 dynchan_add_layer(triangulation SOURCES src/triangulation/triangulation.cpp PRIVATE_DEPS CGAL::CGAL)
 dynchan_add_layer(gates SOURCES src/gates/gates.cpp)
-dynchan_add_layer(funnel SOURCES src/funnel/funnel.cpp)
+# The funnel by stage: tangents.hpp (tangents of unequal circles), funnel_chain (the funnel proper),
+# circle_grid and tightener, consistency (make_circles_consistent), path_assembly (funnel_path),
+# path_checks, sampling.
+dynchan_add_layer(funnel SOURCES src/funnel/funnel_chain.cpp src/funnel/circle_grid.cpp src/funnel/tightener.cpp
+                                 src/funnel/consistency.cpp src/funnel/path_assembly.cpp src/funnel/path_checks.cpp
+                                 src/funnel/sampling.cpp)
 dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_astar.cpp src/search/speed_plan.cpp
                   DEPS dynchan::triangulation dynchan::gates)
 dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/path_timing.cpp src/planner/plan.cpp

@@ -121,8 +121,8 @@ TEST(PlanProperties, PathsRunStartToGoalThroughTheGatesInOrderAndKeepTheirCircle
 // circle the start or the goal is on, a pinch left backwards, a goal reached with a gate end
 // unpassed, a tightener cycling between two neighbours of a big circle; seeds 241, 242, 259 and
 // 302 are planned again through a waypoint in the gate the funnel missed. The funnel tests keep the
-// circles and gates of most (tests/funnel/test_funnel.cpp), which stay regressions if the search
-// comes to choose other channels for these crowds. Seed 3 case 17417 and seed 203 case 3705 broke
+// circles and gates of most (tests/funnel/test_funnel_regressions.cpp), which stay regressions if
+// the search comes to choose other channels for these crowds. Seed 3 case 17417 and seed 203 case 3705 broke
 // only under a first version of one of those fixes (the goal taken for a portal end).
 TEST(PlanProperties, KeepTheirPropertiesOnCrowdsThatOnceBrokeThem) {
   const std::vector<std::pair<std::uint64_t, std::vector<int>>> known{
@@ -156,7 +156,7 @@ TEST(PlanProperties, KeepTheirPropertiesOnCrowdsThatOnceBrokeThem) {
 // Cases of the first test above that failed at DYNCHAN_TEST_COUNT=20000 where the channel winds
 // round a circle: seed 99 case 9287 (a right gate end passed on its left on the way to the fan
 // round its neighbour) and seed 1 case 19852 (the start on the circle the gates fan round by
-// more than half a turn). tests/funnel/test_funnel.cpp keeps their circles and gates.
+// more than half a turn). tests/funnel/test_funnel_regressions.cpp keeps their circles and gates.
 TEST(PlanProperties, KeepTheirPropertiesWhereTheChannelWindsRoundACircle) {
   int planned = 0;
   check_plan_properties(99, 9287, planned);
