@@ -193,28 +193,72 @@ def check_classes(cell_id, summary, rows):
     return problems
 
 
+def fnv1a64(data):
+    """The FNV-1a 64-bit hash of bytes as 16 hex digits, as dynchan bench records it (csv_file)."""
+    h = 0xcbf29ce484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+    return "%016x" % h
+
+
+def read_json(path, problems):
+    """The JSON document in path, or None with the problem (naming the file) added."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        problems.append("%s: not a JSON file this version writes (%s)" % (path, e))
+        return None
+
+
+def read_csv(path, problems):
+    """The CSV rows in path as dicts, or None with the problem (naming the file) added."""
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            return list(csv.DictReader(f))
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        problems.append("%s: not a CSV file this version writes (%s)" % (path, e))
+        return None
+
+
 def check(out_dir):
-    """Every cell of the manifest has a CSV and a summary; every aggregate is complete and sane."""
+    """Every cell of the manifest has a CSV and a summary; every aggregate is complete and sane.
+    Every bad file is reported by name; none stops the check."""
     problems = []
     manifest_path = os.path.join(out_dir, "manifest.json")
     if not os.path.exists(manifest_path):
         print("check: no %s" % manifest_path)
         return 1
-    with open(manifest_path) as f:
-        manifest = json.load(f)
+    manifest = read_json(manifest_path, problems)
+    if not isinstance(manifest, dict) or not isinstance(manifest.get("cells"), list) or "config" not in manifest:
+        problems.append("%s: not a bench manifest" % manifest_path)
+        for p in dict.fromkeys(problems):
+            print("check: " + p)
+        return 1
     for c in manifest["cells"]:
         base = os.path.join(out_dir, c["experiment"], c["group"], c["planner"])
         if not os.path.exists(base + ".csv") or not os.path.exists(base + ".json"):
             problems.append("%s: missing files" % c["id"])
             continue
-        with open(base + ".json") as f:
-            s = json.load(f)
+        s = read_json(base + ".json", problems)
+        if not isinstance(s, dict):
+            if s is not None:
+                problems.append("%s.json: not a cell summary" % base)
+            continue
         if s.get("cell_params") != c["params"]:
             problems.append("%s: summary made with other parameters" % c["id"])
         if "provenance" not in s or "seed" not in s:
             problems.append("%s: no provenance or seed" % c["id"])
-        with open(base + ".csv", newline="") as f:
-            rows = list(csv.DictReader(f))
+        with open(base + ".csv", "rb") as f:
+            data = f.read()
+        record = s.get("csv_file") if isinstance(s.get("csv_file"), dict) else {}
+        if record.get("bytes") != len(data) or record.get("fnv1a64") != fnv1a64(data):
+            problems.append("%s.csv: not the CSV its summary records (%d bytes, hash %s; summary: %s bytes, hash %s)" %
+                            (base, len(data), fnv1a64(data), record.get("bytes"), record.get("fnv1a64")))
+            continue
+        rows = read_csv(base + ".csv", problems)
+        if rows is None:
+            continue
         columns = SCALING_COLUMNS if c["experiment"] == "scaling" else TRIAL_COLUMNS
         if not rows:
             problems.append("%s: empty CSV" % c["id"])
@@ -237,9 +281,13 @@ def check(out_dir):
             problems.extend(check_classes(c["id"], s, rows))
     experiments = [e for e in EXPERIMENTS if e in manifest["config"]]
     for e in experiments:
-        agg = load(out_dir, e)
+        path = os.path.join(out_dir, e + ".json")
+        agg = read_json(path, problems) if os.path.exists(path) else None
         if agg is None:
-            problems.append("%s.json missing" % e)
+            if not os.path.exists(path):
+                problems.append("%s.json missing" % e)
+        elif not isinstance(agg, dict) or not isinstance(agg.get("cells"), list):
+            problems.append("%s: not an aggregate" % path)
         elif not agg.get("complete") or agg.get("missing"):
             problems.append("%s.json incomplete: %s" % (e, agg.get("missing")))
         elif len(agg["cells"]) != sum(1 for c in manifest["cells"] if c["experiment"] == e):

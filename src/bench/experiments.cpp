@@ -163,7 +163,7 @@ Stats stats_of(std::vector<double> v) {
   return s;
 }
 
-json run_scaling_cell(const BenchConfig& config, const Cell& cell, int n, const fs::path& out) {
+json run_scaling_cell(const BenchConfig& config, const Cell& cell, int n, std::string& csv_text) {
   const ScalingConfig& c = config.scaling_config;
   std::ostringstream csv;
   csv << "n,scene,repeat,peds,ok,status,decide_time_us\n";
@@ -213,7 +213,7 @@ json run_scaling_cell(const BenchConfig& config, const Cell& cell, int n, const 
                  {"density_per_m2", c.density_per_m2}, {"scenes", c.scenes}, {"repeats", c.repeats}};
   j["seed"] = c.seed;
   j["provenance"] = io::provenance();
-  write_text(out / cell.csv_path(), csv.str());
+  csv_text = csv.str();
   return j;
 }
 
@@ -384,6 +384,19 @@ json cell_params(const BenchConfig& b, const Cell& cell) {
   return j;
 }
 
+std::string fnv1a64_hex(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // the FNV-1a 64-bit offset basis and prime
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+json csv_record(std::string_view csv_text) { return {{"bytes", csv_text.size()}, {"fnv1a64", fnv1a64_hex(csv_text)}}; }
+
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read '" + path.string() + "'");
@@ -414,8 +427,17 @@ json read_summary(const fs::path& path) {
 
 bool complete_with(const json& summary, const json& params, const fs::path& csv) {
   std::error_code ec;
-  return summary.is_object() && summary.contains("cell_params") && summary["cell_params"] == params &&
-         fs::is_regular_file(csv, ec);
+  if (!summary.is_object() || !summary.contains("cell_params") || summary["cell_params"] != params ||
+      !summary.contains("csv_file") || !fs::is_regular_file(csv, ec))
+    return false;
+  // The CSV must be the one the summary was written with: not truncated, edited or replaced.
+  const auto size = fs::file_size(csv, ec);
+  if (ec || summary["csv_file"].value("bytes", json()) != size) return false;
+  try {
+    return csv_record(read_text(csv)) == summary["csv_file"];
+  } catch (const std::runtime_error&) {
+    return false;
+  }
 }
 
 }  // namespace
@@ -429,8 +451,9 @@ double run_cell(const BenchConfig& b, const Cell& cell, const fs::path& out, int
   const auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const ParsedGroup g = parse_group(b, cell);
   json summary;
+  std::string csv_text;
   if (cell.experiment == "scaling") {
-    summary = run_scaling_cell(b, cell, g.size, out);
+    summary = run_scaling_cell(b, cell, g.size, csv_text);
   } else {
     std::vector<sim::TrialSpec> specs;
     sim::CrowdFactory crowds;
@@ -462,8 +485,10 @@ double run_cell(const BenchConfig& b, const Cell& cell, const fs::path& out, int
     summary["protocol_trials"] = protocol_trials;
     if (cell.experiment == "observability") summary["range_m"] = number_or_null(g.range_m);
     summary["plan_time_by_peds"] = plan_time_by_peds(results);
-    write_text(out / cell.csv_path(), io::trials_csv(results));
+    csv_text = io::trials_csv(results);
   }
+  write_text(out / cell.csv_path(), csv_text);
+  summary["csv_file"] = csv_record(csv_text);
   summary["cell_params"] = cell_params(b, cell);
   summary["wall_time_s"] = wall();
   write_text(out / cell.summary_path(), summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");  // last: marks the cell complete
@@ -502,6 +527,7 @@ json aggregate(const json& manifest, const std::string& experiment, const fs::pa
     if (s.contains("provenance")) s["machine"] = s["provenance"]["machine"];
     s.erase("params");
     s.erase("cell_params");
+    s.erase("csv_file");
     s.erase("provenance");
     cells.push_back(s);
   }
@@ -568,7 +594,7 @@ json without_timing(const json& j) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& k = it.key();
     if (k.rfind("plan_time", 0) == 0 || k.rfind("decide_time", 0) == 0 || k == "wall_time_s" || k == "rate_hz" ||
-        k == "provenance" || k == "machine" || k == "command")
+        k == "provenance" || k == "machine" || k == "command" || k == "csv_file")
       continue;
     out[k] = without_timing(it.value());
   }

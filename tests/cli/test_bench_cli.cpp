@@ -160,6 +160,42 @@ TEST_F(BenchCli, ThePlottingScriptDiesWithTheBenchAndMayNeitherFailNorHangUnnoti
   }
 }
 
+TEST(BenchChecksum, IsFnv1a64AsTheCheckScriptComputesIt) {
+  EXPECT_EQ(bench::fnv1a64_hex(""), "cbf29ce484222325");
+  EXPECT_EQ(bench::fnv1a64_hex("a"), "af63dc4c8601ec8c");
+  EXPECT_EQ(bench::csv_record("a"), (json{{"bytes", 1}, {"fnv1a64", "af63dc4c8601ec8c"}}));
+}
+
+TEST_F(BenchCli, ACellWhoseFilesDoNotMatchItsSummaryIsRunAgainAndTheCheckNamesEveryBadFile) {
+  const fs::path out = dir_ / "bench";
+  const std::string bench = "bench scaling --quick --planners dc --no-report --out " + shell_quote(out.string());
+  ASSERT_EQ(run(bench).exit_code, 0);
+  const std::string check = "/usr/bin/python3 " + shell_quote(source_dir_ + "/scripts/plot_results.py") + " " +
+                            shell_quote(out.string()) + " --check > " + shell_quote((dir_ / "check.txt").string()) + " 2>&1";
+  ASSERT_EQ(std::system(check.c_str()), 0) << read_file(dir_ / "check.txt");
+  std::vector<fs::path> csvs;
+  for (const fs::path& f : files_under(out))
+    if (f.extension() == ".csv") csvs.push_back(out / f);
+  ASSERT_GE(csvs.size(), 3u);
+  const std::string whole = read_file(csvs[0]);
+  write_file(csvs[0], whole.substr(0, whole.size() / 2));                // truncated
+  write_file(csvs[1], "n,scene\n\xff\xfe not, a, cell\n");              // garbage
+  fs::path summary2 = csvs[2];
+  write_file(summary2.replace_extension(".json"), "{\"cell_params\": ");  // a summary cut short
+  EXPECT_NE(std::system(check.c_str()), 0);
+  const std::string report = read_file(dir_ / "check.txt");
+  EXPECT_EQ(report.find("Traceback"), std::string::npos) << report;
+  for (const fs::path& bad : {csvs[0], csvs[1], summary2}) EXPECT_NE(report.find(bad.string()), std::string::npos) << bad << "\n" << report;
+  // The rerun redoes exactly those three cells, and the folder checks out again.
+  const RunResult r = run(bench);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::size_t skipped = 0, pos = 0;
+  while ((pos = r.err.find("complete, skipped", pos)) != std::string::npos) ++skipped, ++pos;
+  EXPECT_EQ(skipped, csvs.size() - 3) << r.err;
+  EXPECT_EQ(read_file(csvs[0]).substr(0, 40), whole.substr(0, 40));
+  EXPECT_EQ(std::system(check.c_str()), 0) << read_file(dir_ / "check.txt");
+}
+
 TEST_F(CliTest, BenchRejectsBadArgumentsWithExitCodeTwo) {
   const std::string out = " --out " + shell_quote((dir_ / "o").string());
   for (const std::string args : {"bench scaling --shard 3/2", "bench scaling --shard x", "bench scaling --planners nope",

@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -99,7 +100,8 @@ std::vector<Cell> shard_cells(const std::vector<Cell>& cells, int k, int n);
 /// build (version and git commit; uncommitted changes are not seen: use a fresh --out after editing).
 nlohmann::json cell_params(const BenchConfig& config, const Cell& cell);
 
-/// True when out/<cell>.json exists, parses, and was made with exactly cell_params().
+/// True when out/<cell>.json exists, parses, was made with exactly cell_params(), and the cell's CSV
+/// is the one it records (csv_record(): size and checksum).
 bool cell_complete(const BenchConfig& config, const Cell& cell, const fs::path& out);
 
 /// Progress of the trials of one cell: (done, total).
@@ -133,9 +135,16 @@ nlohmann::json read_manifest(const fs::path& dir);
 /// aggregates, and returns the manifest. Throws std::runtime_error naming a disagreement.
 nlohmann::json merge(const std::vector<fs::path>& parts, const fs::path& out);
 
-/// `j` without its timing fields (plan_time_*, decide_time_*, wall_time_s, rate_hz, provenance),
+/// `j` without its timing fields (plan_time_*, decide_time_*, wall_time_s, rate_hz, provenance, and
+/// csv_file, the checksum of a CSV that holds timings),
 /// recursively: what must agree between two runs of one configuration.
 nlohmann::json without_timing(const nlohmann::json& j);
+
+/// The FNV-1a 64-bit hash of `text` as 16 hex digits (scripts/plot_results.py computes the same).
+std::string fnv1a64_hex(std::string_view text);
+/// What a cell's summary records of its CSV ("csv_file"): {"bytes": size, "fnv1a64": hash}. A cell
+/// is complete only when its CSV still matches it, so a truncated or replaced CSV is run again.
+nlohmann::json csv_record(std::string_view csv_text);
 
 /// A CSV without its timing columns (those whose names start with plan_time or decide_time).
 std::string csv_without_timing(const std::string& csv);
