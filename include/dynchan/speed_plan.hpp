@@ -129,7 +129,8 @@ struct SpeedPlan {
 /// profile conflicts then: the one returned is conflict-free from the earliest step that any can be
 /// (clear_from_s), and the best by the objective from there. Exact on the grid (SpeedGrid).
 /// Throws std::invalid_argument for an empty path, non-finite or huge (> 1e9) numbers, v0 outside
-/// [0, v_max], a malformed crowd or one whose prediction ends before the horizon, or an invalid config.
+/// [0, v_max] (beyond a relative rounding of 1e-9, taken as v_max), a malformed crowd or one whose
+/// prediction ends before the horizon, or an invalid config.
 SpeedPlan plan_speed(std::span<const Vec2> path, double v0_mps, const SpeedLimits& limits,
                      const PredictedCrowd& crowd, const SpeedPlanConfig& config = {});
 

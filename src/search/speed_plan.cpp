@@ -209,7 +209,7 @@ void validate_input(std::span<const Vec2> path, double v0, const SpeedLimits& li
       throw std::invalid_argument("speed plan: path point " + std::to_string(i) + " is not finite or beyond 1e9 m");
     }
   }
-  if (!std::isfinite(v0) || v0 < 0.0 || v0 > limits.v_max_mps) {
+  if (!std::isfinite(v0) || v0 < 0.0 || v0 > limits.v_max_mps * (1.0 + kLevelSlack)) {
     throw std::invalid_argument("speed plan: v0 = " + number(v0) + " m/s is outside [0, v_max_mps = " +
                                 number(limits.v_max_mps) + "]");
   }
@@ -836,7 +836,7 @@ void SpeedPlanner::plan(std::span<const Vec2> path, double v0_mps, const SpeedLi
   validate_input(path, v0_mps, limits, crowd, ws.g);
   ws.config = config_;
   ws.crowd = &crowd;
-  ws.prepare(path, v0_mps, limits);
+  ws.prepare(path, std::min(v0_mps, limits.v_max_mps), limits);  // a rounding above v_max is v_max
   ws.prepare_crowd();
   const Workspace::Outcome outcome = ws.search();
   ws.trace_back(outcome);

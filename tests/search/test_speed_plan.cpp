@@ -740,6 +740,16 @@ std::string thrown_by(const std::function<void()>& f) {
   return "(nothing thrown)";
 }
 
+TEST(SpeedPlan, AMovedFromPlannerRefusesToPlan) {
+  SpeedPlanner a;
+  SpeedPlanner b(std::move(a));
+  const Instance in = straight(3.0, 0.0, walking({}, {}, 0.1, 0));
+  SpeedPlan out;
+  EXPECT_THROW(a.plan(in.path, in.v0, in.limits, in.crowd, out), std::logic_error);  // NOLINT(bugprone-use-after-move)
+  b.plan(in.path, in.v0, in.limits, in.crowd, out);
+  EXPECT_EQ(out.status, SpeedPlanStatus::reaches_end);
+}
+
 TEST(SpeedPlan, BadConfigsAreRejectedNamingTheField) {
   const auto with = [](auto edit) {
     SpeedPlanConfig c;
@@ -781,6 +791,9 @@ TEST(SpeedPlan, BadInputIsRejectedWithAOneLineMessage) {
   EXPECT_NE(run(bad).find("v0"), std::string::npos);
   bad.v0 = 1.3;
   EXPECT_NE(run(bad).find("v0"), std::string::npos);
+  bad.v0 = 1.2 * (1.0 + 1e-12);  // a rounding above v_max is v_max
+  EXPECT_EQ(run(bad), "(nothing thrown)");
+  EXPECT_EQ(bad.plan().v_mps[0], 1.2);
   bad = ok;
   bad.crowd.positions.pop_back();
   EXPECT_NE(run(bad).find("positions"), std::string::npos);
