@@ -5,11 +5,12 @@ project(dynchan VERSION 0.1.0 LANGUAGES CXX
 
 option(DYNCHAN_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(DYNCHAN_BUILD_BENCHMARKS "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
-option(DYNCHAN_BUILD_CLI "Build the dynchan command-line tool" ON)
+option(DYNCHAN_BUILD_CLI "Build the dynchan command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(DYNCHAN_INSTALL "Install the libraries, headers, CMake package and the CLI" ${PROJECT_IS_TOP_LEVEL})
 option(DYNCHAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DYNCHAN_BUILD_FUZZERS "Build the libFuzzer targets under fuzz/ (clang; instruments every library)" OFF)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_STANDARD 20)
@@ -47,6 +48,8 @@ function(dynchan_add_layer name)
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:include>)
   target_compile_options(dynchan_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  # The headers are C++20: whoever links a layer compiles as C++20 too (a parent project, an installed copy).
+  target_compile_features(dynchan_${name} PUBLIC cxx_std_20)
   # No code reads errno after a math function, so sqrt() need not keep its errno path: one
   # instruction instead of a test and a call, the same correctly rounded results (2-3% fewer
   # instructions per plan(), docs/performance.md).
@@ -133,6 +136,9 @@ if(DYNCHAN_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
+# Installed only when asked (by default at top level): a parent project that adds this one as a
+# subdirectory installs what it chooses.
+if(DYNCHAN_INSTALL)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/dynchan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -150,4 +156,5 @@ install(FILES ${PROJECT_BINARY_DIR}/dynchanConfig.cmake ${PROJECT_BINARY_DIR}/dy
         DESTINATION ${DYNCHAN_CMAKE_DIR})
 if(DYNCHAN_BUILD_CLI)
   install(TARGETS dynchan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 endif()

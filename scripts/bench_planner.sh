@@ -6,7 +6,7 @@
 #   MALLOC_MMAP_MAX_=0), as real-time robot processes configure their allocator (mallopt).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --preset release >/dev/null
 cmake --build build -j"$(nproc)" --target bench_plan >/dev/null
 out=$(mktemp)
 if [ "${1:-}" = "--realtime-malloc" ]; then

@@ -17,9 +17,7 @@ if ! echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { r
   exit 1
 fi
 
-cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DDYNCHAN_BUILD_FUZZERS=ON -DDYNCHAN_BUILD_TESTS=OFF -DDYNCHAN_BUILD_BENCHMARKS=OFF \
-      -DDYNCHAN_BUILD_CLI=OFF >/dev/null
+cmake --preset fuzz >/dev/null
 cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]}"
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}"

@@ -21,9 +21,8 @@ for t in "${targets[@]}"; do
 done
 command -v gcov >/dev/null || { echo "fuzz_line_coverage: gcov is not installed (package gcc)" >&2; exit 1; }
 
-# -O1: lines stay where the source has them, and the replays do not take minutes.
-cmake -S . -B build-cov -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
-      -DCMAKE_CXX_FLAGS=--coverage -DCMAKE_EXE_LINKER_FLAGS=--coverage -DDYNCHAN_BUILD_BENCHMARKS=OFF >/dev/null
+# The coverage preset builds at -O1: lines stay where the source has them, and the replays do not take minutes.
+cmake --preset coverage >/dev/null
 cmake --build build-cov -j"$(nproc)" --target "${targets[@]/#/replay_}" >/dev/null
 find build-cov -name '*.gcda' -delete  # counts from this run only
 for t in "${targets[@]}"; do

@@ -7,8 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export DYNCHAN_DATA="${DYNCHAN_DATA:-$(cd .. && pwd)/shared/datasets}"
-cmake -S . -B build-asan -DDYNCHAN_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DDYNCHAN_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --preset asan >/dev/null
 cmake --build build-asan -j"$(nproc)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:abort_on_error=1:print_stacktrace=1}"

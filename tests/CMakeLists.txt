@@ -10,6 +10,10 @@ target_link_libraries(dynchan_testkit PUBLIC dynchan::core dynchan::sim GTest::g
 # whose path they get in DYNCHAN_EXE; every test gets DYNCHAN_SOURCE_DIR.
 function(dynchan_add_test name)
   cmake_parse_arguments(ARG "USES_CLI" "" "SOURCES;DEPS" ${ARGN})
+  if(ARG_USES_CLI AND NOT TARGET dynchan)
+    message(STATUS "dynchan: ${name} runs the CLI, which is not built (DYNCHAN_BUILD_CLI=OFF): skipped")
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE dynchan_testkit GTest::gtest_main ${ARG_DEPS})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
@@ -49,7 +53,7 @@ dynchan_add_test(test_replay_browser SOURCES replay/test_replay_browser.cpp USES
 
 # The installed package: find_package(dynchan) from a project outside the tree (README, "Library").
 # Not in a sanitized build, whose libraries only link into sanitized programs.
-if(NOT DYNCHAN_SANITIZE)
+if(NOT DYNCHAN_SANITIZE AND DYNCHAN_INSTALL)
   add_test(NAME InstalledPackage.BuildsAndRunsAConsumer
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DWORK_DIR=${PROJECT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
@@ -64,14 +68,24 @@ add_test(NAME Scripts.FuzzTimelineReadsALibFuzzerLog
 # so that every input stays a regression test in every build, the sanitized one included
 # (docs/robustness.md). fuzz_plan_binary reads its bytes with clang's header-only
 # FuzzedDataProvider.h (package clang, installed by scripts/setup.sh): only that header is put on
-# the include path, not clang's directory of compiler headers.
-file(GLOB dynchan_fdp_headers /usr/lib/llvm-*/lib/clang/*/include/fuzzer/FuzzedDataProvider.h)
-if(NOT dynchan_fdp_headers)
-  message(FATAL_ERROR "FuzzedDataProvider.h not found under /usr/lib/llvm-*: install clang (scripts/setup.sh)")
+# the include path, not clang's directory of compiler headers. Without it (or with
+# -DDYNCHAN_FUZZED_DATA_PROVIDER=none) that one replay is not built; the others are.
+if(NOT DEFINED DYNCHAN_FUZZED_DATA_PROVIDER)
+  file(GLOB dynchan_fdp_headers /usr/lib/llvm-*/lib/clang/*/include/fuzzer/FuzzedDataProvider.h)
+  if(dynchan_fdp_headers)
+    list(GET dynchan_fdp_headers -1 dynchan_fdp)
+    set(DYNCHAN_FUZZED_DATA_PROVIDER ${dynchan_fdp} CACHE FILEPATH "clang's FuzzedDataProvider.h, for the fuzz_plan_binary replay")
+  endif()
 endif()
-list(GET dynchan_fdp_headers -1 dynchan_fdp)
-configure_file(${dynchan_fdp} ${CMAKE_CURRENT_BINARY_DIR}/fdp/fuzzer/FuzzedDataProvider.h COPYONLY)
-foreach(name IN LISTS DYNCHAN_FUZZERS)
+set(dynchan_replayed ${DYNCHAN_FUZZERS})
+if(DYNCHAN_FUZZED_DATA_PROVIDER AND EXISTS "${DYNCHAN_FUZZED_DATA_PROVIDER}")
+  configure_file(${DYNCHAN_FUZZED_DATA_PROVIDER} ${CMAKE_CURRENT_BINARY_DIR}/fdp/fuzzer/FuzzedDataProvider.h COPYONLY)
+else()
+  message(STATUS "dynchan: clang's FuzzedDataProvider.h not found (install clang: scripts/setup.sh): "
+                 "FuzzCorpus.fuzz_plan_binary is not built")
+  list(REMOVE_ITEM dynchan_replayed fuzz_plan_binary)
+endif()
+foreach(name IN LISTS dynchan_replayed)
   set(replay replay_${name})
   add_executable(${replay} ${PROJECT_SOURCE_DIR}/fuzz/${name}.cpp ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
   target_include_directories(${replay} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

@@ -1,0 +1,17 @@
+# A project that adds dynchan as a subdirectory (CI, .ci/run): dynchan's targets are there by their
+# dynchan:: names, and nothing of dynchan's own tooling is made (no CLI, tests, benchmarks, install).
+cmake_minimum_required(VERSION 3.25)
+project(dynchan_parent LANGUAGES CXX)
+set(DYNCHAN_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../.." CACHE PATH "The dynchan source tree")
+add_subdirectory(${DYNCHAN_SOURCE_DIR} dynchan)
+foreach(target IN ITEMS dynchan test_gates bench_plan)
+  if(TARGET ${target})
+    message(FATAL_ERROR "dynchan as a subproject made its own target '${target}'")
+  endif()
+endforeach()
+get_directory_property(dynchan_tests DIRECTORY ${DYNCHAN_SOURCE_DIR} TESTS)
+if(dynchan_tests)
+  message(FATAL_ERROR "dynchan as a subproject registered tests: ${dynchan_tests}")
+endif()
+add_executable(parent main.cpp)
+target_link_libraries(parent PRIVATE dynchan::gates)
