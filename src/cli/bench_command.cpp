@@ -41,6 +41,7 @@ struct BenchOptions {
   int start_stride = 0;
   int obs_trials = 0;
   std::uint64_t seed = 1;
+  std::string prediction = "cv";
   bool no_report = false;
   std::string python = "/usr/bin/python3";
   std::string plot_script;
@@ -185,6 +186,7 @@ bench::BenchConfig make_config(const BenchOptions& o) {
   }
   if (o.start_stride != 0) c.comparison_config.start_stride = o.start_stride;  // 0: not given (the validator refuses 0)
   if (o.obs_trials != 0) c.observability_config.trials = o.obs_trials;
+  c.sim.prediction = parse_prediction_option(o.prediction);
   const std::vector<std::string> planners = planner_list(o);
   if (!planners.empty()) {
     if (o.which == "paper" || o.which == "comparison") c.comparison_config.planners = planners;
@@ -216,6 +218,7 @@ std::string command_line(const BenchOptions& o) {
   const std::vector<std::string> planners = planner_list(o);
   for (std::size_t i = 0; i < planners.size(); ++i) c += (i == 0 ? " --planners " : ",") + planners[i];
   if (o.seed != 1) c += " --seed " + std::to_string(o.seed);
+  if (o.prediction != "cv") c += " --prediction " + o.prediction;
   c += " --jobs " + std::to_string(o.jobs);
   if (!o.shard.empty()) c += " --shard " + o.shard;
   if (!o.report.empty()) c += " --report " + o.report;
@@ -347,6 +350,12 @@ Command add_bench_command(CLI::App& app) {
           ->check(whole_number(1, static_cast<long long>(sim::kMaxScheduleTrials)));
     }
     sub->add_option("--seed", o->seed, "Seed of every experiment")->capture_default_str()->check(seed_number());
+    if (comparison || observability) {
+      sub->add_option("--prediction", o->prediction,
+                      "What the planners are told of the pedestrians' future: cv (constant velocity) or truth (the "
+                      "replay's own, for analysis only)")
+          ->capture_default_str();
+    }
     add_report_options(sub, *o);
     runs.push_back(sub);
   }

@@ -187,6 +187,9 @@ DatasetFormat parse_format(const std::string& name);
 /// Planner parameter overrides given as NAME=VALUE (each name once).
 std::vector<std::pair<std::string, double>> parse_params(const std::vector<std::string>& items);
 
+/// --prediction cv|truth; UsageError naming the option and the choices otherwise.
+sim::Prediction parse_prediction_option(const std::string& text);
+
 /// The first `max_trials` trials of the paper schedule of `crowd`; UsageError naming the crowd when
 /// the interval is bad or the schedule too large (sim::kMaxScheduleTrials).
 std::vector<sim::TrialSpec> paper_trials(const sim::CrowdSource& crowd, double interval_s, std::uint64_t seed,

@@ -65,6 +65,14 @@ std::vector<sim::NamedParam> parse_params(const std::vector<std::string>& items)
   return out;
 }
 
+sim::Prediction parse_prediction_option(const std::string& text) {
+  try {
+    return sim::parse_prediction(text);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--prediction: ") + e.what());
+  }
+}
+
 void add_data_options(CLI::App* sub, DataOptions& o) {
   sub->add_option("--data", o.data, "Data set: a folder, a file, or a name under --data-dir");
   sub->add_option("--data-dir", o.data_dir, "Folder holding the data sets (default: $DYNCHAN_DATA)");
@@ -141,6 +149,7 @@ struct SimOptions {
   double control_hz = 10.0;
   bool synthetic = false;
   std::uint64_t seed = 1;
+  std::string prediction = "cv";
   int jobs = 1;
   std::string out;
   std::string summary;
@@ -178,6 +187,7 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
   sim::SimConfig config;
   config.control_hz = o.control_hz;
   if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
+  config.prediction = parse_prediction_option(o.prediction);
   sim::validate(config);
   const auto probe = sim::make_planner(o.planner, params);  // validates name and parameters
 
@@ -254,6 +264,10 @@ Command add_sim_command(CLI::App& app) {
   sub->add_option("--control-hz", o->control_hz, "Control and replanning rate")->capture_default_str()->check(real_number());
   sub->add_flag("--synthetic", o->synthetic, "Use the synthetic crowd of the observability experiment");
   sub->add_option("--seed", o->seed, "Seed")->capture_default_str()->check(seed_number());
+  sub->add_option("--prediction", o->prediction,
+                  "What the planner is told of the pedestrians' future: cv (constant velocity) or truth (the replay's "
+                  "own, for analysis only)")
+      ->capture_default_str();
   sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")
       ->capture_default_str()
       ->check(whole_number(1, 256));

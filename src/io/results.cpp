@@ -97,6 +97,7 @@ nlohmann::json sim_config_json(const sim::SimConfig& c) {
   j["collision_distance_m"] = c.collision_distance_m;
   j["personal_space_m"] = c.personal_space_m;
   j["sensor_range_m"] = std::isfinite(c.sensor_range_m) ? nlohmann::json(c.sensor_range_m) : nlohmann::json(nullptr);
+  j["prediction"] = std::string(sim::to_string(c.prediction));
   j["robot"] = {{"wheelbase_m", c.robot.wheelbase_m},
                 {"max_speed_mps", c.robot.max_speed_mps},
                 {"max_accel_mps2", c.robot.max_accel_mps2},
@@ -123,6 +124,7 @@ nlohmann::json summary_json(const std::string& dataset, const sim::Planner& plan
   for (const auto& [name, value] : planner.params()) params[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
   j["params"] = {{"planner", params}, {"sim", sim_config_json(config)}};
   j["seed"] = seed;
+  j["prediction"] = std::string(sim::to_string(config.prediction));
   j["trials"] = s.trials;
   j["success_rate"] = s.success_rate;
   j["collision_rate"] = s.collision_rate;

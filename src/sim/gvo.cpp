@@ -72,11 +72,17 @@ Decision GvoPlanner::decide(const Observation& obs) {
   preferred_ = {lim.max_speed_mps, track_velocity(obs.robot, to_goal, lim, steer_cfg).steering_rad};
   if (norm(to_goal) < stand_still_mps) preferred_ = {0.0, obs.robot.steering_rad};
 
-  // Only pedestrians that can come within the radius during the horizon matter.
+  // Where every pedestrian will be at each check; only those that can come within the radius
+  // during the horizon matter: the robot moves at most max_speed * horizon, and a pedestrian at
+  // most as far from where it is as its farthest prediction (|v| * horizon at constant velocity).
+  predict_crowd(predictor_of(obs), obs.pedestrians, dt, checks, predicted_);
   relevant_.clear();
-  for (const Pedestrian& p : obs.pedestrians) {
-    const double reach = radius + (lim.max_speed_mps + norm(p.velocity)) * horizon;
-    if (distance(p.position, obs.robot.position) < reach) relevant_.push_back(p);
+  for (std::size_t i = 0; i < obs.pedestrians.size(); ++i) {
+    const Pedestrian& p = obs.pedestrians[i];
+    double walk = 0.0;
+    for (int k = 1; k <= checks; ++k) walk = std::max(walk, distance(predicted_.at(k, i), p.position));
+    const double reach = radius + lim.max_speed_mps * horizon + walk;
+    if (distance(p.position, obs.robot.position) < reach) relevant_.push_back(i);
   }
 
   const auto evaluate = [&](Command u) {
@@ -88,10 +94,9 @@ Decision GvoPlanner::decide(const Observation& obs) {
     CarState s = obs.robot;
     for (int k = 1; k <= checks && std::isinf(c.first_collision_s); ++k) {
       s = step(s, u, lim, dt);
-      const double t = k * dt;
-      for (const Pedestrian& p : relevant_) {
-        if (distance(s.position, p.position + p.velocity * t) < radius) {
-          c.first_collision_s = t;
+      for (const std::size_t i : relevant_) {
+        if (distance(s.position, predicted_.at(k, i)) < radius) {
+          c.first_collision_s = k * dt;
           break;
         }
       }

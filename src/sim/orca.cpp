@@ -232,8 +232,10 @@ Decision OrcaPlanner::decide(const Observation& obs) {
   validate(obs.limits);
   const double v_max = obs.limits.max_speed_mps;
   const Vec2 preferred = normalized(obs.goal - obs.robot.position) * v_max;
-  const OrcaSolution s =
-      orca_velocity(obs.robot.position, car_velocity(obs.robot), preferred, obs.pedestrians, v_max, config_);
+  // Each pedestrian's velocity as the predictor sees it over the time horizon tau (with constant
+  // velocity: the observed one).
+  with_effective_velocities(predictor_of(obs), obs.pedestrians, config_.time_horizon_s, modelled_);
+  const OrcaSolution s = orca_velocity(obs.robot.position, car_velocity(obs.robot), preferred, modelled_, v_max, config_);
   last_velocity_ = s.velocity;
   Decision d;
   d.kind = Decision::Kind::command;

@@ -34,6 +34,43 @@ void ConstantVelocityPredictor::predict(std::span<const Pedestrian> pedestrians,
   }
 }
 
+namespace {
+
+void check_look_ahead(double horizon_s) {
+  if (!(horizon_s >= 0.0 && std::isfinite(horizon_s))) {
+    throw std::invalid_argument("an effective velocity needs a finite look-ahead >= 0 s");
+  }
+}
+
+void observed_velocities(std::span<const Pedestrian> pedestrians, std::vector<Vec2>& out) {
+  out.resize(pedestrians.size());
+  for (std::size_t i = 0; i < pedestrians.size(); ++i) out[i] = pedestrians[i].velocity;
+}
+
+}  // namespace
+
+void Predictor::effective_velocities(std::span<const Pedestrian> pedestrians, double horizon_s,
+                                     std::vector<Vec2>& out) const {
+  check_look_ahead(horizon_s);
+  if (horizon_s == 0.0) return observed_velocities(pedestrians, out);  // the limit of the mean: the velocity now
+  predict(pedestrians, horizon_s, out);
+  for (std::size_t i = 0; i < pedestrians.size(); ++i) out[i] = (out[i] - pedestrians[i].position) / horizon_s;
+}
+
+void ConstantVelocityPredictor::effective_velocities(std::span<const Pedestrian> pedestrians, double horizon_s,
+                                                     std::vector<Vec2>& out) const {
+  check_look_ahead(horizon_s);
+  observed_velocities(pedestrians, out);
+}
+
+void with_effective_velocities(const Predictor& predictor, std::span<const Pedestrian> pedestrians, double horizon_s,
+                               std::vector<Pedestrian>& out) {
+  std::vector<Vec2> velocities;
+  predictor.effective_velocities(pedestrians, horizon_s, velocities);
+  out.assign(pedestrians.begin(), pedestrians.end());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].velocity = velocities[i];
+}
+
 const Predictor& constant_velocity_predictor() {
   static const ConstantVelocityPredictor predictor;
   return predictor;

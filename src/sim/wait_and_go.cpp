@@ -35,8 +35,11 @@ Decision WaitAndGoPlanner::decide(const Observation& obs) {
   const Vec2 go_velocity = direction * obs.limits.max_speed_mps;
   const double radius = config_.radius_m + config_.margin_m;
 
+  // Each pedestrian's velocity as the predictor sees it over the look-ahead (with constant
+  // velocity: the observed one).
+  with_effective_velocities(predictor_of(obs), obs.pedestrians, config_.horizon_s, modelled_);
   bool wait = false;
-  for (const Pedestrian& p : obs.pedestrians) {
+  for (const Pedestrian& p : modelled_) {
     const Vec2 rel = p.position - here;
     if (norm(rel) < config_.stop_distance_m && dot(rel, direction) > 0.0) {
       wait = true;

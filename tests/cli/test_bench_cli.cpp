@@ -53,6 +53,8 @@ TEST_F(BenchCli, QuickRunWritesEveryCellManifestAndAggregate) {
     EXPECT_TRUE(s.contains("provenance")) << cell.id();
     if (cell.experiment == "comparison") {
       EXPECT_EQ(s["trials"], 4) << cell.id();
+      EXPECT_EQ(s["prediction"], "cv") << cell.id();
+      EXPECT_EQ(c["params"]["sim"]["prediction"], "cv") << "the prediction is a cell parameter: " << cell.id();
     }
   }
   for (const char* e : {"comparison", "observability", "scaling"}) {
@@ -200,7 +202,8 @@ TEST_F(CliTest, BenchRejectsBadArgumentsWithExitCodeTwo) {
   const std::string out = " --out " + shell_quote((dir_ / "o").string());
   for (const std::string args : {"bench scaling --shard 3/2", "bench scaling --shard x", "bench scaling --planners nope",
                                  "bench scaling --jobs 0", "bench comparison --data-dir /nonexistent/dir",
-                                 "bench comparison --trials 0", "bench merge --out x", "bench", "bench report --out /nonexistent"}) {
+                                 "bench comparison --trials 0", "bench merge --out x", "bench", "bench report --out /nonexistent",
+                                 "bench observability --prediction psychic"}) {
     const RunResult r = run(args + (args.find("--out") == std::string::npos ? out : ""));
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find("dynchan: error:"), std::string::npos) << args << ": " << r.err;

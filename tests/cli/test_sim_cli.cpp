@@ -81,6 +81,8 @@ TEST_F(CliTest, SimWritesTheTrialsCsvAndSummaryJsonContract) {
   EXPECT_EQ(s["trials"], 6);
   EXPECT_TRUE(s["params"]["planner"].contains("d_thresh"));
   EXPECT_TRUE(s["params"]["sim"].contains("control_hz"));
+  EXPECT_EQ(s["prediction"], "cv");
+  EXPECT_EQ(s["params"]["sim"]["prediction"], "cv");
   const double rates = s["success_rate"].get<double>() + s["collision_rate"].get<double>() +
                        s["timeout_rate"].get<double>() + s["error_rate"].get<double>();
   EXPECT_NEAR(rates, 1.0, 1e-12);
@@ -99,6 +101,17 @@ TEST_F(CliTest, SimOnTheSyntheticCrowdIsSeeded) {
   }
 }
 
+TEST_F(CliTest, SimWithTheTruePredictionRecordsItInTheSummary) {
+  const fs::path summary = dir_ / "truth.json";
+  const RunResult r = run("sim --synthetic --trials 2 --seed 3 --planner gvo --prediction truth --summary " +
+                          shell_quote(summary.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json s = json::parse(read_file(summary));
+  EXPECT_EQ(s["prediction"], "truth");
+  EXPECT_EQ(s["params"]["sim"]["prediction"], "truth");
+  EXPECT_EQ(s["trials"], 2);
+}
+
 TEST_F(CliTest, SimRejectsBadArgumentsWithOneLine) {
   for (const std::string& args :
        {std::string("sim"), std::string("sim --data /no/such/place"), std::string("sim --data ucy_zara01 --data-dir ") +
@@ -108,7 +121,7 @@ TEST_F(CliTest, SimRejectsBadArgumentsWithOneLine) {
         std::string("sim --data ucy_zara01 --data-dir ") + shell_quote(data_dir()) + " --param v_max=-1",
         std::string("sim --data ucy_zara01 --data-dir ") + shell_quote(data_dir()) + " --param v_max",
         std::string("sim --data ucy_zara01 --data-dir ") + shell_quote(data_dir()) + " --jobs 0",
-        std::string("sim --synthetic --trials paper")}) {
+        std::string("sim --synthetic --trials paper"), std::string("sim --synthetic --trials 1 --prediction psychic")}) {
     const RunResult r = run(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

@@ -169,8 +169,9 @@ struct GvoCandidate {
 /// in [-max_steering, max_steering]: the whole feasible set, reachable this step or not; the
 /// rollout applies the acceleration and steering-rate limits, so a control that cannot be reached
 /// at once is simulated as the car would actually approach it). Each is held for horizon_s and
-/// simulated with sim::step at check_hz; at every check time each pedestrian's linear prediction
-/// p + v t is tested (collision: centre distance < radius_m + margin_m). Among collision-free
+/// simulated with sim::step at check_hz; at every check time each pedestrian's predicted position
+/// (the observation's predictor: p + v t by default) is tested (collision: centre distance <
+/// radius_m + margin_m). Among collision-free
 /// controls the one nearest the preferred control u* = (max_speed, clamp(steering_gain * heading
 /// error to goal)) is taken, by
 ///   cost = speed_weight * ((v - v*) / max_speed)^2 + ((delta - delta*) / max_steering)^2;
@@ -193,7 +194,8 @@ class GvoPlanner final : public Planner {
   GvoConfig config_;
   Random rng_{0};
   std::vector<GvoCandidate> candidates_;
-  std::vector<Pedestrian> relevant_;
+  PredictedCrowd predicted_;          // every observed pedestrian at each check time
+  std::vector<std::size_t> relevant_;  // those that can come within the radius (indices into predicted_)
   Command preferred_;
 };
 
@@ -227,7 +229,8 @@ void validate(const WaitAndGoConfig& config);
 ///   - the go velocity lies in a pedestrian's velocity obstacle of radius radius_m + margin_m with
 ///     a collision within horizon_s, and standing still would not collide sooner (waiting cannot
 ///     help against someone walking into a standing robot);
-/// and goes again on the first cycle neither holds. Status "go" or "wait" (ok either way).
+/// and goes again on the first cycle neither holds. Status "go" or "wait" (ok either way). The
+/// pedestrians' velocities are the observation's predictor's effective velocities over horizon_s.
 class WaitAndGoPlanner final : public Planner {
  public:
   explicit WaitAndGoPlanner(WaitAndGoConfig config = {});
@@ -239,6 +242,7 @@ class WaitAndGoPlanner final : public Planner {
 
  private:
   WaitAndGoConfig config_;
+  std::vector<Pedestrian> modelled_;  // the observed pedestrians with their effective velocities (scratch)
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -337,6 +341,7 @@ class OrcaPlanner final : public Planner {
  private:
   OrcaConfig config_;
   Vec2 last_velocity_;
+  std::vector<Pedestrian> modelled_;  // the observed pedestrians with their effective velocities (scratch)
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -34,6 +34,13 @@ class Predictor {
   /// Positions of `pedestrians` (as observed now) `ahead_s` >= 0 seconds from now, in their order;
   /// `out` is overwritten.
   virtual void predict(std::span<const Pedestrian> pedestrians, double ahead_s, std::vector<Vec2>& out) const = 0;
+  /// The velocities a planner that models each pedestrian as moving linearly should use over a
+  /// look-ahead of `horizon_s` >= 0 seconds: the mean velocity of the prediction over it,
+  /// (predicted position at horizon_s - position now) / horizon_s, and at 0 s the observed
+  /// velocity. `out` is overwritten; throws std::invalid_argument for a negative or non-finite
+  /// look-ahead.
+  virtual void effective_velocities(std::span<const Pedestrian> pedestrians, double horizon_s,
+                                    std::vector<Vec2>& out) const;
 };
 
 /// p + v t for every pedestrian.
@@ -41,6 +48,9 @@ class ConstantVelocityPredictor final : public Predictor {
  public:
   [[nodiscard]] Prediction kind() const override { return Prediction::constant_velocity; }
   void predict(std::span<const Pedestrian> pedestrians, double ahead_s, std::vector<Vec2>& out) const override;
+  /// The observed velocities themselves (exactly, not through a division).
+  void effective_velocities(std::span<const Pedestrian> pedestrians, double horizon_s,
+                            std::vector<Vec2>& out) const override;
 };
 
 /// One shared constant-velocity predictor (stateless), for planners given none.
@@ -69,6 +79,12 @@ class TruthPredictor final : public Predictor {
 /// and 0 <= steps <= kMaxPredictionSteps.
 void predict_crowd(const Predictor& predictor, std::span<const Pedestrian> pedestrians, double dt_s, int steps,
                    PredictedCrowd& out);
+
+/// `pedestrians` with each velocity replaced by predictor.effective_velocities() over `horizon_s`
+/// (>= 0 s): the crowd as a velocity-obstacle planner with that look-ahead models it. `out` is
+/// overwritten; with the constant-velocity predictor it is a copy of `pedestrians`.
+void with_effective_velocities(const Predictor& predictor, std::span<const Pedestrian> pedestrians, double horizon_s,
+                               std::vector<Pedestrian>& out);
 
 /// Most rows predict_crowd() builds after the present one.
 inline constexpr int kMaxPredictionSteps = 100'000;
