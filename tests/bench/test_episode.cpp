@@ -95,7 +95,7 @@ TEST(EpisodeHtml, TextThatCouldCloseTheScriptIsEscaped) {
   EXPECT_EQ(json::parse(embedded_data(html))["crowd"], e.crowd);
   EXPECT_NE(html.find("&lt;/script&gt;"), std::string::npos) << "the title is escaped";
   // "<!--<script" inside the data block would put the HTML parser in a state where the block
-  // swallows the viewer's code (a library review, session 5): no '<' at all inside the block.
+  // swallows the viewer's code: no '<' at all inside the block.
   e.crowd = "we<!--<script>ird";
   const std::string again = episode_html(e);
   EXPECT_EQ(embedded_data(again).find('<'), std::string::npos);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Regression tests for what the fuzzers found (docs/robustness.md lists each with its fuzzer).
+// Regression tests for inputs the fuzzers and reviews found (docs/robustness.md says what each guards).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -161,10 +161,10 @@ TEST(FuzzRegressions, TheLocalFreeCircleOfASliverIsFinite) {
 // the reader.
 TEST(FuzzRegressions, TheSceneFileBoundIsPlansBound) { EXPECT_EQ(io::kMaxAbsValue, kMaxSceneValue); }
 
-// A library review (session 5): random crowds with every coordinate and velocity anywhere in
-// +-1e9 (all valid) placed each gate's ends where they would be at an ETA that grew about 1e17
-// times per gate, until the crossing points overflowed into NaN (from the 8th gate of seed 1's
-// 1,000 pedestrians, in an ok result). A crossing that leaves the range of doubles is now refused.
+// Random crowds with every coordinate and velocity anywhere in +-1e9 (all valid) can place each
+// gate's ends where they would be at an ETA that grows about 1e17 times per gate, until the
+// crossing points would overflow into NaN (from the 8th gate of seed 1's 1,000 pedestrians): a
+// crossing that leaves the range of doubles is refused, and an ok result never holds a NaN.
 TEST(LibraryRegressions, CrowdsMovingNearTheSceneBoundNeverGiveNaNCrossings) {
   for (const auto& [n, seed] : std::vector<std::pair<int, unsigned>>{{100, 4}, {1000, 1}, {100, 3}, {300, 7}}) {
     std::mt19937_64 gen(seed);
