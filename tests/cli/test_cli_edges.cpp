@@ -287,6 +287,7 @@ TEST_F(CliEdges, TwoOutputsNeverNameOneFile) {
 TEST_F(CliEdges, NoOutputReplacesAnInputFileUnderAnyOfItsNames) {
   // Every output option of every command against every file it reads, named as given, through
   // "./", through a symbolic link and through a hard link: exit 2, and the input as it was.
+  if (!fs::exists(fs::path(testkit::dataset_dir()) / "ucy_zara01")) GTEST_SKIP() << "no ucy_zara01 under " << testkit::dataset_dir();
   fs::copy_file(example("corridor.json"), dir_ / "scene.json");
   fs::create_directory(dir_ / "zara");
   for (const char* name : {"annotation.vsp", "H.txt"})
@@ -354,6 +355,7 @@ TEST_F(CliEdges, CountParametersRefuseFractionsAndEveryPlannerListsItsParameters
 TEST_F(CliEdges, MessagesSpeakTheUsersWordsNotTheLibrarysInternals) {
   // The option or the file, the value as given and what is allowed: never a C++ name, a library's
   // error tag, six decimals of a whole number or hundreds of digits.
+  if (!fs::exists(fs::path(testkit::dataset_dir()) / "eth_univ")) GTEST_SKIP() << "no eth_univ under " << testkit::dataset_dir();
   fs::create_directories(dir_ / "other");
   testkit::write_file(dir_ / "other" / "obsmat.txt", "1500 4 1.0 0 2.0 0 0 0\n1510 4 1.5 0 2.0 0 0 0\n");
   testkit::write_file(dir_ / "afile", "");
