@@ -320,6 +320,7 @@ struct SpeedPlanner::Workspace {
   std::vector<std::pair<int, int>> step_words;  // per step: the words its states may occupy
   std::vector<Word> shifted;     // per level: the previous step's states, shifted
   std::vector<const Word*> sources;  // the shifted states a level is reached from
+  std::vector<Word> zeros;           // a row of zero words
   int unchecked_steps = 0;       // leading steps whose states are those of a sweep checking none
   // The chosen profile: level and cell per step.
   std::vector<int> level;
@@ -598,9 +599,17 @@ void SpeedPlanner::Workspace::sweep_step(int k, bool checked) {
     const int q = (j / 2) / kWordBits, r = (j / 2) % kWordBits;
     Word* dst = bits(k, j);
     Word seen = 0;
+    // Up to four sources (the default limits have three or four) are ORed without a loop, the
+    // missing ones read from a row of zeros.
+    const bool four = sources.size() <= 4;
+    while (four && sources.size() < 4) sources.push_back(zeros.data());
     for (int w = a; w <= b; ++w) {
       Word acc = 0;
-      for (const Word* src : sources) acc |= src[w];
+      if (four) {
+        acc = sources[0][w] | sources[1][w] | sources[2][w] | sources[3][w];
+      } else {
+        for (const Word* src : sources) acc |= src[w];
+      }
       if (mask != nullptr) {
         const Word lo = w + q < words ? mask[w + q] : Word{0};
         const Word hi = w + q + 1 < words ? mask[w + q + 1] : Word{0};
@@ -620,6 +629,7 @@ SpeedPlanner::Workspace::Outcome SpeedPlanner::Workspace::search() {
   const std::size_t L = static_cast<std::size_t>(g.top_level) + 1;
   reach.resize((static_cast<std::size_t>(K) + 1) * L * W);
   shifted.resize(L * W);
+  zeros.assign(W, 0);
   nonempty.assign((static_cast<std::size_t>(K) + 1) * L, 0);
   step_words.assign(static_cast<std::size_t>(K) + 1, {0, -1});
   free.resize((static_cast<std::size_t>(K) + 1) * 2 * W);
