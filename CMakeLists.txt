@@ -9,6 +9,8 @@ option(DYNCHAN_BUILD_CLI "Build the dynchan command-line tool" ${PROJECT_IS_TOP_
 option(DYNCHAN_INSTALL "Install the libraries, headers, CMake package and the CLI" ${PROJECT_IS_TOP_LEVEL})
 option(DYNCHAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DYNCHAN_BUILD_FUZZERS "Build the libFuzzer targets under fuzz/ (clang; instruments every library)" OFF)
+option(DYNCHAN_BUILD_PYTHON "Build the Python module (python/) when Python's headers and pybind11 are found" ${PROJECT_IS_TOP_LEVEL})
+set(DYNCHAN_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python the module is built for (Debian's)")
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -121,6 +123,13 @@ if(DYNCHAN_BUILD_CLI)
   target_link_libraries(dynchan PRIVATE dynchan::io dynchan::results dynchan::render dynchan::bench CLI11::CLI11)
   target_compile_definitions(dynchan PRIVATE DYNCHAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(dynchan PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+include(GNUInstallDirs)
+# Not with sanitizers or fuzzer instrumentation: an instrumented extension loads only into an
+# instrumented interpreter.
+if(DYNCHAN_BUILD_PYTHON AND NOT DYNCHAN_SANITIZE AND NOT DYNCHAN_BUILD_FUZZERS)
+  add_subdirectory(python)
 endif()
 
 if(DYNCHAN_BUILD_TESTS)

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang libclang-rt-dev
   python3-matplotlib
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-distributed python3-pandas
   chromium
 )
 

@@ -95,3 +95,17 @@ foreach(name IN LISTS dynchan_replayed)
   target_compile_options(${replay} PRIVATE -Wall -Wextra)
   add_test(NAME FuzzCorpus.${name} COMMAND ${replay} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${name})
 endforeach()
+
+# The Python module (python/): its pytest files under tests/python, one CTest test each, run with
+# the interpreter the module was built for and the build tree's package on PYTHONPATH.
+if(TARGET dynchan_python AND TARGET dynchan)
+  file(GLOB dynchan_pytests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file IN LISTS dynchan_pytests)
+    get_filename_component(stem ${file} NAME_WE)
+    add_test(NAME Python.${stem}
+             COMMAND ${DYNCHAN_PYTHON} -m pytest -q -p no:cacheprovider ${file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(Python.${stem} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${DYNCHAN_PYTHON_BUILD_DIR};DYNCHAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};DYNCHAN_EXE=$<TARGET_FILE:dynchan>;DYNCHAN_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -170,6 +170,17 @@ struct DatasetFiles {
 /// when the path does not exist or a folder holds no data file of the format.
 [[nodiscard]] DatasetFiles dataset_files(const std::filesystem::path& path, const LoadOptions& options = {});
 
+/// No data set where one was named: neither the path nor the name under the data folder exists.
+class DatasetNotFound : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Where the data set `data` (a folder, a file, or a name under `data_dir`) is: `data` itself when
+/// it exists, else data_dir/data. Throws DatasetNotFound naming both ("no data set 'x' here or
+/// under 'dir'", with a hint when `data_dir` is empty), or when a path cannot be looked at.
+[[nodiscard]] std::filesystem::path find_dataset(const std::string& data, const std::string& data_dir);
+
 /// Loads a data set from a folder (holding obsmat.txt or annotation.vsp) or from a file.
 /// Throws DatasetError naming the file and line for missing files and any bad data, for a file
 /// that is not a regular file or is larger than kMaxDataFileBytes, and for a frame rate or a

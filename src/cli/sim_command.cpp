@@ -26,17 +26,11 @@ std::string default_data_dir() {
 }
 
 fs::path resolve_dataset(const std::string& data, const std::string& data_dir) {
-  std::error_code ec;
-  if (fs::exists(data, ec)) return data;
-  if (ec) throw UsageError("cannot look at data set '" + data + "': " + ec.message());
-  if (!data_dir.empty()) {
-    const fs::path under = fs::path(data_dir) / data;
-    if (fs::exists(under, ec)) return under;
-    if (ec) throw UsageError("cannot look for data set '" + data + "' under '" + data_dir + "': " + ec.message());
+  try {
+    return find_dataset(data, data_dir);
+  } catch (const DatasetNotFound& e) {
+    throw UsageError(e.what());
   }
-  throw UsageError("no data set '" + data + "'" +
-                   (data_dir.empty() ? std::string(" (set --data-dir or DYNCHAN_DATA to look it up by name)")
-                                     : " here or under '" + data_dir + "'"));
 }
 
 DatasetFormat parse_format(const std::string& name) {

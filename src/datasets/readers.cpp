@@ -364,6 +364,20 @@ Dataset read_text_tracks(const fs::path& file, std::string name) {
 
 // --- load_dataset ---------------------------------------------------------------------------
 
+fs::path find_dataset(const std::string& data, const std::string& data_dir) {
+  std::error_code ec;
+  if (fs::exists(data, ec)) return data;
+  if (ec) throw DatasetNotFound("cannot look at data set '" + data + "': " + ec.message());
+  if (!data_dir.empty()) {
+    const fs::path under = fs::path(data_dir) / data;
+    if (fs::exists(under, ec)) return under;
+    if (ec) throw DatasetNotFound("cannot look for data set '" + data + "' under '" + data_dir + "': " + ec.message());
+  }
+  throw DatasetNotFound("no data set '" + data + "'" +
+                        (data_dir.empty() ? std::string(" (set --data-dir or DYNCHAN_DATA to look it up by name)")
+                                          : " here or under '" + data_dir + "'"));
+}
+
 Dataset load_dataset(const fs::path& path, DatasetFormat format) {
   LoadOptions options;
   options.format = format;
