@@ -147,6 +147,7 @@ struct SimOptions {
   int jobs = 1;
   std::string out;
   std::string summary;
+  std::string trace;
 };
 
 int parse_trial_count(const std::string& text) {
@@ -156,6 +157,23 @@ int parse_trial_count(const std::string& text) {
                      "], got '" + text + "'");
   }
   return static_cast<int>(*n);
+}
+
+// The whole trace: each trial's cycles, then the line of the instant it ended (with everyone
+// present then, from its crowd).
+std::string trace_text(const std::vector<sim::TrialResult>& results, std::vector<std::string>& traces,
+                       const sim::CrowdFactory& crowds) {
+  std::string text;
+  std::vector<Pedestrian> present;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const sim::TrialResult& r = results[i];
+    crowds(r.spec)->observe(r.spec.start_time_s + r.travel_time_s, present);
+    text += traces[i];
+    text += io::trace_end_line(r, present);
+    text += '\n';
+    std::string().swap(traces[i]);  // release it as it is copied
+  }
+  return text;
 }
 
 int run_sim(const SimOptions& o, const CLI::App& sub) {
@@ -170,12 +188,19 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
     throw UsageError("--out and --summary name the same file");
   if (!o.out.empty() && o.summary.empty() && same_output(o.out, "-"))
     throw UsageError("--out " + o.out + " needs --summary FILE: the summary goes to standard output otherwise");
+  if (!o.trace.empty()) {
+    if (same_output(o.trace, "-")) throw UsageError("--trace needs a file: the summary goes to standard output");
+    if (!o.out.empty() && same_output(o.trace, o.out)) throw UsageError("--trace and --out name the same file");
+    if (!o.summary.empty() && same_output(o.trace, o.summary)) throw UsageError("--trace and --summary name the same file");
+  }
   if (!o.synthetic) {
     const std::vector<std::string> inputs = data_input_files(o.source);
     reject_output_over_inputs(o.out, "--out", inputs);
     reject_output_over_inputs(o.summary, "--summary", inputs);
+    reject_output_over_inputs(o.trace, "--trace", inputs);
   }
   if (!o.out.empty()) check_output_path(o.out, "--out");
+  if (!o.trace.empty()) check_output_path(o.trace, "--trace");
   if (!o.summary.empty()) check_output_path(o.summary, "--summary");
   const std::vector<sim::NamedParam> params = parse_params(o.source.params);
   sim::SimConfig config;
@@ -213,13 +238,25 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
   }
   ProgressBar bar("sim " + name + " " + o.planner);
   const std::string planner_name = o.planner;
+  // --trace: each trial's lines gathered by its own observer (one worker thread per trial).
+  std::vector<std::string> traces(o.trace.empty() ? 0 : specs.size());
+  sim::TrialObserverFactory observers;
+  if (!o.trace.empty()) {
+    observers = [&traces, &specs](std::size_t i) -> sim::StepObserver {
+      return [&trace = traces[i], &spec = specs[i]](const sim::StepRecord& step) {
+        trace += io::trace_cycle_line(spec, step);
+        trace += '\n';
+      };
+    };
+  }
   const auto results = sim::run_trials(
       specs, crowds, [&] { return sim::make_planner(planner_name, params); }, config, o.jobs,
-      [&bar](int done, int total) { bar.update(done, total); });
+      [&bar](int done, int total) { bar.update(done, total); }, observers);
 
   const nlohmann::json summary = io::summary_json(name, *probe, config, results, o.seed);
   Outputs outputs;
   if (!o.out.empty()) outputs.add(o.out, io::trials_csv(results));
+  if (!o.trace.empty()) outputs.add(o.trace, trace_text(results, traces, crowds));
   outputs.add(o.summary.empty() ? std::string("-") : o.summary, summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   outputs.commit();
   const sim::Summary s = sim::summarize(results);
@@ -267,6 +304,8 @@ Command add_sim_command(CLI::App& app) {
       ->check(whole_number(1, 256));
   sub->add_option("--out", o->out, "Write the per-trial CSV here");
   sub->add_option("--summary", o->summary, "Write the summary JSON here (default: standard output)");
+  sub->add_option("--trace", o->trace,
+                  "Write every control cycle of every trial here (JSON Lines: robot, command, status, path, pedestrians)");
   return {sub, [o, sub] { return run_sim(*o, *sub); }};
 }
 

@@ -73,6 +73,60 @@ std::string trials_csv(const std::vector<sim::TrialResult>& results) {
   return out.str();
 }
 
+namespace {
+
+nlohmann::json robot_json(const sim::CarState& s) {
+  return {{"x", s.position.x},
+          {"y", s.position.y},
+          {"heading_rad", s.heading_rad},
+          {"speed_mps", s.speed_mps},
+          {"steering_rad", s.steering_rad}};
+}
+
+nlohmann::json pedestrians_json(std::span<const Pedestrian> peds) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Pedestrian& p : peds) {
+    out.push_back({{"id", p.id.value}, {"x", p.position.x}, {"y", p.position.y}, {"vx", p.velocity.x}, {"vy", p.velocity.y}});
+  }
+  return out;
+}
+
+std::string line(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
+}  // namespace
+
+std::string trace_cycle_line(const sim::TrialSpec& spec, const sim::StepRecord& step) {
+  nlohmann::json j;
+  j["trial"] = spec.index;
+  j["time_s"] = step.time_s;
+  j["crowd_time_s"] = spec.start_time_s + step.time_s;
+  j["robot"] = robot_json(*step.robot);
+  j["command"] = {{"speed_mps", step.command->speed_mps}, {"steering_rad", step.command->steering_rad}};
+  j["status"] = step.decision->status;
+  j["ok"] = step.decision->ok;
+  if (step.decision->kind == sim::Decision::Kind::path) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const Vec2 p : step.decision->path.points) points.push_back({p.x, p.y});
+    j["path"] = {{"points", points}, {"times_s", step.decision->path.times_s}};
+  } else {
+    j["path"] = nullptr;
+  }
+  j["pedestrians"] = pedestrians_json(step.sensed);
+  return line(j);
+}
+
+std::string trace_end_line(const sim::TrialResult& r, std::span<const Pedestrian> present) {
+  nlohmann::json j;
+  j["trial"] = r.spec.index;
+  j["time_s"] = r.travel_time_s;
+  j["crowd_time_s"] = r.spec.start_time_s + r.travel_time_s;
+  j["end"] = std::string(sim::to_string(r.outcome));
+  j["reason"] = r.reason;
+  j["robot"] = robot_json(r.final_state);
+  j["pedestrians"] = pedestrians_json(present);
+  return line(j);
+}
+
 nlohmann::json provenance() {
   char host[256] = "unknown";
   ::gethostname(host, sizeof host - 1);

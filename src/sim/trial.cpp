@@ -241,6 +241,7 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
     r.outcome = o;
     r.reason = std::move(reason);
     r.travel_time_s = cycle * dt;
+    r.final_state = state;
   };
   int cycle = 0;
   for (;; ++cycle) {
@@ -294,9 +295,9 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
     ++r.cycles;
     if (!decision.ok) ++r.no_solution_cycles;
     r.planner_status = decision.status;
-    if (observer) observer(StepRecord{t, &state, present, sensed, &decision, &planner});
 
     Command command = decision.command;
+    std::optional<std::string> failure;
     try {
       if (decision.kind == Decision::Kind::path) {
         if (!finite_path(decision.path)) throw std::runtime_error("planner returned a non-finite path");
@@ -307,6 +308,15 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
       if (std::isnan(command.speed_mps) || std::isnan(command.steering_rad)) {
         throw std::runtime_error("planner returned a NaN command");
       }
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    if (observer) observer(StepRecord{t, &state, present, sensed, &decision, &planner, &command});
+    if (failure) {
+      finish(Outcome::error, cycle, *failure);
+      break;
+    }
+    try {
       const Vec2 before = state.position;
       state = step(state, command, config.robot, dt);
       if (!finite_state(state)) throw std::runtime_error("robot state became non-finite");
@@ -330,7 +340,8 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
 
 std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const CrowdFactory& crowds,
                                     const PlannerFactory& planners, const SimConfig& config, int jobs,
-                                    const std::function<void(int, int)>& progress) {
+                                    const std::function<void(int, int)>& progress,
+                                    const TrialObserverFactory& observers) {
   validate(config);
   std::vector<TrialResult> results(specs.size());
   std::atomic<std::size_t> next{0};
@@ -341,7 +352,7 @@ std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const C
       try {
         const auto crowd = crowds(specs[i]);
         const auto planner = planners();
-        results[i] = run_trial(*crowd, *planner, specs[i], config);
+        results[i] = run_trial(*crowd, *planner, specs[i], config, observers ? observers(i) : StepObserver{});
       } catch (const std::exception& e) {
         // A trial that cannot even start is recorded as an error; the others go on.
         results[i] = TrialResult{};
@@ -349,6 +360,8 @@ std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const C
         results[i].outcome = Outcome::error;
         results[i].reason = e.what();
         results[i].min_distance_m = -1.0;
+        results[i].final_state.position = specs[i].start;
+        results[i].final_state.heading_rad = specs[i].heading_rad;
       }
       const int d = ++done;
       if (progress) {

@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 
@@ -110,6 +115,64 @@ TEST_F(CliTest, SimWithTheTruePredictionRecordsItInTheSummary) {
   EXPECT_EQ(s["prediction"], "truth");
   EXPECT_EQ(s["params"]["sim"]["prediction"], "truth");
   EXPECT_EQ(s["trials"], 2);
+}
+
+TEST_F(CliTest, ATraceAloneRecomputesEveryCollisionAndEveryCycle) {
+  const fs::path csv = dir_ / "trials.csv";
+  const fs::path trace = dir_ / "trace.jsonl";
+  const RunResult r = run("sim --data ucy_univ --data-dir " + shell_quote(data_dir()) + " --planner dc --trials 8 --jobs 2 --out " +
+                          shell_quote(csv.string()) + " --summary " + shell_quote((dir_ / "s.json").string()) + " --trace " +
+                          shell_quote(trace.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The trials as the CSV has them: outcome and cycles.
+  std::istringstream rows(read_file(csv));
+  std::string header;
+  std::getline(rows, header);
+  const auto cols = split(header, ',');
+  const auto col = [&](const char* name) { return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin()); };
+  std::vector<std::vector<std::string>> trials;
+  for (std::string line; std::getline(rows, line);) trials.push_back(split(line, ','));
+  ASSERT_EQ(trials.size(), 8u);
+
+  // Nearest pedestrian to the robot in a line of the trace, from the trace alone.
+  const auto nearest = [](const json& line) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const json& p : line["pedestrians"]) {
+      best = std::min(best, std::hypot(p["x"].get<double>() - line["robot"]["x"].get<double>(),
+                                       p["y"].get<double>() - line["robot"]["y"].get<double>()));
+    }
+    return best;
+  };
+  std::istringstream lines(read_file(trace));
+  std::vector<int> cycles(8, 0);
+  int collisions = 0;
+  for (std::string text; std::getline(lines, text);) {
+    const json line = json::parse(text);
+    const int k = line["trial"].get<int>();
+    ASSERT_TRUE(k >= 0 && k < 8) << text.substr(0, 200);
+    if (!line.contains("end")) {
+      // A control cycle: the robot was not yet within 1 m of anyone it saw, and the cycle's time
+      // follows the one before at 10 Hz.
+      EXPECT_GE(nearest(line), 1.0) << "trial " << k << " at " << line["time_s"];
+      EXPECT_NEAR(line["time_s"].get<double>(), 0.1 * cycles[k], 1e-9);
+      EXPECT_TRUE(line["command"]["speed_mps"].is_number());
+      EXPECT_TRUE(line["path"].is_null() || line["path"]["points"].size() == line["path"]["times_s"].size());
+      ++cycles[k];
+      continue;
+    }
+    const std::vector<std::string>& row = trials[k];
+    EXPECT_EQ(line["end"], row[col("outcome")]);
+    EXPECT_EQ(cycles[k], std::stoi(row[col("cycles")])) << "trial " << k << ": one line per cycle";
+    if (line["end"] == "collision") {
+      ++collisions;
+      EXPECT_LT(nearest(line), 1.0) << "trial " << k << ": the collision, from the trace alone";
+      EXPECT_NEAR(line["time_s"].get<double>(), std::stod(row[col("travel_time_s")]), 1e-6);
+    }
+  }
+  EXPECT_GT(collisions, 0) << "ucy_univ's first 8 trials hold collisions";
+  // A trace needs a file of its own.
+  EXPECT_EQ(run("sim --synthetic --trials 1 --trace -").exit_code, 2);
+  EXPECT_EQ(run("sim --synthetic --trials 1 --summary " + shell_quote(trace.string()) + " --trace " + shell_quote(trace.string())).exit_code, 2);
 }
 
 TEST_F(CliTest, SimRejectsBadArgumentsWithOneLine) {

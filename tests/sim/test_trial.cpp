@@ -124,6 +124,23 @@ TEST(Trial, AStandingRobotTimesOutAfterTheTimeLimit) {
   EXPECT_EQ(r.min_distance_m, -1.0) << "nobody was ever present";
 }
 
+TEST(Trial, TheObserverSeesTheCommandSentAndTheResultKeepsTheRobotAsTheTrialEnded) {
+  const LinearCrowd crowd({}, {{0, 0}, {20, 10}});
+  StraightPlanner planner;
+  std::vector<Command> sent;
+  std::vector<CarState> seen;
+  const TrialResult r = run_trial(crowd, planner, task({3, 5}, {18, 5}, 2.0), SimConfig{}, [&](const StepRecord& step) {
+    sent.push_back(*step.command);
+    seen.push_back(*step.robot);
+  });
+  ASSERT_EQ(sent.size(), static_cast<std::size_t>(r.cycles));
+  for (const Command& c : sent) EXPECT_EQ(c.speed_mps, RobotLimits{}.max_speed_mps);
+  // The final state is the last one seen moved by one more step.
+  const CarState last = step(seen.back(), sent.back(), RobotLimits{}, 0.1);
+  EXPECT_EQ(r.final_state.position, last.position);
+  EXPECT_GT(r.final_state.position.x, 3.0);
+}
+
 TEST(Trial, APlannerThatThrowsEndsItsTrialAsAnError) {
   const LinearCrowd crowd({}, {{0, 0}, {20, 10}});
   ThrowingPlanner planner;

@@ -2,6 +2,7 @@
 // Trial results as files: trials.csv (one row per trial) and summary.json, with provenance.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,20 @@ const std::vector<std::string>& trial_csv_columns();
 
 /// trials.csv: a header line and one row per trial. Numbers are finite (unknown values are empty).
 std::string trials_csv(const std::vector<sim::TrialResult>& results);
+
+/// The per-cycle trace of `dynchan sim --trace` (JSON Lines), one object per line, numbers at full
+/// precision (they read back to the same doubles). One line per control cycle:
+///   {"trial", "time_s" (since the trial's start), "crowd_time_s" (on the crowd's clock, not wrapped),
+///    "robot": {"x", "y", "heading_rad", "speed_mps", "steering_rad"} at the cycle's start,
+///    "command": {"speed_mps", "steering_rad"} sent to the robot, "status" and "ok" of the planner,
+///    "path": {"points": [[x, y], ...], "times_s": [...] (from time_s)} or null for a command,
+///    "pedestrians": [{"id", "x", "y", "vx", "vy"}, ...] given to the planner}
+/// and after a trial's cycles one line for the instant it ended:
+///   {"trial", "time_s", "crowd_time_s", "end" (the outcome), "reason", "robot",
+///    "pedestrians": everyone present then (a collision counts anyone, sensed or not)}.
+std::string trace_cycle_line(const sim::TrialSpec& spec, const sim::StepRecord& step);
+/// The last line of a trial's trace; `present` is the crowd at the instant it ended.
+std::string trace_end_line(const sim::TrialResult& result, std::span<const Pedestrian> present);
 
 /// Where and how a result was made: version, git commit, compiler, machine.
 nlohmann::json provenance();

@@ -139,6 +139,7 @@ struct TrialResult {
   int no_solution_cycles = 0;       ///< Cycles where the planner found no solution.
   std::string planner_status;       ///< The planner's status word in the last cycle ("" when none ran).
   std::optional<CollisionAnalysis> collision;  ///< For Outcome::collision: its class and circumstances.
+  CarState final_state;             ///< The robot when the trial ended (at the hit, for a collision).
   std::vector<double> plan_times_us;  ///< Every cycle's planner time (for percentiles).
   std::vector<int> peds_per_cycle;    ///< Pedestrians given to the planner, every cycle.
 };
@@ -151,6 +152,7 @@ struct StepRecord {
   std::span<const Pedestrian> sensed;       ///< Those given to the planner.
   const Decision* decision;                 ///< The planner's answer.
   const Planner* planner;                   ///< The planner (for planner-specific detail).
+  const Command* command;                   ///< The command sent to the robot: the planner's, or pure pursuit's on its path.
 };
 using StepObserver = std::function<void(const StepRecord&)>;
 
@@ -169,11 +171,17 @@ using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
 /// Makes the crowd for a trial (one shared crowd for data sets; one per trial for synthetic crowds).
 using CrowdFactory = std::function<std::shared_ptr<const CrowdSource>(const TrialSpec&)>;
 
+/// The observer of trial `index` of a run (it may be empty); called from the worker thread that
+/// runs that trial, so one trial's observer only ever runs on one thread.
+using TrialObserverFactory = std::function<StepObserver(std::size_t index)>;
+
 /// Runs trials over `jobs` threads; results are in spec order and identical to a serial run.
-/// `progress(done, total)` is called from worker threads, serialised.
+/// `progress(done, total)` is called from worker threads, serialised; `observers`, when given,
+/// makes each trial's step observer.
 std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const CrowdFactory& crowds,
                                     const PlannerFactory& planners, const SimConfig& config, int jobs,
-                                    const std::function<void(int, int)>& progress = {});
+                                    const std::function<void(int, int)>& progress = {},
+                                    const TrialObserverFactory& observers = {});
 
 /// Aggregate scores over trials.
 struct Summary {
