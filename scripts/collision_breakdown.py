@@ -15,6 +15,10 @@ Prints a Markdown table, one row per file, each column a share of all trials of 
   pedestrian only the pedestrian did;
   both      both did;
   neither   neither did (side by side, or both slower than --closing-mps).
+Then, for CSVs with the collision taxonomy (the collision_class column), a second table: the
+collisions of each class (start_blocked, appeared, early, prediction, avoidable; defined in
+include/dynchan/sim/collision_class.hpp) and how many were passive (the robot slower than 0.1 m/s),
+as counts, and the success rate over the trials that are not start_blocked.
 Standard library only. Bad input: one line on stderr and exit code 2.
 """
 import argparse
@@ -26,6 +30,7 @@ from pathlib import Path
 
 REASON = re.compile(r"closing speed: robot (-?\d+(?:\.\d+)?) m/s, pedestrian (-?\d+(?:\.\d+)?) m/s")
 COLUMNS = ("at start", "robot", "pedestrian", "both", "neither")
+CLASSES = ("start_blocked", "appeared", "early", "prediction", "avoidable")
 
 
 class BadInput(Exception):
@@ -49,6 +54,7 @@ def csv_files(paths):
 
 def tally(path, closing_mps):
     counts = dict.fromkeys(COLUMNS, 0)
+    classes = None  # per class, "passive" and "success"; None without the taxonomy's columns
     trials = collisions = 0
     try:
         with open(path, newline="", encoding="utf-8") as f:
@@ -56,8 +62,18 @@ def tally(path, closing_mps):
             missing = {"outcome", "travel_time_s", "reason"} - set(rows.fieldnames or ())
             if missing:
                 raise BadInput(f"{path}: not a trial CSV (no column {', '.join(sorted(missing))})")
+            if "collision_class" in (rows.fieldnames or ()):
+                classes = dict.fromkeys(CLASSES + ("passive", "success"), 0)
             for line, row in enumerate(rows, start=2):
                 trials += 1
+                if classes is not None:
+                    classes["success"] += row["outcome"] == "success"
+                    k = row["collision_class"] or ""
+                    if k and k not in classes:
+                        raise BadInput(f"{path}:{line}: unknown collision class '{k}'")
+                    if k:
+                        classes[k] += 1
+                        classes["passive"] += row.get("passive") == "true"
                 if row["outcome"] != "collision":
                     continue
                 collisions += 1
@@ -79,7 +95,7 @@ def tally(path, closing_mps):
         raise BadInput(f"{path}: cannot read it: {e}") from None
     if trials == 0:
         raise BadInput(f"{path}: no trials in it")
-    return trials, collisions, counts
+    return trials, collisions, counts, classes
 
 
 def main():
@@ -99,11 +115,24 @@ def main():
     print(f"Share of all trials; closing in: faster than {args.closing_mps:g} m/s towards the other.\n")
     print("| file | trials | collision | " + " | ".join(COLUMNS) + " |")
     print("|---|---|---|" + "---|" * len(COLUMNS))
-    for path, trials, collisions, counts in results:
-        name = f"{path.parent.name}/{path.stem}" if path.parent.name else path.stem
+    for path, trials, collisions, counts, _ in results:
         shares = " | ".join(f"{100.0 * counts[c] / trials:.1f}%" for c in COLUMNS)
-        print(f"| {name} | {trials} | {100.0 * collisions / trials:.1f}% | {shares} |")
+        print(f"| {file_name(path)} | {trials} | {100.0 * collisions / trials:.1f}% | {shares} |")
+    classified = [r for r in results if r[4] is not None]
+    if classified:
+        print("\nCollision classes (counts; passive: the robot slower than 0.1 m/s at the hit).\n")
+        print("| file | trials | collisions | " + " | ".join(CLASSES) + " | passive | success (not start_blocked) |")
+        print("|---|---|---|" + "---|" * (len(CLASSES) + 2))
+        for path, trials, collisions, _, classes in classified:
+            playable = trials - classes["start_blocked"]
+            rate = f"{100.0 * classes['success'] / playable:.1f}%" if playable else "–"
+            counts = " | ".join(str(classes[c]) for c in CLASSES)
+            print(f"| {file_name(path)} | {trials} | {collisions} | {counts} | {classes['passive']} | {rate} |")
     return 0
+
+
+def file_name(path):
+    return f"{path.parent.name}/{path.stem}" if path.parent.name else path.stem
 
 
 if __name__ == "__main__":

@@ -7,7 +7,9 @@
 Run it with Debian's /usr/bin/python3 (python3-matplotlib); `--check` needs only the standard library.
 Figures follow the paper: bars with one standard deviation per data set and planner (success rate,
 travel time, planning time, pedestrians per frame); curves against the sensor range; planning time
-against crowd size on log-log axes.
+against crowd size on log-log axes. Beyond the paper, `outcomes`: stacked bars of every comparison
+trial by outcome class (success, the collision classes of include/dynchan/sim/collision_class.hpp,
+timeout, error).
 """
 import argparse
 import csv
@@ -90,6 +92,55 @@ def plot_comparison(plt, agg, fig_dir):
     save(fig, fig_dir, "comparison")
 
 
+# Outcome classes of a trial as stacked (bottom to top), with their colours.
+OUTCOMES = (("success", "#2ca02c"), ("start_blocked", "#7f7f7f"), ("appeared", "#bcbd22"), ("early", "#17becf"),
+            ("prediction", "#9467bd"), ("avoidable", "#d62728"), ("timeout", "#ff7f0e"), ("error", "#000000"))
+
+
+def outcome_shares(c):
+    """Share of the cell's trials (%) in each outcome class, in OUTCOMES' order."""
+    trials = c.get("trials", 0) or 1
+    classes = c.get("collision_classes", {})
+    shares = {"success": c.get("success_rate", 0.0) * 100.0, "timeout": c.get("timeout_rate", 0.0) * 100.0,
+              "error": c.get("error_rate", 0.0) * 100.0}
+    for k in COLLISION_CLASSES:
+        shares[k] = classes.get(k, 0) * 100.0 / trials
+    return [shares[name] for name, _ in OUTCOMES]
+
+
+def plot_outcomes(plt, agg, fig_dir):
+    """Stacked bars: every trial of each data set and planner by outcome class."""
+    datasets = agg["config"]["datasets"]
+    planners = agg["config"]["planners"]
+    fig, ax = plt.subplots(figsize=(max(8.0, 1.1 * len(datasets) * len(planners) + 2), 5.5))
+    xs, labels, stacks = [], [], []
+    for i, d in enumerate(datasets):
+        first = i * (len(planners) + 1)
+        for k, p in enumerate(planners):
+            c = cell(agg, d, p)
+            if c is None:
+                continue
+            xs.append(first + k)
+            labels.append(p)
+            stacks.append(outcome_shares(c))
+        # The data set's name under its group of bars.
+        ax.text(first + (len(planners) - 1) / 2, -0.2, d, transform=ax.get_xaxis_transform(), ha="center", fontsize=10)
+    bottom = [0.0] * len(xs)
+    for j, (name, col) in enumerate(OUTCOMES):
+        heights = [st[j] for st in stacks]
+        ax.bar(xs, heights, 0.8, bottom=bottom, label=name, color=col, edgecolor="black", linewidth=0.4)
+        bottom = [b + h for b, h in zip(bottom, heights)]
+    ax.set_xticks(xs)
+    ax.set_xticklabels(labels, fontsize=8, rotation=45, ha="right")
+    ax.set_ylabel("share of trials (%)")
+    ax.set_ylim(0, 100)
+    ax.set_title("Outcome of every trial: success, each collision class, timeout, error")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=9)
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    save(fig, fig_dir, "outcomes")
+
+
 def plot_observability(plt, agg, fig_dir):
     ranges = agg["config"]["ranges_m"]
     planners = agg["config"]["planners"]
@@ -168,6 +219,10 @@ def plot(out_dir, fig_dir):
         fn(plt, agg, fig_dir)
         plt.close("all")
         made.append(name)
+        if name == "comparison":
+            plot_outcomes(plt, agg, fig_dir)
+            plt.close("all")
+            made.append("outcomes")
     print("plot_results: wrote %s to %s" % (", ".join(made) or "nothing", fig_dir))
     return 0
 

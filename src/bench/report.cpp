@@ -390,6 +390,7 @@ std::string report_markdown(const ReportInput& in) {
     std::vector<std::pair<std::string, std::string>> sets;
     for (const std::string& d : config_list(comparison, "datasets")) sets.emplace_back(d, d);
     taxonomy_table(md, comparison, sets, "data set");
+    figure(md, in, "outcomes", "Every trial of each data set and planner by outcome: success, the collision classes in their order of precedence, timeout, error.");
   }
 
   // --- 2. Observability ---

@@ -138,7 +138,9 @@ void write_report(const BenchOptions& o, const json& manifest, const fs::path& o
   input.manifest = manifest;
   input.aggregates = aggregates;
   input.figures_dir = report.stem().string();
-  const std::vector<std::string> names = reading_back(out, [&] { return bench::manifest_experiments(manifest); });
+  // One figure per experiment, and the comparison's outcome classes.
+  std::vector<std::string> names = reading_back(out, [&] { return bench::manifest_experiments(manifest); });
+  if (std::find(names.begin(), names.end(), "comparison") != names.end()) names.emplace_back("outcomes");
   std::error_code ec;
   fs::create_directories(figures, ec);
   if (ec) throw UsageError("cannot make the figures folder '" + figures.string() + "': " + ec.message());

@@ -213,6 +213,9 @@ TEST_F(CliTest, CollisionReasonsSayWhoClosedInAndTheBreakdownScriptTalliesThem) 
   const std::string md = read_file(table);
   EXPECT_NE(md.find("| at start | robot | pedestrian | both | neither |"), std::string::npos) << md;
   EXPECT_NE(md.find("/trials | 12 | "), std::string::npos) << md;
+  EXPECT_NE(md.find("| file | trials | collisions | start_blocked | appeared | early | prediction | avoidable | passive |"),
+            std::string::npos)
+      << md;
   // Bad input: one line, exit code 2.
   write_file(dir_ / "other.csv", "a,b\n1,2\n");
   const fs::path err = dir_ / "err.txt";
