@@ -44,11 +44,11 @@ void check(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("bench parameter " + what);
 }
 
-void check_planners(const std::vector<std::string>& names, const std::string& where) {
+void check_planners(const std::vector<std::string>& names, std::span<const sim::NamedParam> params, const std::string& where) {
   check(!names.empty(), where + " needs at least one planner");
   std::set<std::string> seen;
   for (const std::string& n : names) {
-    sim::make_planner(n);  // throws naming an unknown planner
+    sim::make_planner(n, params);  // throws naming an unknown planner or parameter
     check(seen.insert(n).second, where + " lists planner '" + n + "' twice");
   }
 }
@@ -65,9 +65,9 @@ sim::SyntheticCrowdConfig synthetic_crowd_config(const ObservabilityConfig& c) {
   return cc;
 }
 
-json planner_params_json(const std::string& name) {
+json planner_params_json(const BenchConfig& b, const std::string& name) {
   json j = json::object();
-  for (const auto& [k, v] : sim::make_planner(name)->params()) j[k] = number_or_null(v);
+  for (const auto& [k, v] : sim::make_planner(name, b.params)->params()) j[k] = number_or_null(v);
   return j;
 }
 
@@ -182,7 +182,7 @@ json run_scaling_cell(const BenchConfig& config, const Cell& cell, int n, std::s
     obs.goal = scene.goal;
     obs.pedestrians = scene.pedestrians;
     obs.workspace = scene.workspace.value_or(Workspace{});
-    const auto planner = sim::make_planner(cell.planner);
+    const auto planner = sim::make_planner(cell.planner, config.params);
     planner->reset(c.seed + static_cast<std::uint64_t>(k));
     for (int r = 0; r < c.repeats; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -209,7 +209,7 @@ json run_scaling_cell(const BenchConfig& config, const Cell& cell, int n, std::s
   j["decide_time_p50_us"] = s.p50;
   j["decide_time_max_us"] = s.max;
   j["rate_hz"] = s.mean > 0 ? 1e6 / s.mean : 0.0;
-  j["params"] = {{"planner", planner_params_json(cell.planner)},
+  j["params"] = {{"planner", planner_params_json(config, cell.planner)},
                  {"density_per_m2", c.density_per_m2}, {"scenes", c.scenes}, {"repeats", c.repeats}};
   j["seed"] = c.seed;
   j["provenance"] = io::provenance();
@@ -243,7 +243,7 @@ void validate(const BenchConfig& b) {
   const ComparisonConfig& c = b.comparison_config;
   if (b.comparison) {
     check(!c.datasets.empty(), "comparison needs at least one data set");
-    check_planners(c.planners, "comparison");
+    check_planners(c.planners, b.params, "comparison");
     check(std::isfinite(c.start_interval_s) && c.start_interval_s > 0, "start_interval_s must be > 0");
     check(c.start_stride >= 1, "start_stride must be >= 1");
     check(c.max_trials >= 0, "max_trials must be >= 0");
@@ -252,7 +252,7 @@ void validate(const BenchConfig& b) {
   if (b.observability) {
     check(!o.ranges_m.empty(), "observability needs at least one sensor range");
     for (double r : o.ranges_m) check(!std::isnan(r) && r > 0, "sensor ranges must be > 0");
-    check_planners(o.planners, "observability");
+    check_planners(o.planners, b.params, "observability");
     check(o.trials >= 1, "observability trials must be >= 1");
     check(std::isfinite(o.warmup_s) && o.warmup_s >= 0, "warmup_s must be >= 0");
     check(std::isfinite(o.time_limit_s) && o.time_limit_s > 0, "time_limit_s must be > 0");
@@ -261,7 +261,7 @@ void validate(const BenchConfig& b) {
   if (b.scaling) {
     check(!s.sizes.empty(), "scaling needs at least one crowd size");
     for (int n : s.sizes) check(n >= 1 && n <= 1000000, "crowd sizes must be in [1, 1000000]");
-    check_planners(scaling_planners(s), "scaling");
+    check_planners(scaling_planners(s), b.params, "scaling");
     check(std::isfinite(s.density_per_m2) && s.density_per_m2 > 0, "density_per_m2 must be > 0");
     check(s.scenes >= 1, "scenes must be >= 1");
     check(s.repeats >= 1, "repeats must be >= 1");
@@ -271,6 +271,11 @@ void validate(const BenchConfig& b) {
 json config_json(const BenchConfig& b) {
   json j;
   j["sim"] = io::sim_config_json(b.sim);
+  if (!b.params.empty()) {  // only when given: the configurations of runs with the defaults stay as they were
+    json p = json::object();
+    for (const auto& [k, v] : b.params) p[k] = v;
+    j["params"] = p;
+  }
   if (b.comparison) {
     const ComparisonConfig& c = b.comparison_config;
     j["comparison"] = {{"datasets", c.datasets},       {"planners", c.planners},     {"start_interval_s", c.start_interval_s},
@@ -347,7 +352,7 @@ json cell_params(const BenchConfig& b, const Cell& cell) {
   // by different builds do not merge.
   const json prov = io::provenance();
   json j{{"experiment", cell.experiment}, {"group", cell.group}, {"planner", cell.planner},
-         {"planner_params", planner_params_json(cell.planner)},
+         {"planner_params", planner_params_json(b, cell.planner)},
          {"build", {{"dynchan_version", prov["dynchan_version"]}, {"git_commit", prov["git_commit"]}}}};
   const ParsedGroup g = parse_group(b, cell);
   if (cell.experiment == "comparison") {
@@ -478,8 +483,8 @@ double run_cell(const BenchConfig& b, const Cell& cell, const fs::path& out, int
       seed = o.seed;
     }
     const std::string planner = cell.planner;
-    const auto results = sim::run_trials(specs, crowds, [&] { return sim::make_planner(planner); }, sc, jobs, progress);
-    summary = io::summary_json(name, *sim::make_planner(planner), sc, results, seed);
+    const auto results = sim::run_trials(specs, crowds, [&] { return sim::make_planner(planner, b.params); }, sc, jobs, progress);
+    summary = io::summary_json(name, *sim::make_planner(planner, b.params), sc, results, seed);
     summary["experiment"] = cell.experiment;
     summary["cell"] = cell.id();
     summary["protocol_trials"] = protocol_trials;

@@ -35,6 +35,7 @@ struct BenchOptions {
   std::string report;
   int jobs = 1;
   std::vector<std::string> planners;
+  std::vector<std::string> params;  // NAME=VALUE
   bool quick = false;
   std::string shard;
   std::string trials = "paper";
@@ -195,6 +196,7 @@ bench::BenchConfig make_config(const BenchOptions& o) {
     if (o.which == "observability") c.observability_config.planners = planners;
     if (o.which == "scaling") c.scaling_config.planners = planners;
   }
+  c.params = parse_params(o.params);
   bench::validate(c);
   if (c.comparison) {
     const std::string& dir = c.comparison_config.data_dir;
@@ -219,6 +221,7 @@ std::string command_line(const BenchOptions& o) {
   if (o.obs_trials) c += " --observability-trials " + std::to_string(o.obs_trials);
   const std::vector<std::string> planners = planner_list(o);
   for (std::size_t i = 0; i < planners.size(); ++i) c += (i == 0 ? " --planners " : ",") + planners[i];
+  for (const std::string& p : o.params) c += " --param " + p;
   if (o.seed != 1) c += " --seed " + std::to_string(o.seed);
   if (o.prediction != "cv") c += " --prediction " + o.prediction;
   c += " --jobs " + std::to_string(o.jobs);
@@ -339,6 +342,7 @@ Command add_bench_command(CLI::App& app) {
         ->check(whole_number(1, 256));
     sub->add_option("--planners", o->planners,
                     "Comma-separated planners (paper/comparison default dc,gvo,wait-and-go; observability dc; scaling all)");
+    sub->add_option("--param", o->params, "Planner parameter override NAME=VALUE for every planner (repeatable)");
     sub->add_flag("--quick", o->quick, "The documented quick subset (under two minutes)");
     sub->add_option("--shard", o->shard, "Run part K of N disjoint parts of the cells, e.g. 1/2");
     if (comparison) {

@@ -124,6 +124,24 @@ TEST(BenchCells, CellParamsNameEveryParameterThatChangesTheResults) {
   EXPECT_THROW(cell_params(a, Cell{"observability", "range_4m", "dc"}), std::invalid_argument);
 }
 
+TEST(BenchConfigs, PlannerOverridesChangeTheCellsParametersAndTheConfigurationOnlyWhenGiven) {
+  const BenchConfig a = tiny_config();
+  BenchConfig b = a;
+  b.params = {{"horizon_s", 4.0}};
+  const Cell cell{"observability", "range_3m", "dc"};
+  EXPECT_NE(cell_params(a, cell), cell_params(b, cell));
+  EXPECT_EQ(cell_params(b, cell)["planner_params"]["horizon_s"], 4.0);
+  EXPECT_FALSE(config_json(a).contains("params"));  // runs with the defaults keep their configuration
+  EXPECT_EQ(config_json(b)["params"]["horizon_s"], 4.0);
+  b.params = {{"k_threat_s", 0.2}};  // dc has it, wait-and-go (a scaling planner) does not
+  try {
+    validate(b);
+    FAIL() << "a parameter one planner lacks was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("k_threat_s"), std::string::npos) << e.what();
+  }
+}
+
 TEST(BenchRun, ACellWritesItsCsvAndASummaryWithProvenanceSeedAndParameters) {
   TempDir dir;
   const BenchConfig c = tiny_config();

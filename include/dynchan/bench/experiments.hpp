@@ -62,6 +62,9 @@ struct BenchConfig {
   ObservabilityConfig observability_config;
   ScalingConfig scaling_config;
   sim::SimConfig sim;              ///< Shared by every trial (the observability cells override sensor_range_m).
+  /// Planner parameter overrides (name, value) for every planner of every experiment, as `dynchan
+  /// sim --param` gives them; a planner without one of them is an error. Empty: the defaults.
+  std::vector<sim::NamedParam> params;
 };
 
 /// The documented quick subset (`dynchan bench paper --quick`): every data set and planner on
