@@ -21,7 +21,7 @@ set(DYNCHAN_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MA
     CACHE STRING "Where cmake --install puts the dynchan package, relative to the prefix")
 
 # NO_EXTRAS: no link-time optimisation (a minute of linking on a shared 2-core machine for nothing measurable).
-pybind11_add_module(dynchan_python MODULE NO_EXTRAS core.cpp)
+pybind11_add_module(dynchan_python MODULE NO_EXTRAS core.cpp sim.cpp)
 set_target_properties(dynchan_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${DYNCHAN_PYTHON_BUILD_DIR}/dynchan)
 target_link_libraries(dynchan_python PRIVATE dynchan::bench dynchan::results dynchan::io)
 target_compile_options(dynchan_python PRIVATE -Wall -Wextra)

@@ -45,5 +45,7 @@ py::dict crowd_dict(const std::vector<Pedestrian>& peds);
 
 void bind_planner(py::module_& m);
 void bind_datasets(py::module_& m);
+/// The simulator and the benchmark (sim.cpp): trials, the environment's session, experts, bench cells.
+void bind_sim(py::module_& m);
 
 }  // namespace dynchan::python

@@ -543,4 +543,5 @@ PYBIND11_MODULE(_core, m) {
   });
   bind_planner(m);
   bind_datasets(m);
+  bind_sim(m);
 }
