@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "dynchan/bench/report.hpp"
 
+#include "dynchan/bench/experiments.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +10,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace dynchan::bench {
 
@@ -55,7 +58,100 @@ std::string join(const std::vector<std::string>& parts, const std::string& sep) 
   return out;
 }
 
+// The oracle's planner name (sim/oracle.hpp): the comparison's reference row.
+constexpr const char* kOracle = "oracle";
+
+// One trial of a cell's CSV, as the join needs it.
+struct TrialRow {
+  int trial = 0;
+  bool success = false;
+  double travel_time_s = 0.0;
+};
+
+// The trials of a trial CSV: its columns trial, outcome and travel_time_s all come before the
+// first column that may be quoted (reason), so each line is cut at commas up to them.
+std::vector<TrialRow> read_trial_rows(const std::filesystem::path& path) {
+  std::istringstream in(read_text(path));
+  const auto fields = [](const std::string& line) {
+    std::vector<std::string> out(1);
+    for (char c : line) {
+      if (c == '"') break;  // the quoted reason and whatever follows are not needed
+      if (c == ',') {
+        out.emplace_back();
+      } else {
+        out.back() += c;
+      }
+    }
+    return out;
+  };
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path.string() + ": empty, not a trial CSV");
+  const std::vector<std::string> header = fields(line);
+  const auto column = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::runtime_error(path.string() + ": no column " + name + ", not a trial CSV");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t trial = column("trial"), outcome = column("outcome"), travel = column("travel_time_s");
+  std::vector<TrialRow> rows;
+  for (int number = 2; std::getline(in, line); ++number) {
+    const std::vector<std::string> f = fields(line);
+    if (f.size() <= std::max({trial, outcome, travel})) {
+      throw std::runtime_error(path.string() + ":" + std::to_string(number) + ": too few fields");
+    }
+    try {
+      rows.push_back({std::stoi(f[trial]), f[outcome] == "success", std::stod(f[travel])});
+    } catch (const std::logic_error&) {
+      throw std::runtime_error(path.string() + ":" + std::to_string(number) + ": trial or travel_time_s is not a number");
+    }
+  }
+  return rows;
+}
+
 }  // namespace
+
+json oracle_joins(const json& comparison, const std::filesystem::path& out) {
+  json joins = json::array();
+  for (const std::string& d : config_list(comparison, "datasets")) {
+    if (find_cell(comparison, d, kOracle) == nullptr) continue;
+    const std::vector<TrialRow> oracle = read_trial_rows(out / Cell{"comparison", d, kOracle}.csv_path());
+    for (const std::string& p : config_list(comparison, "planners")) {
+      if (p == kOracle || find_cell(comparison, d, p) == nullptr) continue;
+      const std::filesystem::path csv = out / Cell{"comparison", d, p}.csv_path();
+      const std::vector<TrialRow> rows = read_trial_rows(csv);
+      if (rows.size() != oracle.size()) {
+        throw std::runtime_error(csv.string() + ": " + std::to_string(rows.size()) + " trials, the oracle's cell has " +
+                                 std::to_string(oracle.size()));
+      }
+      int solved = 0, success = 0, both = 0, successes = 0;
+      double travel = 0.0, oracle_travel = 0.0, ratio = 0.0;
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        if (rows[i].trial != oracle[i].trial) throw std::runtime_error(csv.string() + ": its trials are not the oracle's");
+        successes += rows[i].success ? 1 : 0;
+        if (!oracle[i].success) continue;
+        ++solved;
+        if (!rows[i].success) continue;
+        ++success;
+        ++both;
+        travel += rows[i].travel_time_s;
+        oracle_travel += oracle[i].travel_time_s;
+        ratio += oracle[i].travel_time_s > 0.0 ? rows[i].travel_time_s / oracle[i].travel_time_s : 1.0;
+      }
+      const auto mean = [&](double sum) { return both > 0 ? json(sum / both) : json(nullptr); };
+      joins.push_back({{"group", d},
+                       {"planner", p},
+                       {"trials", rows.size()},
+                       {"successes", successes},
+                       {"oracle_solved", solved},
+                       {"success_on_solved", success},
+                       {"both", both},
+                       {"travel_time_mean_s", mean(travel)},
+                       {"oracle_travel_time_mean_s", mean(oracle_travel)},
+                       {"travel_time_ratio_mean", mean(ratio)}});
+    }
+  }
+  return joins;
+}
 
 std::string to_string(Verdict v) {
   switch (v) {
@@ -309,6 +405,32 @@ std::string range_group(const json& range) {
 }
 std::string range_label(const json& range) { return range.is_null() ? std::string("unlimited") : fmt("%g m", range.get<double>()); }
 
+// Each planner against the oracle: success over every trial and over those the oracle solves, and
+// travel time against the oracle's over the trials both succeed in.
+void oracle_table(std::ostringstream& md, const json& joins) {
+  if (!joins.is_array() || joins.empty()) return;
+  md << "### Against the omniscient oracle\n\n"
+     << "The oracle (`--planner oracle`) knows every pedestrian's future and ignores the car's kinematics: an upper bound "
+        "for any robot with the same speed limit, not a planner to beat. Per set and planner: success over every trial and "
+        "over the trials the oracle solves, and over the trials both succeed in, the mean travel times and the mean of "
+        "their ratio.\n\n";
+  md << "| data set | planner | trials | oracle solves | success | success where the oracle succeeds | both succeed | "
+        "travel time (s) | oracle's (s) | travel / oracle's |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const json& j : joins) {
+    const int trials = j.value("trials", 0), solved = j.value("oracle_solved", 0), success = j.value("success_on_solved", 0);
+    const auto share = [](int n, int of) { return of > 0 ? pct(static_cast<double>(n) / of) : std::string("–"); };
+    const auto value = [&](const char* key, const char* f) {
+      return j.contains(key) && j[key].is_number() ? fmt(f, j[key].get<double>()) : std::string("–");
+    };
+    md << "| " << j.value("group", "") << " | " << j.value("planner", "") << " | " << trials << " | " << solved << " ("
+       << share(solved, trials) << ") | " << share(j.value("successes", 0), trials) << " | " << share(success, solved) << " | " << j.value("both", 0)
+       << " | " << value("travel_time_mean_s", "%.1f") << " | " << value("oracle_travel_time_mean_s", "%.1f") << " | "
+       << value("travel_time_ratio_mean", "%.2f") << " |\n";
+  }
+  md << "\n";
+}
+
 void missing_note(std::ostringstream& md, const json& agg) {
   if (agg.value("complete", true)) return;
   md << "**Incomplete:** " << agg["missing"].size() << " cell(s) missing: ";
@@ -390,6 +512,7 @@ std::string report_markdown(const ReportInput& in) {
     std::vector<std::pair<std::string, std::string>> sets;
     for (const std::string& d : config_list(comparison, "datasets")) sets.emplace_back(d, d);
     taxonomy_table(md, comparison, sets, "data set");
+    oracle_table(md, in.oracle);
     figure(md, in, "outcomes", "Every trial of each data set and planner by outcome: success, the collision classes in their order of precedence, timeout, error.");
   }
 

@@ -139,6 +139,16 @@ void write_report(const BenchOptions& o, const json& manifest, const fs::path& o
   input.manifest = manifest;
   input.aggregates = aggregates;
   input.figures_dir = report.stem().string();
+  for (const json& a : aggregates) {
+    if (a.value("experiment", "") != "comparison") continue;
+    try {
+      input.oracle = reading_back(out, [&] { return bench::oracle_joins(a, out); });
+    } catch (const UsageError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string("the bench output's trial CSVs do not join the oracle's: ") + e.what());
+    }
+  }
   // One figure per experiment, and the comparison's outcome classes.
   std::vector<std::string> names = reading_back(out, [&] { return bench::manifest_experiments(manifest); });
   if (std::find(names.begin(), names.end(), "comparison") != names.end()) names.emplace_back("outcomes");

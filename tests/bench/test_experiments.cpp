@@ -14,20 +14,7 @@ namespace {
 
 using nlohmann::json;
 
-// A temporary folder removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    std::string templ = (fs::temp_directory_path() / "dynchan_bench_XXXXXX").string();
-    if (::mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = templ;
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using testkit::TempDir;
 
 // Synthetic experiments only (no data sets needed), small enough for a unit test.
 BenchConfig tiny_config() {

@@ -2,7 +2,14 @@
 // The paper's claims held against made-up aggregates, and the report's Markdown.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
 #include "dynchan/bench/report.hpp"
+#include "testkit/testkit.hpp"
 
 namespace dynchan::bench {
 namespace {
@@ -135,6 +142,67 @@ TEST(Report, MarksTheClassesOfCellsWithoutATaxonomyAsUnknown) {
   in.aggregates = {comparison(0.75, 10)};
   const std::string md = report_markdown(in);
   EXPECT_NE(md.find("| a | dc | 10 | 90.0% | – | – | – | – | – | – |"), std::string::npos) << md;
+}
+
+// A trial CSV of (trial, outcome, travel time) rows, with the columns a cell's CSV has around them.
+void write_trials(const std::filesystem::path& path, const std::vector<std::tuple<int, std::string, double>>& rows) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream out(path);
+  out << "trial,start_time_s,outcome,travel_time_s,reason,collision_class\n";
+  for (const auto& [trial, outcome, travel] : rows) {
+    out << trial << ",0," << outcome << ',' << travel << ',' << (outcome == "collision" ? "\"pedestrian 1, closing\"" : "")
+        << ",\n";
+  }
+}
+
+TEST(OracleJoins, CountSuccessesWhereTheOracleSucceedsAndCompareTravelTimesWhereBothDo) {
+  const testkit::TempDir dir;
+  write_trials(dir.path() / "comparison/a/oracle.csv",
+               {{0, "success", 10.0}, {1, "success", 8.0}, {2, "collision", 0.5}, {3, "success", 5.0}});
+  write_trials(dir.path() / "comparison/a/dc.csv",
+               {{0, "success", 15.0}, {1, "collision", 3.0}, {2, "success", 20.0}, {3, "success", 10.0}});
+  json agg = comparison(0.75, 10);
+  agg["config"]["datasets"] = {"a"};
+  agg["config"]["planners"] = {"dc", "oracle"};
+  agg["cells"] = {comparison_cell("a", "dc", 0.75, 15, 100, 5), comparison_cell("a", "oracle", 0.75, 7.7, 100, 5)};
+  const json joins = oracle_joins(agg, dir.path());
+  ASSERT_EQ(joins.size(), 1u) << joins.dump();
+  const json& j = joins[0];
+  EXPECT_EQ(j["planner"], "dc");
+  EXPECT_EQ(j["trials"], 4);
+  EXPECT_EQ(j["successes"], 3);
+  EXPECT_EQ(j["oracle_solved"], 3);
+  EXPECT_EQ(j["success_on_solved"], 2);  // trials 0 and 3 (trial 2 the oracle does not solve)
+  EXPECT_EQ(j["both"], 2);
+  EXPECT_DOUBLE_EQ(j["travel_time_mean_s"].get<double>(), 12.5);
+  EXPECT_DOUBLE_EQ(j["oracle_travel_time_mean_s"].get<double>(), 7.5);
+  EXPECT_DOUBLE_EQ(j["travel_time_ratio_mean"].get<double>(), 1.75);  // (1.5 + 2) / 2
+
+  ReportInput in;
+  in.aggregates = {agg};
+  in.oracle = joins;
+  const std::string md = report_markdown(in);
+  EXPECT_NE(md.find("### Against the omniscient oracle"), std::string::npos) << md;
+  EXPECT_NE(md.find("| a | dc | 4 | 3 (75.0%) | 75.0% | 66.7% | 2 | 12.5 | 7.5 | 1.75 |"), std::string::npos) << md;
+
+  // No oracle cell: nothing to join, and no section.
+  agg["cells"] = {comparison_cell("a", "dc", 0.75, 15, 100, 5)};
+  EXPECT_TRUE(oracle_joins(agg, dir.path()).empty());
+  in.oracle = json::array();
+  EXPECT_EQ(report_markdown(in).find("omniscient oracle"), std::string::npos);
+}
+
+TEST(OracleJoins, RefuseCsvsWhoseTrialsAreNotTheOracles) {
+  const testkit::TempDir dir;
+  write_trials(dir.path() / "comparison/a/oracle.csv", {{0, "success", 10.0}, {1, "success", 8.0}});
+  write_trials(dir.path() / "comparison/a/dc.csv", {{0, "success", 15.0}});
+  json agg = comparison(0.75, 10);
+  agg["config"]["datasets"] = {"a"};
+  agg["config"]["planners"] = {"dc", "oracle"};
+  agg["cells"] = {comparison_cell("a", "dc", 0.75, 15, 100, 5), comparison_cell("a", "oracle", 0.75, 7.7, 100, 5)};
+  EXPECT_THROW(oracle_joins(agg, dir.path()), std::runtime_error);
+  write_trials(dir.path() / "comparison/a/dc.csv", {{0, "success", 15.0}, {5, "success", 1.0}});
+  EXPECT_THROW(oracle_joins(agg, dir.path()), std::runtime_error);
 }
 
 TEST(Report, SaysWhichCellsAreMissing) {

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: MIT
 // Helpers shared by the tests, written once: seeds and counts from the environment, portable
-// random numbers, random crowds, and printing a failing input.
+// random numbers, random crowds, printing a failing input, and temporary folders.
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
+#include <stdexcept>
 #include <string>
+
+#include <stdlib.h>
 
 #include "dynchan/random_scene.hpp"
 #include "dynchan/scene.hpp"
@@ -18,6 +22,26 @@ int test_count(int fallback);
 /// DYNCHAN_TEST_FIRST (the index of the first seeded case, so that one case can be rerun and timed
 /// alone: DYNCHAN_TEST_FIRST=k DYNCHAN_TEST_COUNT=1), or 0.
 std::uint64_t test_first();
+
+/// A temporary folder, removed with everything in it when destroyed.
+class TempDir {
+ public:
+  TempDir() {
+    std::string templ = (std::filesystem::temp_directory_path() / "dynchan_test_XXXXXX").string();
+    if (::mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = templ;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 using dynchan::CrowdSpec;
 using dynchan::Random;
