@@ -213,7 +213,6 @@ class TrialSession {
     spec_ = setup_->specs[static_cast<std::size_t>(index)];
     crowd_ = setup_->crowds(spec_);
     phase_ = Phase::thinking;
-    cycles_ = 0;
     failure_ = nullptr;
     worker_ = std::thread([this] { work(); });
     wait();
@@ -225,8 +224,6 @@ class TrialSession {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (phase_ != Phase::deciding) throw std::logic_error("step() needs a running episode: call reset() first");
-      last_state_ = current_.robot;
-      last_action_ = action;
       action_ = std::move(action);
       phase_ = Phase::thinking;
     }
@@ -251,12 +248,8 @@ class TrialSession {
       out["time_s"] = current_.time_s;
     } else {
       // The trial ended before the planner was asked again: where the robot is now, and whom it senses.
-      sim::CarState state;
-      state.position = spec_.start;
-      state.heading_rad = spec_.heading_rad;
-      if (cycles_ > 0) state = next_state();
-      out = crowd_dict(sensed_at(state, result_.travel_time_s));
-      out["robot"] = robot(state);
+      out = crowd_dict(sensed_at(result_.final_state, result_.travel_time_s));
+      out["robot"] = robot(result_.final_state);
       out["time_s"] = result_.travel_time_s;
     }
     out["goal"] = vec2_array(spec_.goal);
@@ -327,7 +320,6 @@ class TrialSession {
     sensed_.assign(o.pedestrians.begin(), o.pedestrians.end());
     current_ = o;  // its predictor lives in run_trial, which waits here while Python looks at it
     current_.pedestrians = sensed_;
-    ++cycles_;
     phase_ = Phase::deciding;
     changed_.notify_all();
     changed_.wait(lock, [&] { return phase_ != Phase::deciding || abandon_; });
@@ -339,15 +331,6 @@ class TrialSession {
     std::unique_lock<std::mutex> lock(mutex_);
     changed_.wait(lock, [&] { return phase_ == Phase::deciding || phase_ == Phase::done; });
     if (failure_) std::rethrow_exception(failure_);
-  }
-
-  /// The state the last action led to: the trial's own control law (pure pursuit of a path) and step.
-  [[nodiscard]] sim::CarState next_state() const {
-    const sim::SimConfig& c = setup_->config;
-    sim::Command command = last_action_.command;
-    if (last_action_.kind == sim::Decision::Kind::path)
-      command = sim::pure_pursuit(last_state_, last_action_.path, c.robot, c.pursuit).command;
-    return sim::step(last_state_, command, c.robot, 1.0 / c.control_hz);
   }
 
   /// The pedestrians within sensor range of `state` at trial time t.
@@ -370,9 +353,6 @@ class TrialSession {
   sim::Observation current_;
   std::vector<Pedestrian> sensed_;
   sim::Decision action_;
-  sim::CarState last_state_;
-  sim::Decision last_action_;
-  int cycles_ = 0;
   sim::TrialResult result_;
   std::exception_ptr failure_;
 };

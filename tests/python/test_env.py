@@ -97,6 +97,8 @@ def test_standing_in_a_walkers_way_ends_in_a_collision(corridor):
     obs, total, terminated, truncated, info = run_episode(env, lambda obs: [0.0, 0.0], 1)
     assert info["outcome"] == "collision" and terminated and not truncated
     assert info["reason"].startswith("pedestrian 1 within") and total == pytest.approx(-10.0)
+    hit = obs["pedestrians"][list(obs["ids"]).index(1)]
+    assert np.hypot(*(hit[:2] - obs["robot"][:2])) < 1.0, "the last observation is the moment of the hit"
     with pytest.raises(RuntimeError, match="call reset"):
         env.step([0.0, 0.0])
 
