@@ -76,12 +76,16 @@ def sweep(grid, datasets, planners, client=None, *, out="out/sweep", data_dir=No
     from dask import distributed
 
     points = grid_points(grid)
+    # Named in full here, so that a worker elsewhere (another folder, no $DYNCHAN_DATA) finds the same files.
+    data_dir = os.fspath(data_dir) if data_dir is not None else os.environ.get("DYNCHAN_DATA", "")
+    data_dir = os.path.abspath(data_dir) if data_dir else None
+    out = os.path.abspath(os.fspath(out))
     options = dict(data_dir=data_dir, trials=trials, start_stride=start_stride, seed=seed, quick=quick)
     tasks = []  # (point, bench options, cell, folder)
     for point in points:
         bench_options = _bench_options(point, datasets, planners, options)
         config = _core.Bench("comparison", **bench_options)  # every mistake is found before anything runs
-        folder = os.path.join(os.fspath(out), point_folder(point))
+        folder = os.path.join(out, point_folder(point))
         config.write_manifest(folder, f"dynchan.sweep point {point_folder(point)}")
         tasks += [(point, bench_options, cell, folder) for cell in config.cells()]
 

@@ -73,13 +73,14 @@ def test_an_episode_driven_by_an_experts_decisions_scores_as_dynchan_sim(data_di
         assert untimed(info["trial"]) == untimed(reference[k]), k
 
 
-def test_the_experts_commands_drive_the_trajectory_of_its_paths(data_dir):
-    reference = dynchan.run_trials("ucy_zara01", data_dir=data_dir, planner="dc", trials=2).rows
-    env = dynchan.CrowdNavEnv("ucy_zara01", data_dir=data_dir, action="command")
+@pytest.mark.parametrize("data, action", [("ucy_zara01", "command"), ("eth_univ", "path")])
+def test_the_experts_actions_in_either_action_space_drive_as_dynchan_sim(data_dir, data, action):
+    reference = dynchan.run_trials(data, data_dir=data_dir, planner="dc", trials=2).rows
+    env = dynchan.CrowdNavEnv(data, data_dir=data_dir, action=action)
     expert = env.expert("dc")
     for k in range(2):
         _, _, _, _, info = run_episode(env, expert.act, k)
-        for column in ("outcome", "travel_time_s", "path_length_m", "min_distance_m"):
+        for column in ("outcome", "travel_time_s", "path_length_m", "min_distance_m", "cycles"):
             assert info["trial"][column] == reference[k][column], (k, column)
 
 
