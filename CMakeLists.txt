@@ -76,7 +76,11 @@ dynchan_add_layer(funnel SOURCES src/funnel/funnel_chain.cpp src/funnel/circle_g
                                  src/funnel/sampling.cpp)
 dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_astar.cpp src/search/speed_plan.cpp
                   DEPS dynchan::triangulation dynchan::gates)
+# plan() and its stages: vertices, channel_circles, channel_path (the candidate choice and the
+# funnel stage), beside (pedestrians beside the channel), repair.
 dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/path_timing.cpp src/planner/plan.cpp
+                                  src/planner/vertices.cpp src/planner/channel_circles.cpp src/planner/channel_path.cpp
+                                  src/planner/beside.cpp src/planner/repair.cpp
                   DEPS dynchan::search dynchan::funnel)
 dynchan_add_layer(scenes SOURCES src/scenes/random_scene.cpp DEPS dynchan::planner)
 add_library(dynchan_core INTERFACE)
