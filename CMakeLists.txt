@@ -97,7 +97,7 @@ dynchan_add_layer(datasets SOURCES src/datasets/dataset.cpp src/datasets/readers
 
 # --- simulation layer: robot model, controller, synthetic crowd ---
 dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim/synthetic_crowd.cpp src/sim/prediction.cpp
-                      src/sim/dc_planner.cpp src/sim/trial.cpp src/sim/collision_class.cpp
+                      src/sim/dc_planner.cpp src/sim/trial.cpp src/sim/collision_class.cpp src/sim/oracle.cpp
                       src/sim/planner_registry.cpp src/sim/velocity_tracking.cpp src/sim/gvo.cpp
                       src/sim/wait_and_go.cpp src/sim/dc_static.cpp src/sim/orca.cpp src/sim/social_force.cpp
                       src/sim/evasion.cpp

@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "dynchan/io/results.hpp"
+#include "dynchan/sim/oracle.hpp"
 #include "dynchan/sim/trial.hpp"
 
 namespace dynchan::cli {
@@ -189,6 +190,8 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
   if (!o.out.empty() && o.summary.empty() && same_output(o.out, "-"))
     throw UsageError("--out " + o.out + " needs --summary FILE: the summary goes to standard output otherwise");
   if (!o.trace.empty()) {
+    if (o.planner == sim::kOracleName)
+      throw UsageError("--trace records a planner's control cycles, and the oracle has none (one search per trial)");
     if (same_output(o.trace, "-")) throw UsageError("--trace needs a file: the summary goes to standard output");
     if (!o.out.empty() && same_output(o.trace, o.out)) throw UsageError("--trace and --out name the same file");
     if (!o.summary.empty() && same_output(o.trace, o.summary)) throw UsageError("--trace and --summary name the same file");
@@ -208,7 +211,7 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
   if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
   config.prediction = parse_prediction_option(o.prediction);
   sim::validate(config);
-  const auto probe = sim::make_planner(o.planner, params);  // validates name and parameters
+  const std::vector<sim::NamedParam> planner_params = sim::named_planner_params(o.planner, params);  // validates them
 
   std::vector<sim::TrialSpec> specs;
   sim::CrowdFactory crowds;
@@ -237,7 +240,6 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
     throw UsageError(name + ": " + e.what());
   }
   ProgressBar bar("sim " + name + " " + o.planner);
-  const std::string planner_name = o.planner;
   // --trace: each trial's lines gathered by its own observer (one worker thread per trial).
   std::vector<std::string> traces(o.trace.empty() ? 0 : specs.size());
   sim::TrialObserverFactory observers;
@@ -249,11 +251,10 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
       };
     };
   }
-  const auto results = sim::run_trials(
-      specs, crowds, [&] { return sim::make_planner(planner_name, params); }, config, o.jobs,
-      [&bar](int done, int total) { bar.update(done, total); }, observers);
+  const auto results = sim::run_named_trials(o.planner, params, specs, crowds, config, o.jobs,
+                                             [&bar](int done, int total) { bar.update(done, total); }, observers);
 
-  const nlohmann::json summary = io::summary_json(name, *probe, config, results, o.seed);
+  const nlohmann::json summary = io::summary_json(name, o.planner, planner_params, config, results, o.seed);
   Outputs outputs;
   if (!o.out.empty()) outputs.add(o.out, io::trials_csv(results));
   if (!o.trace.empty()) outputs.add(o.trace, trace_text(results, traces, crowds));
@@ -284,7 +285,7 @@ Command add_sim_command(CLI::App& app) {
   auto o = std::make_shared<SimOptions>();
   CLI::App* sub = app.add_subcommand("sim", "Run the paper's navigation trials through a replayed or synthetic crowd");
   add_data_options(sub, o->source);
-  sub->add_option("--planner", o->planner, "Planner name")->capture_default_str();
+  sub->add_option("--planner", o->planner, "Planner name, or oracle (the reference upper bound)")->capture_default_str();
   sub->add_option("--trials", o->trials, "'paper' (the whole schedule) or N (the first N trials)")->capture_default_str();
   sub->add_option("--start-interval-s", o->start_interval_s, "Seconds between trial start times")
       ->capture_default_str()

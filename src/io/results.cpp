@@ -170,12 +170,17 @@ nlohmann::json sim_config_json(const sim::SimConfig& c) {
 
 nlohmann::json summary_json(const std::string& dataset, const sim::Planner& planner, const sim::SimConfig& config,
                             const std::vector<sim::TrialResult>& results, std::uint64_t seed) {
+  return summary_json(dataset, planner.name(), planner.params(), config, results, seed);
+}
+
+nlohmann::json summary_json(const std::string& dataset, std::string_view planner, const std::vector<sim::NamedParam>& planner_params,
+                            const sim::SimConfig& config, const std::vector<sim::TrialResult>& results, std::uint64_t seed) {
   const sim::Summary s = sim::summarize(results);
   nlohmann::json j;
   j["dataset"] = dataset;
-  j["planner"] = std::string(planner.name());
+  j["planner"] = std::string(planner);
   nlohmann::json params;
-  for (const auto& [name, value] : planner.params()) params[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+  for (const auto& [name, value] : planner_params) params[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
   j["params"] = {{"planner", params}, {"sim", sim_config_json(config)}};
   j["seed"] = seed;
   j["prediction"] = std::string(sim::to_string(config.prediction));

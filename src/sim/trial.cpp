@@ -338,11 +338,9 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
   return r;
 }
 
-std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const CrowdFactory& crowds,
-                                    const PlannerFactory& planners, const SimConfig& config, int jobs,
-                                    const std::function<void(int, int)>& progress,
-                                    const TrialObserverFactory& observers) {
-  validate(config);
+std::vector<TrialResult> run_trials_in_parallel(const std::vector<TrialSpec>& specs, const CrowdFactory& crowds,
+                                                const TrialRunner& run, int jobs,
+                                                const std::function<void(int, int)>& progress) {
   std::vector<TrialResult> results(specs.size());
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
@@ -351,8 +349,7 @@ std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const C
     for (std::size_t i = next++; i < specs.size(); i = next++) {
       try {
         const auto crowd = crowds(specs[i]);
-        const auto planner = planners();
-        results[i] = run_trial(*crowd, *planner, specs[i], config, observers ? observers(i) : StepObserver{});
+        results[i] = run(*crowd, specs[i], i);
       } catch (const std::exception& e) {
         // A trial that cannot even start is recorded as an error; the others go on.
         results[i] = TrialResult{};
@@ -376,6 +373,18 @@ std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const C
   worker();
   for (auto& t : threads) t.join();
   return results;
+}
+
+std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const CrowdFactory& crowds,
+                                    const PlannerFactory& planners, const SimConfig& config, int jobs,
+                                    const std::function<void(int, int)>& progress,
+                                    const TrialObserverFactory& observers) {
+  validate(config);
+  const TrialRunner run = [&](const CrowdSource& crowd, const TrialSpec& spec, std::size_t index) {
+    const auto planner = planners();
+    return run_trial(crowd, *planner, spec, config, observers ? observers(index) : StepObserver{});
+  };
+  return run_trials_in_parallel(specs, crowds, run, jobs, progress);
 }
 
 namespace {

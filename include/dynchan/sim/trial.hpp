@@ -175,6 +175,17 @@ using CrowdFactory = std::function<std::shared_ptr<const CrowdSource>(const Tria
 /// runs that trial, so one trial's observer only ever runs on one thread.
 using TrialObserverFactory = std::function<StepObserver(std::size_t index)>;
 
+/// One trial's whole result from its crowd, its spec and its position in the run (a planner
+/// driving the robot, or the oracle).
+using TrialRunner = std::function<TrialResult(const CrowdSource&, const TrialSpec&, std::size_t index)>;
+
+/// Runs `run` on every spec over `jobs` threads; results are in spec order and identical to a
+/// serial run. A trial whose crowd or runner throws is recorded as an error with the message.
+/// `progress(done, total)` is called from worker threads, serialised.
+std::vector<TrialResult> run_trials_in_parallel(const std::vector<TrialSpec>& specs, const CrowdFactory& crowds,
+                                                const TrialRunner& run, int jobs,
+                                                const std::function<void(int, int)>& progress = {});
+
 /// Runs trials over `jobs` threads; results are in spec order and identical to a serial run.
 /// `progress(done, total)` is called from worker threads, serialised; `observers`, when given,
 /// makes each trial's step observer.
