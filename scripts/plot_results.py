@@ -20,7 +20,7 @@ import sys
 
 EXPERIMENTS = ("comparison", "observability", "scaling")
 PLANNER_COLOURS = {"dc": "#2ca02c", "gvo": "#1f77b4", "wait-and-go": "#d62728", "dc-static": "#98df8a",
-                   "orca": "#9467bd", "social-force": "#ff7f0e"}
+                   "orca": "#9467bd", "social-force": "#ff7f0e", "oracle": "#7f7f7f"}
 TRIAL_COLUMNS = ("trial", "outcome", "travel_time_s", "plan_time_mean_us", "peds_mean", "collision_class")
 # The collision classes of include/dynchan/sim/collision_class.hpp, in their order of precedence.
 COLLISION_CLASSES = ("start_blocked", "appeared", "early", "prediction", "avoidable")

@@ -17,6 +17,7 @@
 #include "dynchan/text.hpp"
 #include "dynchan/io/results.hpp"
 #include "dynchan/random_scene.hpp"
+#include "dynchan/sim/oracle.hpp"
 
 namespace dynchan::bench {
 
@@ -48,7 +49,7 @@ void check_planners(const std::vector<std::string>& names, std::span<const sim::
   check(!names.empty(), where + " needs at least one planner");
   std::set<std::string> seen;
   for (const std::string& n : names) {
-    sim::make_planner(n, params);  // throws naming an unknown planner or parameter
+    sim::named_planner_params(n, params);  // throws naming an unknown planner or parameter
     check(seen.insert(n).second, where + " lists planner '" + n + "' twice");
   }
 }
@@ -67,7 +68,7 @@ sim::SyntheticCrowdConfig synthetic_crowd_config(const ObservabilityConfig& c) {
 
 json planner_params_json(const BenchConfig& b, const std::string& name) {
   json j = json::object();
-  for (const auto& [k, v] : sim::make_planner(name, b.params)->params()) j[k] = number_or_null(v);
+  for (const auto& [k, v] : sim::named_planner_params(name, b.params)) j[k] = number_or_null(v);
   return j;
 }
 
@@ -262,6 +263,8 @@ void validate(const BenchConfig& b) {
     check(!s.sizes.empty(), "scaling needs at least one crowd size");
     for (int n : s.sizes) check(n >= 1 && n <= 1000000, "crowd sizes must be in [1, 1000000]");
     check_planners(scaling_planners(s), b.params, "scaling");
+    for (const std::string& p : scaling_planners(s))
+      check(p != sim::kOracleName, "scaling times one planning cycle, and the oracle has none (one search per trial)");
     check(std::isfinite(s.density_per_m2) && s.density_per_m2 > 0, "density_per_m2 must be > 0");
     check(s.scenes >= 1, "scenes must be >= 1");
     check(s.repeats >= 1, "repeats must be >= 1");
@@ -483,8 +486,8 @@ double run_cell(const BenchConfig& b, const Cell& cell, const fs::path& out, int
       seed = o.seed;
     }
     const std::string planner = cell.planner;
-    const auto results = sim::run_trials(specs, crowds, [&] { return sim::make_planner(planner, b.params); }, sc, jobs, progress);
-    summary = io::summary_json(name, *sim::make_planner(planner, b.params), sc, results, seed);
+    const auto results = sim::run_named_trials(planner, b.params, specs, crowds, sc, jobs, progress);
+    summary = io::summary_json(name, planner, sim::named_planner_params(planner, b.params), sc, results, seed);
     summary["experiment"] = cell.experiment;
     summary["cell"] = cell.id();
     summary["protocol_trials"] = protocol_trials;

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dynchan/sim/oracle.hpp"
+
 namespace dynchan::bench {
 
 namespace {
@@ -182,7 +184,7 @@ std::vector<Claim> evaluate_claims(const json& comparison, const json& scaling) 
       double best = -1.0;
       std::string best_name;
       for (const std::string& p : planners) {
-        if (p == "dc") continue;
+        if (p == "dc" || p == sim::kOracleName) continue;  // the oracle is the upper bound, not a rival
         if (const json* o = find_cell(comparison, d, p); o && num(*o, "success_rate") > best) {
           best = num(*o, "success_rate");
           best_name = p;

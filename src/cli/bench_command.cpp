@@ -351,7 +351,7 @@ Command add_bench_command(CLI::App& app) {
         ->capture_default_str()
         ->check(whole_number(1, 256));
     sub->add_option("--planners", o->planners,
-                    "Comma-separated planners (paper/comparison default dc,gvo,wait-and-go; observability dc; scaling all)");
+                    "Comma-separated planners (paper/comparison default dc,gvo,wait-and-go,oracle; observability dc; scaling all but the oracle)");
     sub->add_option("--param", o->params, "Planner parameter override NAME=VALUE for every planner (repeatable)");
     sub->add_flag("--quick", o->quick, "The documented quick subset (under two minutes)");
     sub->add_option("--shard", o->shard, "Run part K of N disjoint parts of the cells, e.g. 1/2");

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "dynchan/bench/experiments.hpp"
+#include "dynchan/io/results.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan::bench {
@@ -38,11 +39,13 @@ void run_all(const BenchConfig& c, const std::vector<Cell>& cells, const fs::pat
 TEST(BenchCells, EveryExperimentGroupAndPlannerHasExactlyOneCell) {
   BenchConfig c;
   const auto cells = all_cells(c);
-  const std::size_t expected = 5 * 3 + 15 * 1 + 10 * sim::planner_names().size();
+  const std::size_t expected = 5 * 4 + 15 * 1 + 10 * sim::planner_names().size();  // the comparison's 4th: the oracle
   ASSERT_EQ(cells.size(), expected);
   std::set<std::string> ids;
   for (const Cell& cell : cells) EXPECT_TRUE(ids.insert(cell.id()).second) << cell.id();
   EXPECT_TRUE(ids.contains("comparison/ucy_univ/wait-and-go"));
+  EXPECT_TRUE(ids.contains("comparison/ucy_univ/oracle"));
+  EXPECT_FALSE(ids.contains("scaling/n_10/oracle")) << "the oracle has no planning cycle to time";
   EXPECT_TRUE(ids.contains("observability/range_15m/dc"));
   EXPECT_TRUE(ids.contains("observability/range_inf/dc"));
   EXPECT_TRUE(ids.contains("scaling/n_3000/social-force"));
@@ -87,6 +90,9 @@ TEST(BenchConfigs, BadParametersAreRejectedByName) {
   c = BenchConfig{};
   c.scaling_config.sizes = {0};
   EXPECT_NE(message(c).find("crowd sizes"), std::string::npos) << message(c);
+  c = BenchConfig{};
+  c.scaling_config.planners = {"dc", "oracle"};
+  EXPECT_NE(message(c).find("oracle has none"), std::string::npos) << message(c);
   c = BenchConfig{};
   c.comparison = c.observability = c.scaling = false;
   EXPECT_NE(message(c).find("at least one experiment"), std::string::npos);
@@ -149,6 +155,25 @@ TEST(BenchRun, ACellWritesItsCsvAndASummaryWithProvenanceSeedAndParameters) {
   EXPECT_EQ(t["samples"], 4);  // 2 scenes x 2 repeats
   EXPECT_GT(t["decide_time_mean_us"].get<double>(), 0.0);
   EXPECT_EQ(t["n"], 40);
+}
+
+TEST(BenchRun, AnOracleCellIsScoredAndWrittenLikeAPlannersCell) {
+  TempDir dir;
+  BenchConfig c = tiny_config();
+  c.observability_config.planners = {"dc", "oracle"};
+  const Cell cell{"observability", "range_3m", "oracle"};
+  EXPECT_EQ(cell_params(c, cell)["planner_params"], (json{{"cell_m", 0.05}}));
+  run_cell(c, cell, dir.path(), 2);
+  EXPECT_TRUE(cell_complete(c, cell, dir.path()));
+  const json s = json::parse(read_text(dir.path() / cell.summary_path()));
+  EXPECT_EQ(s["planner"], "oracle");
+  EXPECT_EQ(s["trials"], 2);
+  EXPECT_EQ(s["error_rate"], 0.0);
+  const std::string csv = read_text(dir.path() / cell.csv_path());
+  std::string header;
+  for (const std::string& column : io::trial_csv_columns()) header += (header.empty() ? "" : ",") + column;
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), header) << "the planners' columns";
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // header and two trials
 }
 
 TEST(BenchRun, ACellIsCompleteOnlyWhenItsSummaryParsesAndMatchesItsParameters) {

@@ -89,6 +89,15 @@ TEST(Claims, AreReportedAsNotHoldingWhenTheMeasurementsDisagree) {
   EXPECT_EQ(verdict_of(claims, 4), Verdict::fails) << claims[4].evidence;  // 15 ms at 20, 40 ms at 100
 }
 
+TEST(Claims, TheOracleIsAReferenceNotARivalOfTheDynamicChannelPlanner) {
+  json with_oracle = comparison(0.75, 10);
+  for (const char* d : {"a", "b"}) with_oracle["cells"].push_back(comparison_cell(d, "oracle", 1.0, 9, 0, 5));
+  with_oracle["config"]["planners"].push_back("oracle");
+  const auto claims = evaluate_claims(with_oracle, scaling(2, 8));
+  EXPECT_EQ(verdict_of(claims, 0), Verdict::holds) << claims[0].evidence;
+  EXPECT_EQ(claims[0].evidence.find("oracle"), std::string::npos) << claims[0].evidence;
+}
+
 TEST(Claims, BetterThanGvoButLessThanSixTimesIsPartly) {
   const auto claims = evaluate_claims(comparison(0.375, 10), scaling(2, 8));
   EXPECT_EQ(verdict_of(claims, 1), Verdict::partly) << claims[1].evidence;

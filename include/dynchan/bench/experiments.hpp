@@ -24,7 +24,8 @@ namespace fs = std::filesystem;
 /// Experiment 1: the planners on the five ETH/UCY sets under the paper's trial protocol.
 struct ComparisonConfig {
   std::vector<std::string> datasets{"eth_hotel", "eth_univ", "ucy_univ", "ucy_zara01", "ucy_zara02"};
-  std::vector<std::string> planners{"dc", "gvo", "wait-and-go"};
+  /// The planners, then the omniscient oracle: the reference upper bound, not a baseline to beat.
+  std::vector<std::string> planners{"dc", "gvo", "wait-and-go", "oracle"};
   std::string data_dir;            ///< Folder holding the data sets (not part of the results' identity).
   double start_interval_s = 3.0;   ///< Between start times of the paper's schedule (s); paper: 3 s. [Limit: > 0]
   int start_stride = 1;            ///< Keep every k-th start time of that schedule (1: the full protocol). [Limit: >= 1]
@@ -46,7 +47,7 @@ struct ObservabilityConfig {
 /// Experiment 3 (beyond the paper): planning time per cycle against crowd size.
 struct ScalingConfig {
   std::vector<int> sizes{10, 20, 30, 50, 100, 200, 500, 1000, 2000, 3000};  ///< Crowd sizes. [Limit: >= 1 each]
-  std::vector<std::string> planners;  ///< Empty: every planner of sim::planner_names().
+  std::vector<std::string> planners;  ///< Empty: every planner of sim::planner_names() (not the oracle, which has no cycle to time).
   double density_per_m2 = 0.2;     ///< Crowd density of dynchan::random_crowd (1/m^2). [Limit: > 0]
   int scenes = 5;                  ///< Random scenes per size. [Limit: >= 1]
   int repeats = 3;                 ///< Timed decide() calls per scene and planner. [Limit: >= 1]
