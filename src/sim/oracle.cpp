@@ -12,6 +12,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace dynchan::sim {
 
@@ -176,6 +178,8 @@ class ReachableSet {
   /// Witnesses held (0: nothing is reachable).
   [[nodiscard]] std::size_t held() const { return held_; }
   [[nodiscard]] std::size_t witnesses_made() const { return made_; }
+  /// The first witness lost in the last cycle and the pedestrian who blocked it.
+  [[nodiscard]] const std::pair<Vec2, Pedestrian>& last_hit() const { return last_hit_; }
 
   /// The path to witness w: its point at every cycle 0..w's cycle (waiting between moves).
   [[nodiscard]] std::vector<Vec2> path_to(std::int32_t w) const {
@@ -260,6 +264,7 @@ class ReachableSet {
           for (std::size_t e = cell(ix, iy) * kSlots, end = e + kSlots; e < end; ++e) {
             if (witness_of_[e] < 0 || lost_at_[e] == cycle || !(norm_sq(point_[e] - q) < d_sq)) continue;
             lost_at_[e] = cycle;
+            if (lost_.empty()) last_hit_ = {point_[e], p};
             lost_.push_back(e);
           }
         }
@@ -415,6 +420,7 @@ class ReachableSet {
   std::vector<std::size_t> lost_, offered_, active_, next_active_;
   std::size_t held_ = 0;
   std::size_t made_ = kSlots;
+  std::pair<Vec2, Pedestrian> last_hit_;
 };
 
 std::string fixed(const char* format, double a, double b = 0.0, double c = 0.0) {
@@ -445,6 +451,10 @@ OracleSolution search(const CrowdSource& crowd, const TrialSpec& spec, const Sim
   if (const Vec2* q = index.blocking(spec.start)) {
     out.outcome = Outcome::collision;
     out.reason = fixed("start blocked: a pedestrian is within %.3f m of the start at t = 0", distance(*q, spec.start));
+    out.hit_point = spec.start;
+    out.hit_pedestrian = *std::min_element(present.begin(), present.end(), [&](const Pedestrian& a, const Pedestrian& b) {
+      return distance(a.position, spec.start) < distance(b.position, spec.start);
+    });
     return out;
   }
   if (distance(spec.start, spec.goal) <= sim.goal_tolerance_m) {
@@ -469,6 +479,7 @@ OracleSolution search(const CrowdSource& crowd, const TrialSpec& spec, const Sim
     if (set.held() == 0) {
       out.outcome = bounded ? Outcome::timeout : Outcome::collision;
       out.cycles = cycle;
+      std::tie(out.hit_point, out.hit_pedestrian) = set.last_hit();
       out.reason = fixed("unavoidable: at t = %.2f s every point a robot of %.2f m/s can reach is within %.2f m of a pedestrian",
                          t, sim.robot.max_speed_mps, sim.collision_distance_m);
       return out;
@@ -529,11 +540,13 @@ TrialResult oracle_trial(const CrowdSource& crowd, const TrialSpec& spec, const 
                                                                     : spec.start;
   r.min_distance_m = -1.0;  // no path to measure along, unless it succeeds (or the start is blocked)
   std::vector<Pedestrian> present;
-  if (solution.outcome == Outcome::collision && solution.cycles == 0) {
-    crowd.observe(spec.start_time_s, present);
-    double nearest = std::numeric_limits<double>::infinity();
-    for (const Pedestrian& p : present) nearest = std::min(nearest, distance(p.position, spec.start));
-    r.min_distance_m = nearest;
+  if (solution.outcome == Outcome::collision) {
+    if (solution.cycles == 0) r.min_distance_m = distance(solution.hit_pedestrian.position, spec.start);
+    CarState standing;
+    standing.position = solution.hit_point;
+    standing.heading_rad = spec.heading_rad;
+    r.collision = classify_collision(crowd, CollisionEvent{spec.start_time_s, spec.start, solution.cycles * dt, dt, standing,
+                                                           solution.hit_pedestrian});
   }
   if (solution.outcome != Outcome::success) return r;
 

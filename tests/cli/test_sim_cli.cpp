@@ -175,6 +175,25 @@ TEST_F(CliTest, ATraceAloneRecomputesEveryCollisionAndEveryCycle) {
   EXPECT_EQ(run("sim --synthetic --trials 1 --summary " + shell_quote(trace.string()) + " --trace " + shell_quote(trace.string())).exit_code, 2);
 }
 
+TEST_F(CliTest, SimRunsTheOracleAsAPlannerNamedOracleAndRefusesItsUnknownParameters) {
+  const std::string summary = (dir_ / "oracle.json").string();
+  const RunResult r = run("sim --synthetic --trials 2 --planner oracle --param cell_m=0.1 --summary " + shell_quote(summary));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_file(summary));
+  EXPECT_EQ(j["planner"], "oracle");
+  EXPECT_EQ(j["params"]["planner"]["cell_m"], 0.1);
+  EXPECT_EQ(j["trials"], 2);
+  EXPECT_EQ(j["error_rate"], 0.0);
+  const RunResult bad = run("sim --synthetic --trials 2 --planner oracle --param horizon_s=3");
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("cell_m"), std::string::npos) << bad.err;
+  const RunResult traced = run("sim --synthetic --trials 2 --planner oracle --trace " + shell_quote((dir_ / "t.jsonl").string()) +
+                               " --summary " + shell_quote(summary));
+  EXPECT_EQ(traced.exit_code, 2) << "the oracle has no control cycles to trace: " << traced.err;
+  const RunResult unknown = run("sim --synthetic --trials 2 --planner nope");
+  EXPECT_NE(unknown.err.find("oracle"), std::string::npos) << "the known names include the oracle: " << unknown.err;
+}
+
 TEST_F(CliTest, SimRejectsBadArgumentsWithOneLine) {
   for (const std::string& args :
        {std::string("sim"), std::string("sim --data /no/such/place"), std::string("sim --data ucy_zara01 --data-dir ") +

@@ -261,6 +261,8 @@ TEST(Oracle, ReportsACollisionWhenThePedestrianStandsOnTheStart) {
   EXPECT_EQ(r.travel_time_s, 0.0);
   EXPECT_NEAR(r.min_distance_m, 0.5, 1e-12);
   EXPECT_NE(r.reason.find("start blocked"), std::string::npos) << r.reason;
+  ASSERT_TRUE(r.collision.has_value());
+  EXPECT_EQ(r.collision->collision_class, CollisionClass::start_blocked);
 }
 
 TEST(Oracle, ReportsAnUnavoidableCollisionWhenAWallFasterThanTheRobotSweepsTheWorkspace) {
@@ -272,6 +274,11 @@ TEST(Oracle, ReportsAnUnavoidableCollisionWhenAWallFasterThanTheRobotSweepsTheWo
   EXPECT_EQ(s.outcome, Outcome::collision);
   EXPECT_GT(s.cycles, 0);
   EXPECT_NE(s.reason.find("unavoidable"), std::string::npos) << s.reason;
+  EXPECT_LT(distance(s.hit_point, s.hit_pedestrian.position), sim.collision_distance_m);
+  const TrialResult r = oracle_trial(crowd, testkit::straight_task({0.0, 5.0}, {10.0, 5.0}, 30.0), sim);
+  ASSERT_TRUE(r.collision.has_value());
+  EXPECT_NE(r.collision->collision_class, CollisionClass::none);
+  EXPECT_NEAR(r.travel_time_s, s.cycles / sim.control_hz, 1e-9);
 }
 
 TEST(Oracle, ScoresItsPathLikeTheSimulatorAndGivesTheSameResultsOnEveryThreadCount) {

@@ -83,6 +83,10 @@ struct OracleSolution {
   int cycles = 0;               ///< The control cycle at which the trial ends (its time: cycles / control_hz).
   std::vector<Vec2> positions;  ///< success: a shortest-time path, the position at every cycle 0..cycles.
   std::string reason;           ///< collision and timeout: why.
+  /// collision: a point the robot can be at just before, and the pedestrian who then blocks it
+  /// (the start and its nearest pedestrian when the start is blocked), for the collision's class.
+  Vec2 hit_point;
+  Pedestrian hit_pedestrian;
   std::size_t grid_cells = 0;   ///< Cells of the grid searched.
   std::size_t witnesses = 0;    ///< Reached cells (witness changes) over the whole search.
 };
