@@ -392,7 +392,7 @@ void taxonomy_table(std::ostringstream& md, const json& agg, const std::vector<s
 
 // What the classes mean, once (the thresholds of sim/collision_class.hpp).
 void taxonomy_legend(std::ostringstream& md) {
-  md << "Each collision has one class, the first that matches: **start_blocked**, someone within 1.5 m of the start "
+  md << "Each collision has one class, the first that matches: **start_blocked**, the colliding pedestrian within 1.5 m of the start "
         "at t = 0 and the hit within 2 s; **appeared**, the colliding pedestrian had been in the crowd for less than "
         "2 s; **early**, the hit within the first 2 s; **prediction**, the pedestrian's position at the hit is more "
         "than 1 m from the constant-velocity prediction made 2 s before; **avoidable**, everything else (seen for 2 s "
@@ -490,6 +490,11 @@ std::string report_markdown(const ReportInput& in) {
       md << "**Sub-sampled:** every " << stride << "th start time (one every " << fmt("%g", stride * cfg.value("start_interval_s", 3.0))
          << " s; trial indices and seeds as in the full protocol); `--trials paper` runs all. ";
     if (max_trials > 0) md << "At most " << max_trials << " trials per cell. ";
+    const std::string prediction = comparison["sim"].value("prediction", std::string("cv"));
+    md << "The planners are told the pedestrians' future by "
+       << (prediction == "truth" ? "**the replay itself** (`--prediction truth`, for analysis only)"
+                                 : "constant-velocity prediction (`--prediction cv`, the paper's)")
+       << ". ";
     md << "Travel time is over successful trials; planning time is per control cycle (10 Hz), over every cycle; pedestrians "
           "per frame are those given to the planner.\n\n";
     missing_note(md, comparison);

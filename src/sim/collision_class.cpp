@@ -59,8 +59,8 @@ bool start_blocked(const CrowdSource& crowd, const CollisionEvent& e) {
   if (!(e.time_s < kReactionWindowS)) return false;
   std::vector<Pedestrian> present;
   crowd.observe(e.crowd_start_s, present);
-  return std::any_of(present.begin(), present.end(),
-                     [&](const Pedestrian& p) { return distance(p.position, e.start) < kStartBlockedRadiusM; });
+  const Pedestrian* p = find_id(present, e.pedestrian.id);
+  return p != nullptr && distance(p->position, e.start) < kStartBlockedRadiusM;
 }
 
 // |true position at the hit - constant-velocity prediction made kReactionWindowS before|.

@@ -118,7 +118,7 @@ TEST(Report, HasTheCommandTheMachineTheTablesTheFiguresAndTheClaims) {
   const std::string md = report_markdown(in);
   for (const char* s : {"dynchan bench paper --jobs 2", "git abc", "## 1. Comparison on real crowds", "| b | dc | 10 (40) | 75.0% |",
                         "![", "(results/comparison.png)", "(results/comparison.svg)", "## 3. Scaling", "| 100 |",
-                        "## The paper's claims against these measurements", "**holds**"})
+                        "## The paper's claims against these measurements", "**holds**", "constant-velocity prediction (`--prediction cv`"})
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
   EXPECT_EQ(md.find("results/scaling.png"), std::string::npos) << "a figure that was not made is not linked";
   EXPECT_NE(md.find("Figure `scaling` not made"), std::string::npos);

@@ -69,10 +69,12 @@ TEST(CollisionClass, AHitAtTimeZeroIsStartBlockedEvenForAPedestrianWhoJustAppear
   EXPECT_DOUBLE_EQ(a.ped_seen_s, 0.0);
 }
 
-TEST(CollisionClass, AnyonePresentNearTheStartCountsNotOnlyTheOneHit) {
-  // Pedestrian 1 stands 1.4 m from the start; pedestrian 2 walks into the robot at 1.5 s.
+TEST(CollisionClass, OnlyTheCollidingPedestrianNearTheStartBlocksIt) {
+  // Pedestrian 1 stands 1.4 m from the start; pedestrian 2, 6 m away at t = 0, walks into the
+  // robot at 1.5 s: early, not start_blocked.
   const LinearCrowd crowd({{PedId{1}, {0.0, 1.4}, {}}, {PedId{2}, {6.0, 0.0}, {-3.0, 0.0}}}, kArea);
-  EXPECT_EQ(classify_collision(crowd, hit(crowd, 2, 0.0, 1.5, {0, 0})).collision_class, CollisionClass::start_blocked);
+  EXPECT_EQ(classify_collision(crowd, hit(crowd, 2, 0.0, 1.5, {0, 0})).collision_class, CollisionClass::early);
+  EXPECT_EQ(classify_collision(crowd, hit(crowd, 1, 0.0, 1.5, {0, 0})).collision_class, CollisionClass::start_blocked);
 }
 
 TEST(CollisionClass, NobodyWithinOnePointFiveMetresOfTheStartMakesAnEarlyHitEarlyNotStartBlocked) {

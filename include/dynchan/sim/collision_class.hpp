@@ -2,8 +2,8 @@
 // Why a trial ended in a collision: each collision gets one class, the first that matches in this
 // order, decided from the crowd itself (not from the planner):
 //
-//   start_blocked  a pedestrian (anyone present) was within kStartBlockedRadiusM of the start at
-//                  t = 0, and the hit came before kReactionWindowS (a hit at t = 0 is always one);
+//   start_blocked  the colliding pedestrian was within kStartBlockedRadiusM of the start at t = 0,
+//                  and the hit came before kReactionWindowS (a hit at t = 0 is always one);
 //   appeared       the colliding pedestrian had been in the crowd for less than kReactionWindowS
 //                  (ped_seen_s below): its track began too late for anyone to react;
 //   early          the hit came before kReactionWindowS;
