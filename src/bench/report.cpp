@@ -60,8 +60,8 @@ std::string join(const std::vector<std::string>& parts, const std::string& sep) 
   return out;
 }
 
-// The oracle's planner name (sim/oracle.hpp): the comparison's reference row.
-constexpr const char* kOracle = "oracle";
+// The oracle's planner name: the comparison's reference row.
+const std::string kOracle(sim::kOracleName);
 
 // One trial of a cell's CSV, as the join needs it.
 struct TrialRow {
