@@ -81,6 +81,7 @@ dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_a
 dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/path_timing.cpp src/planner/plan.cpp
                                   src/planner/vertices.cpp src/planner/channel_circles.cpp src/planner/channel_path.cpp
                                   src/planner/beside.cpp src/planner/repair.cpp
+                  src/planner/predicted_crowd.cpp
                   DEPS dynchan::search dynchan::funnel)
 dynchan_add_layer(scenes SOURCES src/scenes/random_scene.cpp DEPS dynchan::planner)
 add_library(dynchan_core INTERFACE)
@@ -97,7 +98,7 @@ dynchan_add_layer(datasets SOURCES src/datasets/dataset.cpp src/datasets/readers
 
 # --- simulation layer: robot model, controller, synthetic crowd ---
 dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim/synthetic_crowd.cpp src/sim/prediction.cpp
-                      src/sim/dc_planner.cpp src/sim/trial.cpp src/sim/collision_class.cpp src/sim/oracle.cpp
+                      src/sim/dc_planner.cpp src/sim/safe_channel_planner.cpp src/sim/trial.cpp src/sim/collision_class.cpp src/sim/oracle.cpp
                       src/sim/planner_registry.cpp src/sim/velocity_tracking.cpp src/sim/gvo.cpp
                       src/sim/wait_and_go.cpp src/sim/dc_static.cpp src/sim/orca.cpp src/sim/social_force.cpp
                       src/sim/evasion.cpp

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "dynchan/bench/episode.hpp"
+#include "dynchan/sim/safe_channel_planner.hpp"
 
 #include <cmath>
 #include <map>
@@ -21,6 +22,7 @@ double r3(double v) { return std::isfinite(v) ? std::round(v * 1000.0) / 1000.0 
 const sim::DynamicChannelPlanner* channel_planner(const sim::Planner* planner) {
   if (const auto* dc = dynamic_cast<const sim::DynamicChannelPlanner*>(planner)) return dc;
   if (const auto* st = dynamic_cast<const sim::StaticChannelPlanner*>(planner)) return &st->inner();
+  if (const auto* safe = dynamic_cast<const sim::SafeChannelPlanner*>(planner)) return &safe->route();
   return nullptr;
 }
 

@@ -5,6 +5,7 @@
 
 #include "dynchan/sim/baselines.hpp"
 #include "dynchan/sim/planner.hpp"
+#include "dynchan/sim/safe_channel_planner.hpp"
 
 namespace dynchan::sim {
 PlannerConfig dc_config(std::string_view planner, std::span<const NamedParam> overrides) {
@@ -49,10 +50,11 @@ Config baseline_config(std::string_view planner, std::span<const NamedParam> ove
 
 }  // namespace
 
-std::vector<std::string_view> planner_names() { return {"dc", "dc-static", "gvo", "wait-and-go", "orca", "social-force"}; }
+std::vector<std::string_view> planner_names() { return {"dc", "dc-paper", "dc-static", "gvo", "wait-and-go", "orca", "social-force"}; }
 
 std::unique_ptr<Planner> make_planner(std::string_view name, std::span<const NamedParam> overrides) {
-  if (name == "dc") return std::make_unique<DynamicChannelPlanner>(dc_config(name, overrides));
+  if (name == "dc") return make_safe_channel_planner(overrides);
+  if (name == "dc-paper") return std::make_unique<DynamicChannelPlanner>(dc_config(name, overrides));
   if (name == "dc-static") return std::make_unique<StaticChannelPlanner>(dc_config(name, overrides));
   if (name == "gvo") return std::make_unique<GvoPlanner>(baseline_config<GvoConfig>(name, overrides));
   if (name == "wait-and-go") return std::make_unique<WaitAndGoPlanner>(baseline_config<WaitAndGoConfig>(name, overrides));

@@ -69,7 +69,7 @@ class Planner {
 class DynamicChannelPlanner final : public Planner {
  public:
   explicit DynamicChannelPlanner(PlannerConfig config = {});
-  [[nodiscard]] std::string_view name() const override { return "dc"; }
+  [[nodiscard]] std::string_view name() const override { return "dc-paper"; }
   [[nodiscard]] std::vector<NamedParam> params() const override;
   void reset(std::uint64_t seed) override;
   Decision decide(const Observation& observation) override;

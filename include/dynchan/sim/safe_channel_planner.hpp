@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+// The Dynamic Channel planner that keeps its distance from where people will be ("dc"). The
+// paper's pipeline (dc-paper: triangulation, gates, Timed A*, funnel) gives the route each cycle;
+// dc then times the route against every sensed pedestrian's prediction up to a horizon, with a
+// clearance that grows with the look-ahead (the speed planner: slow down, wait or speed up so that a
+// walker crossing the route passes first), and, when no timing of the route is safe, chooses an
+// evasive manoeuvre of the car (forward arcs and braking: the car has no reverse). Pure pursuit of the
+// route steers; the planned profile gives the speed. Every addition can be switched off by a
+// parameter, and with all of them off dc decides as dc-paper (the ablation of docs/ablation.md).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "dynchan/plan.hpp"
+#include "dynchan/predicted_crowd.hpp"
+#include "dynchan/sim/baselines.hpp"
+#include "dynchan/sim/evasion.hpp"
+#include "dynchan/sim/planner.hpp"
+#include "dynchan/sim/pure_pursuit.hpp"
+#include "dynchan/speed_plan.hpp"
+
+namespace dynchan::sim {
+
+/// The parameters dc adds to the paper's pipeline (PlannerConfig).
+struct SafeChannelConfig {
+  /// Without speed planning: check the route at its own timing against the predictions, and treat a
+  /// route that comes too close as no safe continuation (1); or trust the route (0). [Limit: 0 or 1]
+  int predict_check = 1;
+  /// Time the route against the predictions with the speed planner (1), or keep the route's own
+  /// timing (0); a route with no conflict-free timing is no safe continuation. [Limit: 0 or 1]
+  int speed_planning = 1;
+  /// Without a safe continuation: an evasive manoeuvre (1), or brake and hold as dc-paper does
+  /// without a path (0). [Limit: 0 or 1]
+  int evasion = 1;
+  /// Keep the previous cycle's route (the side of each pedestrian) unless the new one arrives
+  /// hysteresis_s earlier or the previous one is no longer safe (1), or always take the new (0).
+  /// Off by default: on the five shared data sets it lowered success (docs/ablation.md). [Limit: 0 or 1]
+  int hysteresis = 0;
+  /// Control cycles between two plans of the route; in between, the previous route is followed
+  /// while it stays safe (its speed planned afresh every cycle). 1 (every cycle) by default: a
+  /// longer period lowered success (docs/ablation.md). [Limit: 1..100]
+  int route_period = 1;
+  /// Look-ahead of the check (s). [Limit: > 0, <= 60]
+  double horizon_s = 4.0;
+  /// Time step of the predictions and the check (s). [Limit: > 0, <= 1]
+  double dt_s = 0.1;
+  /// Centre-to-centre distance kept from where a pedestrian is now (m); the trial's collision distance is 1 m. [Limit: >= 0, <= 100]
+  double clearance_m = 1.3;
+  /// Clearance added per second of look-ahead, as the prediction's error grows (m/s). [Limit: >= 0, <= 10]
+  double clearance_growth_mps = 0.1;
+  /// A new route replaces the previous one only when it arrives this much earlier (s). [Limit: >= 0, <= 60]
+  double hysteresis_s = 1.0;
+
+  static std::span<const ConfigField<SafeChannelConfig>> fields();
+  [[nodiscard]] GrowingClearance clearance() const { return {clearance_m, clearance_growth_mps}; }
+};
+
+/// Throws std::invalid_argument naming the first field out of range.
+void validate(const SafeChannelConfig& config);
+
+/// The Dynamic Channel planner with the safety additions ("dc").
+class SafeChannelPlanner final : public Planner {
+ public:
+  SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety);
+  [[nodiscard]] std::string_view name() const override { return "dc"; }
+  [[nodiscard]] std::vector<NamedParam> params() const override;
+  void reset(std::uint64_t seed) override;
+  Decision decide(const Observation& observation) override;
+  /// The route planner (the paper's pipeline), with its last scene and result (for replays).
+  [[nodiscard]] const DynamicChannelPlanner& route() const { return route_; }
+  [[nodiscard]] const SafeChannelConfig& safety() const { return safety_; }
+
+ private:
+  /// A route the car could follow this cycle, and how it fares against the predictions.
+  struct Candidate {
+    TimedPath route;                ///< The route with its own timing.
+    TimedPath path;                 ///< The route as it will be driven (speed planning's timing).
+    std::string status;             ///< Decision::status when it is followed.
+    bool safe = false;              ///< Conflict-free to the horizon.
+    double arrival_s = 0.0;         ///< When it promises to reach the goal (s).
+    double conflict_s = 0.0;        ///< Unsafe: its first predicted conflict (s).
+    double command_speed_mps = 0.0; ///< With speed planning: the speed to command next.
+  };
+  void judge(const Observation& obs, Candidate& c);
+  void plan_speed_along(const Observation& obs, Candidate& c);
+  void check_own_timing(Candidate& c);
+  [[nodiscard]] int check_rows() const;
+  [[nodiscard]] bool previous_route(const Observation& obs, TimedPath& out) const;
+
+  DynamicChannelPlanner route_;
+  SafeChannelConfig safety_;
+  PurePursuitConfig pursuit_;
+  PredictedCrowd predicted_;
+  std::vector<Vec2> positions_;
+  std::optional<TimedPath> previous_;  // the route followed last cycle
+  Evasion evasion_;
+  long cycle_ = 0;
+  SpeedPlanner speed_;
+  SpeedPlan plan_;
+  std::vector<Candidate> candidates_;
+};
+
+/// dc with the defaults of PlannerConfig (the route) and SafeChannelConfig overridden by name;
+/// throws std::invalid_argument for an unknown name (listing every valid one) or a bad value.
+std::unique_ptr<Planner> make_safe_channel_planner(std::span<const NamedParam> overrides);
+
+}  // namespace dynchan::sim

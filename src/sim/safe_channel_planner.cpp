@@ -1,0 +1,274 @@
+// SPDX-License-Identifier: MIT
+#include "dynchan/sim/safe_channel_planner.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "dynchan/speed_profile.hpp"
+#include "dynchan/tolerances.hpp"
+
+namespace dynchan::sim {
+
+std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
+  using C = SafeChannelConfig;
+  static const std::array<ConfigField<C>, 10> f{{
+      {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
+      {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
+      {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
+      {"hysteresis", &C::hysteresis, "1", 0, false, 1, "keep the previous route unless the new one is clearly better"},
+      {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
+      {"safety_horizon_s", &C::horizon_s, "s", 0, true, 60, "look-ahead of the check against the predictions"},
+      {"safety_dt_s", &C::dt_s, "s", 0, true, 1, "time step of the predictions and the check"},
+      {"clearance_m", &C::clearance_m, "m", 0, false, 100, "centre distance kept from where a pedestrian is now"},
+      {"clearance_growth_mps", &C::clearance_growth_mps, "m/s", 0, false, 10,
+       "clearance added per second of look-ahead"},
+      {"hysteresis_s", &C::hysteresis_s, "s", 0, false, 60, "how much earlier a new route must arrive to replace the previous"},
+  }};
+  return f;
+}
+
+void validate(const SafeChannelConfig& config) { validate_fields(config, "dc"); }
+
+namespace {
+
+SpeedPlanConfig speed_plan_config(const SafeChannelConfig& c) {
+  validate(c);
+  SpeedPlanConfig out;
+  out.clearance_m = c.clearance_m;
+  out.clearance_growth_mps = c.clearance_growth_mps;
+  out.horizon_s = c.horizon_s;
+  out.resolution_s = c.dt_s;
+  return out;
+}
+
+}  // namespace
+
+SafeChannelPlanner::SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety)
+    : route_(route), safety_(safety), speed_(speed_plan_config(safety)) {}
+
+std::vector<NamedParam> SafeChannelPlanner::params() const {
+  std::vector<NamedParam> out = route_.params();
+  for (const NamedParam& p : config_params(safety_)) out.push_back(p);
+  return out;
+}
+
+void SafeChannelPlanner::reset(std::uint64_t seed) {
+  route_.reset(seed);
+  cycle_ = 0;
+  previous_.reset();
+}
+
+namespace {
+
+/// The part of `path` after the point nearest to `here`, starting at `here`.
+std::vector<Vec2> remainder_from(const std::vector<Vec2>& path, Vec2 here) {
+  std::size_t best_segment = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  Vec2 best_point = path.front();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Vec2 a = path[i];
+    const Vec2 ab = path[i + 1] - a;
+    const double len_sq = norm_sq(ab);
+    const double u = len_sq > 0.0 ? std::clamp(dot(here - a, ab) / len_sq, 0.0, 1.0) : 0.0;
+    const Vec2 q = a + ab * u;
+    if (const double d = distance(here, q); d < best_d) {
+      best_d = d;
+      best_segment = i;
+      best_point = q;
+    }
+  }
+  std::vector<Vec2> out{here};
+  if (best_point != here) out.push_back(best_point);
+  for (std::size_t i = best_segment + 1; i < path.size(); ++i) {
+    if (path[i] != out.back()) out.push_back(path[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool SafeChannelPlanner::previous_route(const Observation& obs, TimedPath& out) const {
+  if (!previous_ || previous_->points.size() < 2) return false;
+  out.points = remainder_from(previous_->points, obs.robot.position);
+  if (out.points.size() < 2) return false;
+  const PlannerConfig& c = route_.config();
+  const SpeedProfile profile{std::min(c.v_max, obs.limits.max_speed_mps), c.a_max, c.turn_speed_floor};
+  const Vec2 heading = obs.robot.speed_mps > 0.0
+                           ? Vec2{std::cos(obs.robot.heading_rad), std::sin(obs.robot.heading_rad)}
+                           : Vec2{};
+  out.times_s = time_stamps(profile, out.points, obs.robot.speed_mps, heading);
+  out.duration_s = out.times_s.back();
+  out.length_m = 0.0;
+  for (std::size_t i = 1; i < out.points.size(); ++i) out.length_m += distance(out.points[i - 1], out.points[i]);
+  return true;
+}
+
+void SafeChannelPlanner::check_own_timing(Candidate& c) {
+  // Where the path's own time stamps put the robot at each row of the predictions.
+  const int rows = check_rows();
+  positions_.resize(static_cast<std::size_t>(rows));
+  std::size_t i = 0;
+  const std::vector<Vec2>& pts = c.path.points;
+  const std::vector<double>& ts = c.path.times_s;
+  for (int k = 0; k < rows; ++k) {
+    const double t = predicted_.time_s(k);
+    while (i + 1 < ts.size() && ts[i + 1] <= t) ++i;
+    if (i + 1 >= ts.size()) {
+      positions_[static_cast<std::size_t>(k)] = pts.back();
+      continue;
+    }
+    const double span = ts[i + 1] - ts[i];
+    const double u = span > 0.0 ? std::clamp((t - ts[i]) / span, 0.0, 1.0) : 0.0;
+    positions_[static_cast<std::size_t>(k)] = lerp(pts[i], pts[i + 1], u);
+  }
+  c.safe = first_conflict(positions_, predicted_, safety_.clearance()).row < 0;
+  c.arrival_s = c.path.duration_s;
+}
+
+void SafeChannelPlanner::plan_speed_along(const Observation& obs, Candidate& c) {
+  const SpeedLimits limits{obs.limits.max_speed_mps, obs.limits.max_accel_mps2, obs.limits.max_brake_mps2};
+  speed_.plan(c.path.points, std::clamp(obs.robot.speed_mps, 0.0, limits.v_max_mps), limits, predicted_, plan_);
+  c.safe = plan_.status != SpeedPlanStatus::conflict;
+  c.conflict_s = plan_.conflict_s.value_or(kInfinity);
+  c.command_speed_mps = plan_.command_speed_mps;
+  // The arrival it promises: its own, or the horizon's distance and the rest at full speed.
+  const double s_end = plan_.s_m.empty() ? 0.0 : plan_.s_m.back();
+  c.arrival_s = plan_.arrival_s ? *plan_.arrival_s
+                                : plan_.dt_s * static_cast<double>(plan_.s_m.size() - 1) +
+                                      std::max(0.0, c.path.length_m - s_end) / limits.v_max_mps;
+  // The profile's time-stamped stretch, then the rest of the route at the route's own pace.
+  TimedPath timed = plan_.path;
+  if (!plan_.arrival_s && !timed.points.empty()) {
+    double along = 0.0;
+    double t = timed.times_s.back();
+    for (std::size_t i = 1; i < c.path.points.size(); ++i) {
+      const double seg = distance(c.path.points[i - 1], c.path.points[i]);
+      along += seg;
+      if (along <= s_end + 1e-9) continue;
+      t += c.path.times_s[i] - c.path.times_s[i - 1];
+      timed.points.push_back(c.path.points[i]);
+      timed.times_s.push_back(t);
+    }
+    timed.length_m = c.path.length_m;
+    timed.duration_s = t;
+  }
+  c.path = std::move(timed);
+}
+
+void SafeChannelPlanner::judge(const Observation& obs, Candidate& c) {
+  c.route = c.path;
+  if (c.path.points.size() < 2) {
+    c.safe = false;
+    c.conflict_s = 0.0;
+    return;
+  }
+  if (safety_.speed_planning) {
+    plan_speed_along(obs, c);
+  } else if (safety_.predict_check) {
+    check_own_timing(c);
+  } else {
+    c.safe = true;
+    c.arrival_s = c.path.duration_s;
+  }
+}
+
+int SafeChannelPlanner::check_rows() const {
+  return std::min(predicted_.steps, static_cast<int>(std::ceil(safety_.horizon_s / safety_.dt_s - 1e-9))) + 1;
+}
+
+Decision SafeChannelPlanner::decide(const Observation& obs) {
+  if (!safety_.predict_check && !safety_.speed_planning && !safety_.hysteresis && !safety_.evasion) {
+    return route_.decide(obs);
+  }
+  const double horizon = std::max(safety_.horizon_s, evasion_.config().horizon_s);
+  predict_crowd(predictor_of(obs), obs.pedestrians, safety_.dt_s,
+                static_cast<int>(std::ceil(horizon / safety_.dt_s - 1e-9)), predicted_);
+  candidates_.clear();
+  Candidate kept;
+  kept.status = "kept";
+  // Between route replans the previous route is followed while it stays safe.
+  const bool due = cycle_++ % safety_.route_period == 0;
+  if (!due && previous_route(obs, kept.path)) {
+    judge(obs, kept);
+    if (kept.safe) candidates_.push_back(std::move(kept));
+  }
+  // The fresh route, and the previous cycle's from where the robot is now.
+  Decision fresh;
+  if (candidates_.empty()) {
+    fresh = route_.decide(obs);
+    if (fresh.kind == Decision::Kind::path) candidates_.push_back({{}, fresh.path, fresh.status});
+    Candidate previous;
+    previous.status = "kept";
+    if (safety_.hysteresis && previous_route(obs, previous.path)) candidates_.push_back(std::move(previous));
+    for (Candidate& c : candidates_) judge(obs, c);
+  }
+  // Safe before unsafe; of two safe ones the fresh route only when it arrives hysteresis_s
+  // earlier; of two unsafe ones the later conflict.
+  const Candidate* chosen = candidates_.empty() ? nullptr : &candidates_[0];
+  if (candidates_.size() == 2) {
+    const Candidate& f = candidates_[0];
+    const Candidate& k = candidates_[1];
+    const bool take_kept = f.safe != k.safe ? k.safe
+                           : f.safe         ? k.arrival_s <= f.arrival_s + safety_.hysteresis_s
+                                            : k.conflict_s > f.conflict_s;
+    if (take_kept) chosen = &k;
+  }
+  Decision d;
+  if (chosen != nullptr && chosen->safe) {
+    d.path = chosen->path;
+    d.status = chosen->status;
+    previous_ = chosen->route;
+    if (!safety_.speed_planning) {
+      d.kind = Decision::Kind::path;
+      return d;
+    }
+    // Pure pursuit of the route steers; the speed is the planned profile's (pure pursuit's own,
+    // slower for a large heading error or the stop at the end, when that is lower).
+    const PursuitResult pr = pure_pursuit(obs.robot, chosen->route, obs.limits, pursuit_);
+    d.kind = Decision::Kind::command;
+    d.command = {std::min(pr.command.speed_mps, chosen->command_speed_mps), pr.command.steering_rad};
+    return d;
+  }
+  // No safe continuation: evade, preferring what pure pursuit of the chosen route would do; or
+  // brake and hold, as the paper's planner does without a path.
+  d.kind = Decision::Kind::command;
+  d.ok = false;
+  d.command = {0.0, obs.robot.steering_rad};
+  d.status = chosen == nullptr ? fresh.status : "conflict";
+  if (chosen != nullptr) {
+    d.path = chosen->path;
+    previous_ = chosen->route;
+  }
+  if (safety_.evasion) {
+    Command preferred = d.command;
+    if (chosen != nullptr) preferred = pure_pursuit(obs.robot, chosen->route, obs.limits, pursuit_).command;
+    const EvasionChoice e = evasion_.choose(obs.robot, obs.limits, predicted_, preferred);
+    d.command = e.manoeuvre.command;
+    d.status = std::string("evade_") + std::string(to_string(e.status));
+  }
+  return d;
+}
+
+std::unique_ptr<Planner> make_safe_channel_planner(std::span<const NamedParam> overrides) {
+  SafeChannelConfig safety;
+  std::vector<NamedParam> route;
+  for (const NamedParam& p : overrides) {
+    if (set_config_param(safety, p.first, p.second)) continue;
+    const bool is_route = p.first == "d_thresh" || std::any_of(planner_params().begin(), planner_params().end(),
+                                                               [&](const ParamInfo& r) { return r.name == p.first; });
+    if (!is_route) {
+      std::string known;
+      for (const ParamInfo& r : planner_params()) known += (known.empty() ? "" : ", ") + std::string(r.name);
+      for (const auto& f : SafeChannelConfig::fields()) known += ", " + std::string(f.name);
+      throw std::invalid_argument("planner dc has no parameter '" + p.first + "' (known: " + known + ")");
+    }
+    route.push_back(p);
+  }
+  return std::make_unique<SafeChannelPlanner>(dc_config("dc", route), safety);
+}
+
+}  // namespace dynchan::sim

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: MIT
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dynchan/random_scene.hpp"
+#include "dynchan/sim/safe_channel_planner.hpp"
+#include "dynchan/sim/trial.hpp"
+#include "testkit/sim_fixtures.hpp"
+#include "testkit/testkit.hpp"
+
+namespace dynchan::sim {
+namespace {
+
+using testkit::LinearCrowd;
+
+TrialResult drive(std::string_view planner, const CrowdSource& crowd, Vec2 start, Vec2 goal, double limit_s,
+                  std::span<const NamedParam> params = {}) {
+  const auto p = make_planner(planner, params);
+  return run_trial(crowd, *p, testkit::straight_task(start, goal, limit_s, 0), SimConfig{});
+}
+
+// A walker crossing the robot's straight route from the side, timed to meet it there: the paper's
+// pipeline keeps its distance from where walkers are, not where they will be.
+struct Crossing {
+  Vec2 from;
+  double speed_mps;
+};
+
+TEST(SafeChannel, LetsAWalkerCrossingItsRouteGoFirstWhereThePapersPipelineIsHit) {
+  for (const Crossing c : {Crossing{{6.0, 2.0}, 1.2}, Crossing{{8.0, 0.0}, 1.2}, Crossing{{10.0, 2.0}, 0.9},
+                           Crossing{{12.0, 0.0}, 0.9}}) {
+    const LinearCrowd crowd({{PedId{1}, c.from, {0.0, c.speed_mps}}}, {{0, 0}, {20, 20}});
+    const TrialResult paper = drive("dc-paper", crowd, {0, 10}, {20, 10}, 60);
+    const TrialResult dc = drive("dc", crowd, {0, 10}, {20, 10}, 60);
+    const std::string scene = "walker from (" + std::to_string(c.from.x) + ", " + std::to_string(c.from.y) + ")";
+    EXPECT_EQ(paper.outcome, Outcome::collision) << scene << ": no longer shows the paper pipeline's failure";
+    EXPECT_EQ(dc.outcome, Outcome::success) << scene << ": " << dc.reason;
+    EXPECT_GE(dc.min_distance_m, 1.0) << scene;
+    EXPECT_LT(dc.travel_time_s, 25.0) << scene;
+  }
+}
+
+TEST(SafeChannel, GetsOutOfTheWayOfAWalkerHeadingStraightForIt) {
+  // Head-on along the robot's line, faster than the robot.
+  const LinearCrowd crowd({{PedId{1}, {14.0, 10.0}, {-1.3, 0.0}}}, {{0, 0}, {20, 20}});
+  const TrialResult dc = drive("dc", crowd, {0, 10}, {20, 10}, 60);
+  EXPECT_EQ(dc.outcome, Outcome::success) << dc.reason;
+  EXPECT_GE(dc.min_distance_m, 1.0);
+}
+
+TEST(SafeChannel, WithEveryAdditionOffDecidesAsThePapersPipeline) {
+  const std::vector<NamedParam> off{{"predict_check", 0}, {"speed_planning", 0}, {"evasion", 0}, {"hysteresis", 0}};
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    CrowdSpec spec;
+    spec.pedestrians = 5 + static_cast<int>(seed) * 4;
+    const Scene scene = random_crowd(spec, seed);
+    const LinearCrowd crowd(scene.pedestrians, *scene.workspace);
+    const TrialResult a = drive("dc-paper", crowd, scene.robot.position, scene.goal, 30);
+    const TrialResult b = drive("dc", crowd, scene.robot.position, scene.goal, 30, off);
+    EXPECT_EQ(a.outcome, b.outcome) << "seed " << seed;
+    EXPECT_EQ(a.travel_time_s, b.travel_time_s) << "seed " << seed;
+    EXPECT_EQ(a.path_length_m, b.path_length_m) << "seed " << seed;
+  }
+}
+
+TEST(SafeChannel, EveryAdditionSwitchedOnAloneStillReachesAnEmptyGoal) {
+  const LinearCrowd crowd({}, {{0, 0}, {20, 20}});
+  for (const char* name : {"predict_check", "speed_planning", "evasion", "hysteresis"}) {
+    std::vector<NamedParam> only{{"predict_check", 0}, {"speed_planning", 0}, {"evasion", 0}, {"hysteresis", 0}};
+    for (NamedParam& p : only) p.second = p.first == name ? 1.0 : 0.0;
+    const TrialResult r = drive("dc", crowd, {0, 10}, {20, 10}, 60, only);
+    EXPECT_EQ(r.outcome, Outcome::success) << name << ": " << r.reason;
+    EXPECT_LT(r.travel_time_s, 20.0 / 1.2 + 3.0) << name;
+  }
+}
+
+TEST(SafeChannel, NamesEveryParameterOfTheRouteAndOfItsAdditions) {
+  const auto p = make_planner("dc");
+  std::vector<std::string> names;
+  for (const NamedParam& q : p->params()) names.push_back(q.first);
+  for (const char* n : {"r_obs", "horizon_s", "channel_candidates", "clearance_m", "clearance_growth_mps",
+                        "safety_horizon_s", "speed_planning", "evasion", "hysteresis"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  }
+}
+
+TEST(SafeChannel, RefusesAnUnknownParameterListingEveryValidNameAndAValueOutOfRange) {
+  try {
+    make_planner("dc", std::vector<NamedParam>{{"clearence_m", 1.0}});
+    FAIL() << "accepted a misspelt parameter";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("clearence_m"), std::string::npos) << what;
+    EXPECT_NE(what.find("clearance_m"), std::string::npos) << what;
+    EXPECT_NE(what.find("r_obs"), std::string::npos) << what;
+  }
+  EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"clearance_m", -1.0}}), std::invalid_argument);
+  EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"evasion", 0.5}}), std::invalid_argument);
+  EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"safety_horizon_s", 0.0}}), std::invalid_argument);
+  EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"r_obs", -1.0}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dynchan::sim
