@@ -39,7 +39,13 @@ void run_all(const BenchConfig& c, const std::vector<Cell>& cells, const fs::pat
 TEST(BenchCells, EveryExperimentGroupAndPlannerHasExactlyOneCell) {
   BenchConfig c;
   const auto cells = all_cells(c);
-  const std::size_t expected = 5 * 4 + 15 * 1 + 10 * sim::planner_names().size();  // the comparison's 4th: the oracle
+  // Every planner by default, in the comparison (and the oracle) and at every sensor range; scaling
+  // times every planner.
+  const std::size_t planners = c.observability_config.planners.size();
+  ASSERT_EQ(planners, 6u);
+  ASSERT_EQ(c.comparison_config.planners.size(), planners + 1);
+  EXPECT_EQ(c.comparison_config.planners.back(), "oracle");
+  const std::size_t expected = 5 * (planners + 1) + 15 * planners + 10 * sim::planner_names().size();
   ASSERT_EQ(cells.size(), expected);
   std::set<std::string> ids;
   for (const Cell& cell : cells) EXPECT_TRUE(ids.insert(cell.id()).second) << cell.id();

@@ -44,7 +44,10 @@ TEST_F(BenchCli, QuickRunWritesEveryCellManifestAndAggregate) {
   const RunResult r = run("bench " + tiny(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json manifest = json::parse(read_file(out / "manifest.json"));
-  ASSERT_EQ(manifest["cells"].size(), 5u * 4 + 4 + 3 * 6) << manifest["cells"].dump();  // the comparison: 3 planners and the oracle
+  const std::size_t comparison = bench::ComparisonConfig{}.planners.size();  // with the oracle
+  const std::size_t observability = bench::ObservabilityConfig{}.planners.size();
+  ASSERT_EQ(manifest["cells"].size(), 5 * comparison + 4 * observability + 3 * sim::planner_names().size())
+      << manifest["cells"].dump();
   for (const json& c : manifest["cells"]) {
     const bench::Cell cell{c["experiment"], c["group"], c["planner"]};
     EXPECT_TRUE(fs::exists(out / cell.csv_path())) << cell.id();

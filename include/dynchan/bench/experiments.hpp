@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 /// Experiment 1: the planners on the five ETH/UCY sets under the paper's trial protocol.
 struct ComparisonConfig {
   std::vector<std::string> datasets{"eth_hotel", "eth_univ", "ucy_univ", "ucy_zara01", "ucy_zara02"};
-  /// The planners, then the omniscient oracle: the reference upper bound, not a baseline to beat.
-  std::vector<std::string> planners{"dc", "gvo", "wait-and-go", "oracle"};
+  /// Every planner, then the omniscient oracle: the reference upper bound, not a baseline to beat.
+  std::vector<std::string> planners{"dc", "dc-paper", "gvo", "wait-and-go", "orca", "social-force", "oracle"};
   std::string data_dir;            ///< Folder holding the data sets (not part of the results' identity).
   double start_interval_s = 3.0;   ///< Between start times of the paper's schedule (s); paper: 3 s. [Limit: > 0]
   int start_stride = 1;            ///< Keep every k-th start time of that schedule (1: the full protocol). [Limit: >= 1]
@@ -37,7 +37,7 @@ struct ComparisonConfig {
 struct ObservabilityConfig {
   /// Sensor ranges (m); +infinity is "unlimited". Paper: 1..10 m by 1, then 15, 20, 25, 30 m and unlimited.
   std::vector<double> ranges_m{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 15, 20, 25, 30, std::numeric_limits<double>::infinity()};
-  std::vector<std::string> planners{"dc"};
+  std::vector<std::string> planners{"dc", "dc-paper", "gvo", "wait-and-go", "orca", "social-force"};
   int trials = 100;                ///< Trials per range; paper: 100. [Limit: >= 1]
   double warmup_s = 30.0;          ///< Crowd time before each trial starts (s). [Limit: >= 0]
   double time_limit_s = 120.0;     ///< A trial times out after this long (s). [Limit: > 0]
