@@ -319,38 +319,47 @@ std::string escape_xml(std::string_view raw) {
   return s;
 }
 
-std::string render_svg(const Scene& scene, const PlanResult& result, const SvgOptions& options) {
-  check_options(options);
-  const View view = fit_view(scene, result, options);
-  Writer w(view);
-  const std::vector<ChannelVertex>& verts = result.vertices;
+namespace {
 
-  // First vertex index for every id (gates name their ends by id).
-  std::map<std::int64_t, std::size_t> index_of;
-  for (std::size_t i = 0; i < verts.size(); ++i) index_of.emplace(verts[i].id.value, i);
-  auto vertex_at = [&](PedId id) -> const ChannelVertex* {
-    const auto it = index_of.find(id.value);
-    return it == index_of.end() ? nullptr : &verts[it->second];
-  };
+/// The vertices of a result by id (gates name their ends by id): the first vertex of each id.
+class VertexIndex {
+ public:
+  explicit VertexIndex(const std::vector<ChannelVertex>& verts) : verts_(verts) {
+    for (std::size_t i = 0; i < verts.size(); ++i) index_of_.emplace(verts[i].id.value, i);
+  }
+  [[nodiscard]] const ChannelVertex* find(PedId id) const {
+    const auto it = index_of_.find(id.value);
+    return it == index_of_.end() ? nullptr : &verts_[it->second];
+  }
 
+ private:
+  const std::vector<ChannelVertex>& verts_;
+  std::map<std::int64_t, std::size_t> index_of_;
+};
+
+/// The XML declaration, the svg element, its title and the white background.
+void draw_document_head(Writer& w, const View& view, const std::string& title) {
   w.raw("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
   w.raw("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + num(view.width_px) + "\" height=\"" +
         num(view.height_px) + "\" viewBox=\"0 0 " + num(view.width_px) + " " + num(view.height_px) +
         "\" font-family=\"sans-serif\">\n");
-  const std::string title = title_line(scene, result, options);
   w.raw("<title>" + escape_xml(title) + "</title>\n");
   w.raw("<rect class=\"background\" x=\"0\" y=\"0\" width=\"" + num(view.width_px) + "\" height=\"" +
         num(view.height_px) + "\" fill=\"white\"/>\n");
+}
 
-  if (scene.workspace) {
-    w.raw("<g class=\"workspace\" fill=\"none\" stroke=\"#444\" stroke-width=\"1.5\">\n");
-    const Vec2 lo = scene.workspace->min;
-    const Vec2 hi = scene.workspace->max;
-    w.polygon("workspace", {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}});
-    w.raw("</g>\n");
-  }
+void draw_workspace(Writer& w, const Scene& scene) {
+  if (!scene.workspace) return;
+  w.raw("<g class=\"workspace\" fill=\"none\" stroke=\"#444\" stroke-width=\"1.5\">\n");
+  const Vec2 lo = scene.workspace->min;
+  const Vec2 hi = scene.workspace->max;
+  w.polygon("workspace", {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}});
+  w.raw("</g>\n");
+}
 
-  // The dynamic channel: faces shaded green.
+/// The dynamic channel: faces shaded green.
+void draw_channel(Writer& w, const PlanResult& result) {
+  const std::vector<ChannelVertex>& verts = result.vertices;
   w.raw("<g class=\"channel\" fill=\"#2ca02c\" fill-opacity=\"0.25\" stroke=\"none\">\n");
   for (const std::array<int, 3>& f : result.channel) {
     std::vector<Vec2> tri;
@@ -361,10 +370,11 @@ std::string render_svg(const Scene& scene, const PlanResult& result, const SvgOp
     if (tri.size() == 3) w.polygon("channel", tri);
   }
   w.raw("</g>\n");
+}
 
-  // The full Delaunay triangulation of the reported vertices, and the edges unsafe now.
-  std::set<std::pair<std::int64_t, std::int64_t>> gate_edges;
-  for (const GateCrossing& g : result.gates) gate_edges.insert(edge_key(g.a, g.b));
+/// The edges of the Delaunay triangulation of the reported vertices with finite positions, as
+/// pairs of indices into them, ascending.
+std::set<std::pair<std::size_t, std::size_t>> triangulation_edges(const std::vector<ChannelVertex>& verts) {
   std::vector<Vec2> points;
   std::vector<std::size_t> point_vertex;  // triangulation input index -> index into verts
   for (std::size_t i = 0; i < verts.size(); ++i) {
@@ -383,6 +393,19 @@ std::string render_svg(const Scene& scene, const PlanResult& result, const SvgOp
       }
     }
   }
+  return edges;
+}
+
+bool gate_open(const GateCrossing& g) { return !g.checked || g.feasible.contains(g.eta_s); }
+
+/// The triangulation (when shown), the edges between two pedestrians closer than d_thresh that the
+/// channel does not cross (unsafe now), and crossed gates that are not feasible at their ETA (a
+/// found channel has none; drawn for honesty).
+void draw_edges(Writer& w, const PlanResult& result, const SvgOptions& options, const VertexIndex& index) {
+  const std::vector<ChannelVertex>& verts = result.vertices;
+  std::set<std::pair<std::int64_t, std::int64_t>> gate_edges;
+  for (const GateCrossing& g : result.gates) gate_edges.insert(edge_key(g.a, g.b));
+  const std::set<std::pair<std::size_t, std::size_t>> edges = triangulation_edges(verts);
   if (options.show_triangulation) {
     w.raw("<g class=\"triangulation\" stroke=\"#c8c8c8\" stroke-width=\"1\">\n");
     for (const auto& [a, b] : edges) w.line("tri-edge", verts[a].position, verts[b].position);
@@ -396,26 +419,27 @@ std::string render_svg(const Scene& scene, const PlanResult& result, const SvgOp
     if (va.is_anchor || vb.is_anchor || gate_edges.contains(edge_key(va.id, vb.id))) continue;
     if (distance(va.position, vb.position) < d_thresh) w.line("unsafe", va.position, vb.position);
   }
-  // Crossed gates that are not feasible at their ETA (a found channel has none; drawn for honesty).
   for (const GateCrossing& g : result.gates) {
-    const ChannelVertex* a = vertex_at(g.a);
-    const ChannelVertex* b = vertex_at(g.b);
-    const bool feasible = !g.checked || g.feasible.contains(g.eta_s);
-    if (a && b && !feasible) w.line("gate-closed", a->position, b->position);
+    const ChannelVertex* a = index.find(g.a);
+    const ChannelVertex* b = index.find(g.b);
+    if (a && b && !gate_open(g)) w.line("gate-closed", a->position, b->position);
   }
   w.raw("</g>\n");
+}
 
-  // Gates crossed that are feasible at the robot's arrival.
+/// Gates crossed that are feasible at the robot's arrival.
+void draw_open_gates(Writer& w, const PlanResult& result, const VertexIndex& index) {
   w.raw("<g class=\"gates\" stroke=\"#1f77b4\" stroke-width=\"3\" stroke-linecap=\"round\">\n");
   for (const GateCrossing& g : result.gates) {
-    const ChannelVertex* a = vertex_at(g.a);
-    const ChannelVertex* b = vertex_at(g.b);
-    const bool feasible = !g.checked || g.feasible.contains(g.eta_s);
-    if (a && b && feasible) w.line("gate-open", a->position, b->position);
+    const ChannelVertex* a = index.find(g.a);
+    const ChannelVertex* b = index.find(g.b);
+    if (a && b && gate_open(g)) w.line("gate-open", a->position, b->position);
   }
   w.raw("</g>\n");
+}
 
-  // Clearance circles.
+/// Clearance circles, the sensor range and, without a path, the local free circle.
+void draw_circles(Writer& w, const Scene& scene, const PlanResult& result, const SvgOptions& options) {
   w.raw("<g class=\"clearance\" fill=\"none\" stroke=\"#555\" stroke-width=\"1\" stroke-dasharray=\"4 3\">\n");
   for (const Circle& c : result.circles)
     if (finite_circle(c) && c.radius > 0.0) w.circle("clearance", c.center, c.radius);
@@ -432,7 +456,10 @@ std::string render_svg(const Scene& scene, const PlanResult& result, const SvgOp
     w.circle("free-circle", result.local_free_circle->center, result.local_free_circle->radius);
     w.raw("</g>\n");
   }
+}
 
+/// The robot's trail so far and the planned path.
+void draw_paths(Writer& w, const PlanResult& result, const SvgOptions& options) {
   if (options.trail.size() >= 2) {
     w.raw("<g class=\"trail\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"1\" stroke-opacity=\"0.8\">\n");
     w.polyline("trail", options.trail);
@@ -442,30 +469,36 @@ std::string render_svg(const Scene& scene, const PlanResult& result, const SvgOp
   w.raw("<g class=\"path\" fill=\"none\" stroke=\"#17becf\" stroke-width=\"2.5\" stroke-linejoin=\"round\">\n");
   w.polyline("path", result.path.points);
   w.raw("</g>\n");
+}
 
-  // Pedestrians: discs, velocity arrows, ids.
+/// A pedestrian's velocity arrow, arrow_s long: a stroke and a head of two 7 px strokes at +-25
+/// degrees; nothing when it is shorter than a pixel's rounding.
+void draw_velocity(Writer& w, const View& view, const Pedestrian& p, double arrow_s) {
+  const Vec2 tip = p.position + p.velocity * arrow_s;
+  if (!is_finite(p.position) || !is_finite(tip) || !(norm(p.velocity) > 0.0) || !(arrow_s > 0.0)) return;
+  const Vec2 a = view.to_px(p.position);
+  const Vec2 b = view.to_px(tip);
+  const Vec2 back = normalized(a - b) * 7.0;
+  if (!is_finite(back) || norm_sq(back) == 0.0) return;
+  const double c = std::cos(25.0 * std::numbers::pi / 180.0);
+  const double s = std::sin(25.0 * std::numbers::pi / 180.0);
+  const Vec2 h1 = b + Vec2{back.x * c - back.y * s, back.x * s + back.y * c};
+  const Vec2 h2 = b + Vec2{back.x * c + back.y * s, -back.x * s + back.y * c};
+  w.raw("<path class=\"velocity\" d=\"M" + num(a.x) + " " + num(a.y) + " L" + num(b.x) + " " + num(b.y) + " M" +
+        num(h1.x) + " " + num(h1.y) + " L" + num(b.x) + " " + num(b.y) + " L" + num(h2.x) + " " + num(h2.y) +
+        "\"/>\n");
+}
+
+/// Pedestrians (discs and velocity arrows), the static anchors and, when shown, the pedestrians' ids.
+void draw_crowd(Writer& w, const View& view, const Scene& scene, const PlanResult& result, const SvgOptions& options) {
   w.raw("<g class=\"pedestrians\" fill=\"#9a9a9a\" stroke=\"#555\" stroke-width=\"1\">\n");
   for (const Pedestrian& p : scene.pedestrians) w.circle("pedestrian", p.position, options.pedestrian_radius_m);
   w.raw("</g>\n");
   w.raw("<g class=\"velocities\" fill=\"none\" stroke=\"black\" stroke-width=\"1.5\" stroke-linecap=\"round\">\n");
-  for (const Pedestrian& p : scene.pedestrians) {
-    const Vec2 tip = p.position + p.velocity * options.arrow_s;
-    if (!is_finite(p.position) || !is_finite(tip) || !(norm(p.velocity) > 0.0) || !(options.arrow_s > 0.0)) continue;
-    const Vec2 a = view.to_px(p.position);
-    const Vec2 b = view.to_px(tip);
-    const Vec2 back = normalized(a - b) * 7.0;  // arrow head: two 7 px strokes at +-25 degrees
-    if (!is_finite(back) || norm_sq(back) == 0.0) continue;  // shorter than a pixel's rounding
-    const double c = std::cos(25.0 * std::numbers::pi / 180.0);
-    const double s = std::sin(25.0 * std::numbers::pi / 180.0);
-    const Vec2 h1 = b + Vec2{back.x * c - back.y * s, back.x * s + back.y * c};
-    const Vec2 h2 = b + Vec2{back.x * c + back.y * s, -back.x * s + back.y * c};
-    w.raw("<path class=\"velocity\" d=\"M" + num(a.x) + " " + num(a.y) + " L" + num(b.x) + " " + num(b.y) + " M" +
-          num(h1.x) + " " + num(h1.y) + " L" + num(b.x) + " " + num(b.y) + " L" + num(h2.x) + " " + num(h2.y) +
-          "\"/>\n");
-  }
+  for (const Pedestrian& p : scene.pedestrians) draw_velocity(w, view, p, options.arrow_s);
   w.raw("</g>\n");
   w.raw("<g class=\"anchors\" fill=\"#333\">\n");
-  for (const ChannelVertex& v : verts) {
+  for (const ChannelVertex& v : result.vertices) {
     if (!v.is_anchor || !is_finite(v.position) || !view.contains(v.position)) continue;
     const Vec2 q = view.to_px(v.position);
     w.raw("<rect class=\"anchor\" x=\"" + num(q.x - 4.0) + "\" y=\"" + num(q.y - 4.0) +
@@ -479,54 +512,58 @@ std::string render_svg(const Scene& scene, const PlanResult& result, const SvgOp
       w.text_at("ped-id", p.position, dx, -dx, std::to_string(p.id.value));
     w.raw("</g>\n");
   }
+}
 
-  // Goal: a five-pointed star, 0.5 m across the points (at least 8 px).
-  if (is_finite(scene.goal)) {
-    const double outer_px = std::max(8.0, 0.5 * view.scale);
-    const Vec2 g = view.to_px(scene.goal);
-    std::string pts;
-    for (int k = 0; k < 10; ++k) {
-      const double r = (k % 2 == 0) ? outer_px : 0.45 * outer_px;
-      const double ang = -std::numbers::pi / 2.0 + k * std::numbers::pi / 5.0;
-      if (k > 0) pts += ' ';
-      pts += num(g.x + r * std::cos(ang)) + "," + num(g.y + r * std::sin(ang));
-    }
-    w.raw("<polygon class=\"goal\" points=\"" + pts + "\" fill=\"#ffbf00\" stroke=\"#7a5c00\" stroke-width=\"1\"/>\n");
+/// Goal: a five-pointed star, 0.5 m across the points (at least 8 px).
+void draw_goal(Writer& w, const View& view, Vec2 goal) {
+  if (!is_finite(goal)) return;
+  const double outer_px = std::max(8.0, 0.5 * view.scale);
+  const Vec2 g = view.to_px(goal);
+  std::string pts;
+  for (int k = 0; k < 10; ++k) {
+    const double r = (k % 2 == 0) ? outer_px : 0.45 * outer_px;
+    const double ang = -std::numbers::pi / 2.0 + k * std::numbers::pi / 5.0;
+    if (k > 0) pts += ' ';
+    pts += num(g.x + r * std::cos(ang)) + "," + num(g.y + r * std::sin(ang));
   }
+  w.raw("<polygon class=\"goal\" points=\"" + pts + "\" fill=\"#ffbf00\" stroke=\"#7a5c00\" stroke-width=\"1\"/>\n");
+}
 
-  // Robot: red disc with a heading tick.
-  if (is_finite(scene.robot.position)) {
-    w.raw("<g class=\"robot\" fill=\"#d62728\" stroke=\"#7f0000\" stroke-width=\"1.5\">\n");
-    w.circle("robot", scene.robot.position, options.robot_radius_m);
-    if (std::isfinite(scene.robot.heading_rad)) {
-      const Vec2 dir{std::cos(scene.robot.heading_rad), std::sin(scene.robot.heading_rad)};
-      const Vec2 a = view.to_px(scene.robot.position);
-      const double len_px = std::max(10.0, 2.0 * options.robot_radius_m * view.scale);
-      const Vec2 b = a + Vec2{dir.x, -dir.y} * len_px;
-      w.raw("<line class=\"heading\" x1=\"" + num(a.x) + "\" y1=\"" + num(a.y) + "\" x2=\"" + num(b.x) + "\" y2=\"" +
-            num(b.y) + "\" stroke-width=\"2.5\"/>\n");
-    }
-    w.raw("</g>\n");
+/// Robot: red disc with a heading tick.
+void draw_robot(Writer& w, const View& view, const RobotState& robot, double robot_radius_m) {
+  if (!is_finite(robot.position)) return;
+  w.raw("<g class=\"robot\" fill=\"#d62728\" stroke=\"#7f0000\" stroke-width=\"1.5\">\n");
+  w.circle("robot", robot.position, robot_radius_m);
+  if (std::isfinite(robot.heading_rad)) {
+    const Vec2 dir{std::cos(robot.heading_rad), std::sin(robot.heading_rad)};
+    const Vec2 a = view.to_px(robot.position);
+    const double len_px = std::max(10.0, 2.0 * robot_radius_m * view.scale);
+    const Vec2 b = a + Vec2{dir.x, -dir.y} * len_px;
+    w.raw("<line class=\"heading\" x1=\"" + num(a.x) + "\" y1=\"" + num(a.y) + "\" x2=\"" + num(b.x) + "\" y2=\"" +
+          num(b.y) + "\" stroke-width=\"2.5\"/>\n");
   }
+  w.raw("</g>\n");
+}
 
-  // Scale bar, bottom left.
-  {
-    const double len_m = scale_bar_m(view.hi.x - view.lo.x);
-    const double x0 = 15.0;
-    const double y0 = view.height_px - 15.0;
-    const double x1 = x0 + len_m * view.scale;
-    w.raw("<g class=\"scale-bar\" stroke=\"black\" stroke-width=\"2\">\n");
-    w.raw("<path class=\"scale-bar\" d=\"M" + num(x0) + " " + num(y0 - 5.0) + " L" + num(x0) + " " + num(y0) + " L" +
-          num(x1) + " " + num(y0) + " L" + num(x1) + " " + num(y0 - 5.0) + "\" fill=\"none\"/>\n");
-    w.raw("</g>\n");
-    w.raw("<g font-size=\"12\" fill=\"black\">\n");
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g m", len_m);
-    w.text_px("scale-label", x0 + 4.0, y0 - 8.0, buf);
-    w.raw("</g>\n");
-  }
+/// Scale bar, bottom left.
+void draw_scale_bar(Writer& w, const View& view) {
+  const double len_m = scale_bar_m(view.hi.x - view.lo.x);
+  const double x0 = 15.0;
+  const double y0 = view.height_px - 15.0;
+  const double x1 = x0 + len_m * view.scale;
+  w.raw("<g class=\"scale-bar\" stroke=\"black\" stroke-width=\"2\">\n");
+  w.raw("<path class=\"scale-bar\" d=\"M" + num(x0) + " " + num(y0 - 5.0) + " L" + num(x0) + " " + num(y0) + " L" +
+        num(x1) + " " + num(y0) + " L" + num(x1) + " " + num(y0 - 5.0) + "\" fill=\"none\"/>\n");
+  w.raw("</g>\n");
+  w.raw("<g font-size=\"12\" fill=\"black\">\n");
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g m", len_m);
+  w.text_px("scale-label", x0 + 4.0, y0 - 8.0, buf);
+  w.raw("</g>\n");
+}
 
-  // Title line and, when there is no path, the reason.
+/// Title line and, when there is no path, the reason.
+void draw_title(Writer& w, const View& view, const std::string& title, const PlanResult& result) {
   w.raw("<line class=\"title-rule\" x1=\"0\" y1=\"" + num(kTitleBandPx) + "\" x2=\"" + num(view.width_px) + "\" y2=\"" +
         num(kTitleBandPx) + "\" stroke=\"#ddd\" stroke-width=\"1\"/>\n");
   w.raw("<g font-size=\"" + num(fitting_font_px(title, 15.0, view.width_px - 20.0)) + "\" fill=\"black\">\n");
@@ -538,6 +575,29 @@ std::string render_svg(const Scene& scene, const PlanResult& result, const SvgOp
     w.text_px("reason", 10.0, kTitleBandPx + 18.0, reason);
     w.raw("</g>\n");
   }
+}
+
+}  // namespace
+
+std::string render_svg(const Scene& scene, const PlanResult& result, const SvgOptions& options) {
+  check_options(options);
+  const View view = fit_view(scene, result, options);
+  Writer w(view);
+  const VertexIndex index(result.vertices);
+  const std::string title = title_line(scene, result, options);
+  // Back to front.
+  draw_document_head(w, view, title);
+  draw_workspace(w, scene);
+  draw_channel(w, result);
+  draw_edges(w, result, options, index);
+  draw_open_gates(w, result, index);
+  draw_circles(w, scene, result, options);
+  draw_paths(w, result, options);
+  draw_crowd(w, view, scene, result, options);
+  draw_goal(w, view, scene.goal);
+  draw_robot(w, view, scene.robot, options.robot_radius_m);
+  draw_scale_bar(w, view);
+  draw_title(w, view, title, result);
   w.raw("</svg>\n");
   return w.take();
 }
