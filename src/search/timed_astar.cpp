@@ -239,13 +239,243 @@ void write_channel(const SearchProblem& pb, const std::vector<Node>& nodes, int 
 
 }  // namespace
 
-struct SearchWorkspace::Impl {
+namespace {
+
+/// The search's working memory (SearchWorkspace::Impl).
+struct SearchMemory {
   std::vector<Node> nodes;
   std::vector<unsigned char> closed;  // times each state was expanded
   std::vector<QueueEntry> open;       // a min-heap on f_s (std::push_heap / pop_heap with greater<>)
   std::vector<int> goals;             // the goal-face nodes kept as channels, best first
   std::vector<SearchChannel> spare;   // storage of earlier results' alternatives, for reuse
 };
+
+/// Empties a result for reuse, keeping its alternatives' storage in `spare`.
+void reset(SearchResult& result, std::vector<SearchChannel>& spare) {
+  result.found = false;
+  result.reason.clear();
+  result.faces.clear();
+  result.gates.clear();
+  result.eta_goal_s = 0.0;
+  result.expansions = 0;
+  for (SearchChannel& c : result.alternatives) spare.push_back(std::move(c));
+  result.alternatives.clear();
+}
+
+/// Throws std::invalid_argument for a problem out of range (its triangulation checked before).
+void check(const SearchProblem& pb) {
+  if (pb.state_expansions < 1 || pb.state_expansions > kMaxStateExpansions)
+    throw std::invalid_argument("timed_astar: state_expansions must be in [1, " + std::to_string(kMaxStateExpansions) + "]");
+  if (pb.channel_candidates < 1) throw std::invalid_argument("timed_astar: channel_candidates must be >= 1");
+  if (!(pb.candidate_slack >= 0.0)) throw std::invalid_argument("timed_astar: candidate_slack must be >= 0");
+}
+
+/// One run of the search from the start's face to the goal's. A search state is a face together
+/// with the edge it was entered through: the crossing point, and so the time, depend on it. Four
+/// slots per face: three edges and the start. A state may be expanded up to state_expansions
+/// times: the crossing point, direction and speed it is reached with depend on the path before it,
+/// so a later, slower arrival can still lead on faster.
+class Search {
+ public:
+  Search(const SearchProblem& pb, SearchMemory& memory, int start_face, int goal_face)
+      : pb_(pb),
+        faces_(pb.triangulation->faces()),
+        nodes_(memory.nodes),
+        closed_(memory.closed),
+        open_(memory.open),
+        goals_(memory.goals),
+        goal_face_(goal_face),
+        per_state_(static_cast<unsigned char>(pb.state_expansions)) {
+    nodes_.clear();
+    closed_.assign(faces_.size() * 4, 0);
+    open_.clear();
+    goals_.clear();
+    const Waypoint start{pb.start, pb.heading, 0.0, pb.speed_mps};
+    const double f_start = start_face == goal_face ? time_to_goal(pb, start) : lower_bound_to_goal(pb, start);
+    nodes_.push_back(Node{start_face, 3, -1, -1, -1, start, f_start, true, {}, -1, {}, {}});
+    push(nodes_[0].f_s, 0);
+  }
+
+  /// Expands nodes in order of f until the goal-face nodes are found (up to channel_candidates of
+  /// them, within the slack of the first) or the open list runs dry. False, with result.reason,
+  /// when it stopped at the expansion limit before reaching the goal's face.
+  bool run(SearchResult& result) {
+    // Nodes pop in order of f (nearly: see write), and a goal-face node's f is its exact ETA: the
+    // search goes on for alternatives up to (1 + candidate_slack) times the first one's ETA.
+    double goal_bound = kInfinity;
+    while (!open_.empty()) {
+      std::pop_heap(open_.begin(), open_.end(), std::greater<>{});
+      const QueueEntry top = open_.back();
+      open_.pop_back();
+      if (top.f_s > goal_bound) break;
+      const int face = nodes_[static_cast<std::size_t>(top.node)].face;
+      const std::size_t here = state(face, nodes_[static_cast<std::size_t>(top.node)].slot);
+      if (closed_[here] >= per_state_) continue;
+      ++closed_[here];
+      if (face == goal_face_) {
+        if (goals_.empty()) goal_bound = top.f_s * (1.0 + pb_.candidate_slack);
+        if (std::none_of(goals_.begin(), goals_.end(), [&](int g) { return same_faces(g, top.node); })) {
+          goals_.push_back(top.node);
+        }
+        if (goals_.size() >= pb_.channel_candidates) break;
+        continue;
+      }
+      if (pb_.max_expansions != 0 && result.expansions >= pb_.max_expansions) {  // N expansions made, N reported
+        if (!goals_.empty()) break;  // the channels found so far
+        result.reason = "search stopped at the expansion limit (max_expansions)";
+        return false;
+      }
+      ++result.expansions;
+      expand(top.node);
+    }
+    return true;
+  }
+
+  /// The channels found into `result` (their storage taken from `spare`), or the reason there is
+  /// none.
+  void write(SearchResult& result, std::vector<SearchChannel>& spare) {
+    if (goals_.empty()) {
+      result.reason = "no channel: every route from the robot's face to the goal's face crosses a gate too "
+                      "narrow at the robot's arrival (" + std::to_string(blocked_) + " gates blocked)";
+      return;
+    }
+    // Legs that start further back (any-angle) can arrive sooner than their parent's bound promised,
+    // so goal-face nodes do not always pop in order of ETA: order them, and keep those within the slack
+    // of the fastest.
+    const auto eta = [this](int n) { return nodes_[static_cast<std::size_t>(n)].f_s; };
+    std::stable_sort(goals_.begin(), goals_.end(), [&](int a, int b) { return eta(a) < eta(b); });
+    const double bound = eta(goals_[0]) * (1.0 + pb_.candidate_slack);
+    goals_.erase(std::find_if(goals_.begin(), goals_.end(), [&](int g) { return eta(g) > bound; }), goals_.end());
+    result.found = true;
+    write_channel(pb_, nodes_, goals_[0], result.faces, result.gates);
+    result.eta_goal_s = nodes_[static_cast<std::size_t>(goals_[0])].f_s;
+    for (std::size_t k = 1; k < goals_.size(); ++k) {
+      if (spare.empty()) spare.emplace_back();
+      result.alternatives.push_back(std::move(spare.back()));
+      spare.pop_back();
+      SearchChannel& alt = result.alternatives.back();
+      write_channel(pb_, nodes_, goals_[k], alt.faces, alt.gates);
+      alt.eta_goal_s = nodes_[static_cast<std::size_t>(goals_[k])].f_s;
+    }
+  }
+
+ private:
+  static std::size_t state(int face, int slot) {
+    return static_cast<std::size_t>(face) * 4 + static_cast<std::size_t>(slot);
+  }
+
+  void push(double f_s, int node) {
+    open_.push_back({f_s, node});
+    std::push_heap(open_.begin(), open_.end(), std::greater<>{});
+  }
+
+  /// Whether `face` is on the path of `node`. Channels are loopless: a face may not appear twice on
+  /// one node's path. Every node on the path of a node being expanded has been expanded itself, so
+  /// a face with no closed state is on no path: the walk up the parents is needed only for faces
+  /// expanded before.
+  [[nodiscard]] bool on_path(int node, int face) const {
+    if (!(closed_[state(face, 0)] | closed_[state(face, 1)] | closed_[state(face, 2)] | closed_[state(face, 3)])) {
+      return false;
+    }
+    for (int n = node; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
+      if (nodes_[static_cast<std::size_t>(n)].face == face) return true;
+    }
+    return false;
+  }
+
+  /// Whether the straight leg from node `from`'s waypoint to p crosses the usable part of every
+  /// gate entered after it, down to node `to`, in the channel's order, each at a time it is open (a
+  /// gate beyond the horizon: it is open at some time, as when it was entered). The order is not
+  /// implied: each gate's ends are placed where they are at its own ETA, so in a moving crowd the
+  /// gates of a fan round one pedestrian need not cross the line in the order of the channel.
+  [[nodiscard]] bool in_sight(int from, int to, Vec2 p) const {
+    const Waypoint& w = nodes_[static_cast<std::size_t>(from)].at;
+    double later = kInfinity;  // when the leg crosses the gate after this one
+    for (int n = to; n != from && n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent) {
+      const Node& m = nodes_[static_cast<std::size_t>(n)];
+      if (!segments_meet(w.point, p, m.usable[0], m.usable[1])) return false;
+      // Nor may it cut into the clearance of the gate's ends between the gates (the chord of a
+      // fan round one pedestrian): it would promise a shorter path than the funnel can keep.
+      for (const Circle& c : m.ends) {
+        if (distance_to_segment(c.center, w.point, p) < c.radius - tol::length_m) return false;
+      }
+      const double t = crossing_on_leg(pb_.profile, w, p, m.usable[0], m.usable[1]).eta_s;
+      if (t > later + tol::time_s) return false;
+      later = t;
+      if (t <= pb_.horizon_s && !m.feasible.contains(t)) return false;
+    }
+    return true;
+  }
+
+  /// Whether node n's channel has the same faces as node m's.
+  [[nodiscard]] bool same_faces(int n, int m) const {
+    for (; n >= 0 && m >= 0; n = nodes_[static_cast<std::size_t>(n)].parent, m = nodes_[static_cast<std::size_t>(m)].parent) {
+      if (nodes_[static_cast<std::size_t>(n)].face != nodes_[static_cast<std::size_t>(m)].face) return false;
+    }
+    return n < 0 && m < 0;
+  }
+
+  /// Pushes a child of `node` for every neighbouring face whose gate is open at the arrival.
+  void expand(int node) {
+    const int face = nodes_[static_cast<std::size_t>(node)].face;
+    const Face& f = faces_[static_cast<std::size_t>(face)];
+    for (int i = 0; i < 3; ++i) {
+      const int next = f.neighbor[static_cast<std::size_t>(i)];
+      if (next == kOuterFace) continue;
+      const Face& nf = faces_[static_cast<std::size_t>(next)];
+      const int slot = nf.neighbor[0] == face ? 0 : (nf.neighbor[1] == face ? 1 : 2);
+      if (closed_[state(next, slot)] >= per_state_ || on_path(node, next)) continue;
+      // Leaving `face` across the edge opposite v[i]: v[i+2] is on the left, v[i+1] on the right.
+      const int left = f.v[static_cast<std::size_t>((i + 2) % 3)];
+      const int right = f.v[static_cast<std::size_t>((i + 1) % 3)];
+      GateStep step = cross_gate(pb_, nodes_[static_cast<std::size_t>(node)].at, left, right);
+      if (!step.allowed) {
+        ++blocked_;
+        continue;
+      }
+      const int anchor = pull_taut(node, left, right, step);
+      const double f_s = next == goal_face_ ? step.at.eta_s + time_to_goal(pb_, step.at)  // exact
+                                            : step.at.eta_s + lower_bound_to_goal(pb_, step.at);
+      Node child{next, slot, node, left, right, step.at, f_s, step.checked, step.feasible, anchor, step.usable, step.ends};
+      nodes_.push_back(std::move(child));
+      push(nodes_.back().f_s, static_cast<int>(nodes_.size() - 1));
+    }
+  }
+
+  /// The path so far, pulled taut where a straight line fits (any-angle, as in Theta*): the leg
+  /// may start at the waypoint the node's own leg started from, when the straight line from there
+  /// crosses every gate in between within its usable part (in_sight); then `step` becomes that
+  /// leg's crossing. The funnel pulls the path taut through the channel, so zigzags between
+  /// crossing points are not driven and must not be charged for their corners. Tried only when the
+  /// line from there to the ordinary crossing point already passes the node's own gate part (cheap,
+  /// and nearly always true when the full test is). Returns the node the leg starts from.
+  int pull_taut(int node, int left, int right, GateStep& step) const {
+    const Node& here = nodes_[static_cast<std::size_t>(node)];
+    const int back = here.anchor;
+    if (back < 0 || !segments_meet(nodes_[static_cast<std::size_t>(back)].at.point, step.at.point, here.usable[0],
+                                   here.usable[1])) {
+      return node;
+    }
+    GateStep direct = recross_gate(pb_, nodes_[static_cast<std::size_t>(back)].at, left, right, step);
+    if (!direct.allowed || !(direct.at.eta_s < step.at.eta_s) || !in_sight(back, node, direct.at.point)) return node;
+    step = direct;
+    return back;
+  }
+
+  const SearchProblem& pb_;
+  const std::vector<Face>& faces_;
+  std::vector<Node>& nodes_;
+  std::vector<unsigned char>& closed_;
+  std::vector<QueueEntry>& open_;
+  std::vector<int>& goals_;
+  int goal_face_;
+  unsigned char per_state_;
+  std::size_t blocked_ = 0;  // gates found closed
+};
+
+}  // namespace
+
+struct SearchWorkspace::Impl : SearchMemory {};
 
 SearchWorkspace::SearchWorkspace() : impl_(std::make_unique<Impl>()) {}
 SearchWorkspace::~SearchWorkspace() = default;
@@ -261,21 +491,10 @@ SearchResult timed_astar(const SearchProblem& pb) {
 
 void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResult& result) {
   if (pb.triangulation == nullptr) throw std::invalid_argument("timed_astar: no triangulation");
+  SearchMemory& memory = *workspace.impl_;
+  reset(result, memory.spare);
+  check(pb);
   const Triangulation& tri = *pb.triangulation;
-  const auto& faces = tri.faces();
-  result.found = false;
-  result.reason.clear();
-  result.faces.clear();
-  result.gates.clear();
-  result.eta_goal_s = 0.0;
-  result.expansions = 0;
-  std::vector<SearchChannel>& spare = workspace.impl_->spare;
-  for (SearchChannel& c : result.alternatives) spare.push_back(std::move(c));
-  result.alternatives.clear();
-  if (pb.state_expansions < 1 || pb.state_expansions > kMaxStateExpansions)
-    throw std::invalid_argument("timed_astar: state_expansions must be in [1, " + std::to_string(kMaxStateExpansions) + "]");
-  if (pb.channel_candidates < 1) throw std::invalid_argument("timed_astar: channel_candidates must be >= 1");
-  if (!(pb.candidate_slack >= 0.0)) throw std::invalid_argument("timed_astar: candidate_slack must be >= 0");
   const Location start_loc = tri.locate(pb.start);
   const Location goal_loc = tri.locate(pb.goal);
   result.start_face = start_loc.face;
@@ -285,163 +504,8 @@ void timed_astar(const SearchProblem& pb, SearchWorkspace& workspace, SearchResu
                                                  : "the goal lies outside the triangulated area";
     return;
   }
-
-  std::vector<Node>& nodes = workspace.impl_->nodes;
-  nodes.clear();
-  // A search state is a face together with the edge it was entered through: the crossing point,
-  // and so the time, depend on it. Four slots per face: three edges and the start. A state may be
-  // expanded up to state_expansions times: the crossing point, direction and speed it is reached
-  // with depend on the path before it, so a later, slower arrival can still lead on faster.
-  std::vector<unsigned char>& closed = workspace.impl_->closed;
-  closed.assign(faces.size() * 4, 0);
-  const auto state = [](int face, int slot) { return static_cast<std::size_t>(face) * 4 + static_cast<std::size_t>(slot); };
-  // Channels are loopless: a face may not appear twice on one node's path. Every node on the path
-  // of a node being expanded has been expanded itself, so a face with no closed state is on no
-  // path: the walk up the parents is needed only for faces expanded before.
-  const auto on_path = [&nodes, &closed, &state](int node, int face) {
-    if (!(closed[state(face, 0)] | closed[state(face, 1)] | closed[state(face, 2)] | closed[state(face, 3)])) return false;
-    for (int n = node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
-      if (nodes[static_cast<std::size_t>(n)].face == face) return true;
-    }
-    return false;
-  };
-  // Whether the straight leg from node `from`'s waypoint to p crosses the usable part of every
-  // gate entered after it, down to node `to`, in the channel's order, each at a time it is open (a
-  // gate beyond the horizon: it is open at some time, as when it was entered). The order is not
-  // implied: each gate's ends are placed where they are at its own ETA, so in a moving crowd the
-  // gates of a fan round one pedestrian need not cross the line in the order of the channel.
-  const auto in_sight = [&nodes, &pb](int from, int to, Vec2 p) {
-    const Waypoint& w = nodes[static_cast<std::size_t>(from)].at;
-    double later = kInfinity;  // when the leg crosses the gate after this one
-    for (int n = to; n != from && n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
-      const Node& m = nodes[static_cast<std::size_t>(n)];
-      if (!segments_meet(w.point, p, m.usable[0], m.usable[1])) return false;
-      // Nor may it cut into the clearance of the gate's ends between the gates (the chord of a
-      // fan round one pedestrian): it would promise a shorter path than the funnel can keep.
-      for (const Circle& c : m.ends) {
-        if (distance_to_segment(c.center, w.point, p) < c.radius - tol::length_m) return false;
-      }
-      const double t = crossing_on_leg(pb.profile, w, p, m.usable[0], m.usable[1]).eta_s;
-      if (t > later + tol::time_s) return false;
-      later = t;
-      if (t <= pb.horizon_s && !m.feasible.contains(t)) return false;
-    }
-    return true;
-  };
-  std::vector<QueueEntry>& open = workspace.impl_->open;
-  open.clear();
-  const auto push = [&open](double f_s, int node) {
-    open.push_back({f_s, node});
-    std::push_heap(open.begin(), open.end(), std::greater<>{});
-  };
-
-  const Waypoint start{pb.start, pb.heading, 0.0, pb.speed_mps};
-  const double f_start = start_loc.face == goal_loc.face ? time_to_goal(pb, start) : lower_bound_to_goal(pb, start);
-  nodes.push_back(Node{start_loc.face, 3, -1, -1, -1, start, f_start, true, {}, -1, {}, {}});
-  push(nodes[0].f_s, 0);
-
-  // Whether node n's channel has the same faces as node m's.
-  const auto same_faces = [&nodes](int n, int m) {
-    for (; n >= 0 && m >= 0; n = nodes[static_cast<std::size_t>(n)].parent, m = nodes[static_cast<std::size_t>(m)].parent) {
-      if (nodes[static_cast<std::size_t>(n)].face != nodes[static_cast<std::size_t>(m)].face) return false;
-    }
-    return n < 0 && m < 0;
-  };
-
-  const unsigned char per_state = static_cast<unsigned char>(pb.state_expansions);
-  std::vector<int>& goals = workspace.impl_->goals;
-  goals.clear();
-  // Nodes pop in order of f (nearly: see below), and a goal-face node's f is its exact ETA: the
-  // search goes on for alternatives up to (1 + candidate_slack) times the first one's ETA.
-  double goal_bound = kInfinity;
-  std::size_t blocked = 0;
-  while (!open.empty()) {
-    std::pop_heap(open.begin(), open.end(), std::greater<>{});
-    const QueueEntry top = open.back();
-    open.pop_back();
-    if (top.f_s > goal_bound) break;
-    const int face = nodes[static_cast<std::size_t>(top.node)].face;
-    const std::size_t here = state(face, nodes[static_cast<std::size_t>(top.node)].slot);
-    if (closed[here] >= per_state) continue;
-    ++closed[here];
-    if (face == goal_loc.face) {
-      if (goals.empty()) goal_bound = top.f_s * (1.0 + pb.candidate_slack);
-      if (std::none_of(goals.begin(), goals.end(), [&](int g) { return same_faces(g, top.node); })) goals.push_back(top.node);
-      if (goals.size() >= pb.channel_candidates) break;
-      continue;
-    }
-    if (pb.max_expansions != 0 && result.expansions >= pb.max_expansions) {  // N expansions made, N reported
-      if (!goals.empty()) break;  // the channels found so far
-      result.reason = "search stopped at the expansion limit (max_expansions)";
-      return;
-    }
-    ++result.expansions;
-    const Face& f = faces[static_cast<std::size_t>(face)];
-    for (int i = 0; i < 3; ++i) {
-      const int next = f.neighbor[static_cast<std::size_t>(i)];
-      if (next == kOuterFace) continue;
-      const Face& nf = faces[static_cast<std::size_t>(next)];
-      const int slot = nf.neighbor[0] == face ? 0 : (nf.neighbor[1] == face ? 1 : 2);
-      if (closed[state(next, slot)] >= per_state || on_path(top.node, next)) continue;
-      // Leaving `face` across the edge opposite v[i]: v[i+2] is on the left, v[i+1] on the right.
-      const int left = f.v[static_cast<std::size_t>((i + 2) % 3)];
-      const int right = f.v[static_cast<std::size_t>((i + 1) % 3)];
-      const Waypoint from = nodes[static_cast<std::size_t>(top.node)].at;
-      GateStep step = cross_gate(pb, from, left, right);
-      if (!step.allowed) {
-        ++blocked;
-        continue;
-      }
-      // The path so far, pulled taut where a straight line fits (any-angle, as in Theta*): the leg
-      // may start at the waypoint the node's own leg started from, when the straight line from
-      // there crosses every gate in between within its usable part (in_sight). The funnel pulls
-      // the path taut through the channel, so zigzags between crossing points are not driven and
-      // must not be charged for their corners. Tried only when the line from there to the ordinary
-      // crossing point already passes the node's own gate part (cheap, and nearly always true when
-      // the full test is).
-      int anchor = top.node;
-      const int back = nodes[static_cast<std::size_t>(top.node)].anchor;
-      const Node& here_node = nodes[static_cast<std::size_t>(top.node)];
-      if (back >= 0 && segments_meet(nodes[static_cast<std::size_t>(back)].at.point, step.at.point, here_node.usable[0],
-                                     here_node.usable[1])) {
-        GateStep direct = recross_gate(pb, nodes[static_cast<std::size_t>(back)].at, left, right, step);
-        if (direct.allowed && direct.at.eta_s < step.at.eta_s &&
-            in_sight(back, top.node, direct.at.point)) {
-          step = direct;
-          anchor = back;
-        }
-      }
-      const double f_s = next == goal_loc.face ? step.at.eta_s + time_to_goal(pb, step.at)  // exact
-                                               : step.at.eta_s + lower_bound_to_goal(pb, step.at);
-      Node child{next, slot, top.node, left, right, step.at, f_s, step.checked, step.feasible, anchor, step.usable, step.ends};
-      nodes.push_back(std::move(child));
-      push(nodes.back().f_s, static_cast<int>(nodes.size() - 1));
-    }
-  }
-
-  if (goals.empty()) {
-    result.reason = "no channel: every route from the robot's face to the goal's face crosses a gate too "
-                    "narrow at the robot's arrival (" + std::to_string(blocked) + " gates blocked)";
-    return;
-  }
-  // Legs that start further back (any-angle) can arrive sooner than their parent's bound promised,
-  // so goal-face nodes do not always pop in order of ETA: order them, and keep those within the slack
-  // of the fastest.
-  const auto eta = [&nodes](int n) { return nodes[static_cast<std::size_t>(n)].f_s; };
-  std::stable_sort(goals.begin(), goals.end(), [&](int a, int b) { return eta(a) < eta(b); });
-  const double bound = eta(goals[0]) * (1.0 + pb.candidate_slack);
-  goals.erase(std::find_if(goals.begin(), goals.end(), [&](int g) { return eta(g) > bound; }), goals.end());
-  result.found = true;
-  write_channel(pb, nodes, goals[0], result.faces, result.gates);
-  result.eta_goal_s = nodes[static_cast<std::size_t>(goals[0])].f_s;
-  for (std::size_t k = 1; k < goals.size(); ++k) {
-    if (spare.empty()) spare.emplace_back();
-    result.alternatives.push_back(std::move(spare.back()));
-    spare.pop_back();
-    SearchChannel& alt = result.alternatives.back();
-    write_channel(pb, nodes, goals[k], alt.faces, alt.gates);
-    alt.eta_goal_s = nodes[static_cast<std::size_t>(goals[k])].f_s;
-  }
+  Search search(pb, memory, start_loc.face, goal_loc.face);
+  if (search.run(result)) search.write(result, memory.spare);
 }
 
 }  // namespace dynchan
