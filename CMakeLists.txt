@@ -155,7 +155,14 @@ endif()
 if(DYNCHAN_INSTALL)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(DIRECTORY include/dynchan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Internal headers are not installed: the search's internals, plan()'s path timing, the tolerances
+# and the text helpers. No installed header includes one (tests/install/check_install.cmake checks).
+set(DYNCHAN_INTERNAL_HEADERS timed_astar.hpp speed_profile.hpp path_timing.hpp tolerances.hpp text.hpp)
+set(dynchan_internal_excludes)
+foreach(header IN LISTS DYNCHAN_INTERNAL_HEADERS)
+  list(APPEND dynchan_internal_excludes PATTERN ${header} EXCLUDE)
+endforeach()
+install(DIRECTORY include/dynchan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${dynchan_internal_excludes})
 install(FILES ${PROJECT_BINARY_DIR}/include/dynchan/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dynchan)
 # Every layer, so that an installed copy links as the build tree does (README, "Library").
 install(TARGETS dynchan_triangulation dynchan_gates dynchan_funnel dynchan_search dynchan_planner dynchan_scenes

@@ -49,11 +49,6 @@ inline Vec2 normalized(Vec2 a) {
 inline bool is_finite(Vec2 a) { return std::isfinite(a.x) && std::isfinite(a.y); }
 /// Linear interpolation a + (b - a) * s.
 constexpr Vec2 lerp(Vec2 a, Vec2 b, double s) { return a + (b - a) * s; }
-/// Unsigned angle between two directions in [0, pi]; 0 when either is zero.
-inline double angle_between(Vec2 a, Vec2 b) {
-  if (norm_sq(a) == 0.0 || norm_sq(b) == 0.0) return 0.0;
-  return std::atan2(std::abs(cross(a, b)), dot(a, b));
-}
 /// Distance from point p to the segment [a, b].
 inline double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
   const Vec2 ab = b - a;

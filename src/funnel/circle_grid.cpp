@@ -8,7 +8,7 @@ namespace dynchan::funnel_detail {
 CircleGrid::CircleGrid(std::span<const Circle> circles) : stamp_(circles.size(), 0) {
   std::vector<int> ids;
   for (std::size_t i = 0; i < circles.size(); ++i) {
-    if (circles[i].radius > kEnterDepthM) ids.push_back(static_cast<int>(i));
+    if (circles[i].radius > tol::enter_depth_m) ids.push_back(static_cast<int>(i));
   }
   if (ids.empty()) return;
   lo_ = hi_ = circles[static_cast<std::size_t>(ids.front())].center;

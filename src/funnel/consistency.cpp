@@ -13,14 +13,10 @@ namespace dynchan {
 
 namespace {
 
-/// Relative slack when testing the consistency conditions, so that rounding after a shrink does
-/// not trigger another one.
-constexpr double kConsistencySlack = 1e-12;
-
 /// Same-side neighbours a, b at centre distance len: the larger may exceed the smaller by len.
 bool fix_same_side(Circle& a, Circle& b) {
   const double len = distance(a.center, b.center);
-  const double limit = len * (1.0 + kConsistencySlack);
+  const double limit = len * (1.0 + tol::consistency_relative);
   if (a.radius > b.radius + limit) {
     a.radius = b.radius + len;
     return true;
@@ -39,17 +35,12 @@ bool fix_same_side(Circle& a, Circle& b) {
 bool fix_opposite_sides(Circle& l, Circle& r) {
   const double len = distance(l.center, r.center);
   const double sum = l.radius + r.radius;
-  if (!(sum > len * (1.0 + kConsistencySlack)) || !(sum > 0.0)) return false;
+  if (!(sum > len * (1.0 + tol::consistency_relative)) || !(sum > 0.0)) return false;
   const double scale = len / sum;
   l.radius *= scale;
   r.radius = std::min(r.radius * scale, std::max(0.0, len - l.radius));
   return true;
 }
-
-/// How far (m) a circle that would close a gate's gap out of order is kept from that gap, so that
-/// the path passes it rather than touching the gate there: far above the rounding of tangent
-/// points, negligible against any clearance.
-constexpr double kOutOfOrderClearanceM = 1e-6;
 
 /// Shrinks circles x and y in proportion so that they keep `margin` apart, when they come closer
 /// than half of it (a radius-0 one gives up nothing). Returns whether it shrank.
@@ -140,7 +131,7 @@ OtherConflicts other_conflicts(std::span<const Circle> circles, std::span<const 
     const Circle& ca = circles[static_cast<std::size_t>(a.circle)];
     const Circle& cb = circles[static_cast<std::size_t>(b.circle)];
     const double sum = ca.radius + cb.radius;
-    if (!(sum * sum > norm_sq(ca.center - cb.center) * (1.0 + 2.0 * kConsistencySlack))) return;
+    if (!(sum * sum > norm_sq(ca.center - cb.center) * (1.0 + 2.0 * tol::consistency_relative))) return;
     out.opposite.emplace_back(a_left ? a.circle : b.circle, a_left ? b.circle : a.circle);
   };
   // A few dozen ends (a channel through a thousand pedestrians has about twenty): every pair is
@@ -194,7 +185,7 @@ OtherConflicts other_conflicts(std::span<const Circle> circles, std::span<const 
     // Within the clearance that (4) keeps: a circle touching the segment counts.
     return distance_to_segment(x.center, circles[static_cast<std::size_t>(p.left)].center,
                                circles[static_cast<std::size_t>(p.right)].center) <
-           x.radius + kOutOfOrderClearanceM;
+           x.radius + tol::out_of_order_clearance_m;
   };
   std::vector<std::pair<std::size_t, int>> uses;  // (portal index, stretch) of v.
   for (const int v : again) {
@@ -314,12 +305,12 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
       const double t = len_sq > 0.0 ? dot(x.center - a, b - a) / len_sq : 0.0;
       if (!(t > 0.0 && t < 1.0)) {
         Circle& end = circles[static_cast<std::size_t>(t <= 0.0 ? p.left : p.right)];
-        changed |= keep_apart(x, end, kOutOfOrderClearanceM);
+        changed |= keep_apart(x, end, tol::out_of_order_clearance_m);
         continue;
       }
       const double d = distance_to_segment(x.center, a, b);
-      if (x.radius > d - 0.5 * kOutOfOrderClearanceM) {
-        x.radius = std::max(0.0, d - kOutOfOrderClearanceM);
+      if (x.radius > d - 0.5 * tol::out_of_order_clearance_m) {
+        x.radius = std::max(0.0, d - tol::out_of_order_clearance_m);
         changed = true;
       }
     }

@@ -285,7 +285,7 @@ class Funnel : public FunnelCircles {
       const double along = dot(rel, t.dir);
       if (along <= 0.0 || along >= len) continue;
       const double offset = o.side * cross(t.dir, rel);
-      if (offset < -kEnterDepthM && !passed_before(own, o.side, c, -offset)) return true;
+      if (offset < -tol::enter_depth_m && !passed_before(own, o.side, c, -offset)) return true;
     }
     return false;
   }
@@ -338,7 +338,7 @@ class Funnel : public FunnelCircles {
       // half a turn (a channel fanning round the apex's circle, its raw turn looking the wrong
       // way) from a wrong-way turn.
       if (at_apex && turn < 0.0 && past_half_turn(out.dir, next)) turn += 2.0 * std::numbers::pi;
-      if (turn >= -kSweepNoiseRad || turn <= -kBacktrackRad) break;
+      if (turn >= -tol::sweep_noise_rad || turn <= -kBacktrackRad) break;
       committed_.pop_back();
       at_apex = false;
     }

@@ -180,7 +180,7 @@ FunnelPath funnel_path(Vec2 start, Vec2 goal, std::span<const Circle> circles,
     if (next_waypoint < through.size() && through[next_waypoint].portal == k) {
       pinch = through[next_waypoint++].point;  // A waypoint is passed as a pinch is.
     } else {
-      if (!(len > tol::length_m) || !(sum > 0.0) || sum < len * (1.0 - kPinchRelative)) continue;
+      if (!(len > tol::length_m) || !(sum > 0.0) || sum < len * (1.0 - tol::touch_relative)) continue;
       pinch = l.center + (r.center - l.center) * std::min(1.0, l.radius / sum);
     }
     if (distance(pinch, from) <= tol::length_m) continue;  // The same pinch again (a repeated portal).

@@ -13,10 +13,6 @@
 
 namespace dynchan::funnel_detail {
 
-/// Relative tolerance for "two circles touch" (make_circles_consistent shrinks overlapping
-/// portal ends, and same-side neighbours that swallow one another, to exactly touching).
-inline constexpr double kPinchRelative = 1e-9;
-
 /// A circle the path wraps, with the angle it turns through there (rad, >= 0 on a valid path).
 struct Wrapped {
   Node node;

@@ -34,10 +34,6 @@ struct Node {
 inline constexpr int kStartIndex = -1;
 inline constexpr int kGoalIndex = -2;
 
-/// Depth (m) below which a path piece counts as touching a circle, not entering it: well above
-/// the rounding of tangent points at coordinates up to 1e6 m, well below tol::length_m.
-inline constexpr double kEnterDepthM = 0.25 * tol::length_m;
-
 struct Tangent {
   Vec2 from;                // Tangent point on the first circle.
   Vec2 to;                  // Tangent point on the second circle.
@@ -85,7 +81,7 @@ inline bool reaches(const Tangent& t, const Circle& o, int o_side) {
   // A centre on the wrong side of the line, entered just where the tangent ends (its end lies on
   // o, as a goal or start that o's radius was clamped to): the path arrives with o on the wrong
   // side, so o is reached; the tie must not fall to rounding.
-  if (e < 0.0) return first < distance(t.from, t.to) + kEnterDepthM;
+  if (e < 0.0) return first < distance(t.from, t.to) + tol::enter_depth_m;
   return first < distance(t.from, t.to);
 }
 
@@ -109,10 +105,6 @@ inline bool clears(const Tangent& t, const Circle& o, int o_side) {
   return e >= std::max(0.0, o.radius);
 }
 
-/// Angular noise below which a "negative" turn on a circle is rounding, not a real wrap (rad).
-/// Decisions are made on tangent directions, sweeps on tangent points, and the two can disagree
-/// by a few ulps; without this a grazing wrap would become a full turn.
-inline constexpr double kSweepNoiseRad = 1e-7;
 /// Largest wrong-way turn at a committed circle that advance_apex() takes back (rad); see there.
 inline constexpr double kBacktrackRad = 0.5 * std::numbers::pi;
 

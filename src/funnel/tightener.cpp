@@ -40,7 +40,7 @@ class Tightener : public FunnelCircles {
   void wrap(std::vector<Wrapped>& path) const {
     for (std::size_t i = 1; i + 1 < path.size(); ++i) {
       const double raw = turn_at(path, i);
-      path[i].wrap = raw < -kSweepNoiseRad ? raw + 2.0 * std::numbers::pi : std::max(raw, 0.0);
+      path[i].wrap = raw < -tol::sweep_noise_rad ? raw + 2.0 * std::numbers::pi : std::max(raw, 0.0);
     }
   }
 
@@ -102,7 +102,7 @@ class Tightener : public FunnelCircles {
     const Circle ca = circle(a.circle);
     const Circle cb = circle(b.circle);
     const double len = distance(ca.center, cb.center);
-    return std::abs(b.side * cb.radius - a.side * ca.radius) <= len * (1.0 + 1e-12) + kEnterDepthM;
+    return std::abs(b.side * cb.radius - a.side * ca.radius) <= len * (1.0 + tol::consistency_relative) + tol::enter_depth_m;
   }
 
   /// Whether one of two same-side circles contains the other, or touches it from inside (then
@@ -111,7 +111,7 @@ class Tightener : public FunnelCircles {
     const Circle ca = circle(a.circle);
     const Circle cb = circle(b.circle);
     const double len = distance(ca.center, cb.center);
-    return std::abs(ca.radius - cb.radius) >= len - std::max(kEnterDepthM, kPinchRelative * len);
+    return std::abs(ca.radius - cb.radius) >= len - std::max(tol::enter_depth_m, tol::touch_relative * len);
   }
 
   /// Drops the circles the path turns around the wrong way, and a circle that a same-side
@@ -134,7 +134,7 @@ class Tightener : public FunnelCircles {
         drop = i_smaller ? (pinned(path[i]) ? 0 : i) : (j_free ? j : 0);
         if (drop != 0) break;
       }
-      if (drop == 0 && path[i].wrap < -kSweepNoiseRad && !pinned(path[i])) {
+      if (drop == 0 && path[i].wrap < -tol::sweep_noise_rad && !pinned(path[i])) {
         drop = i;
         // Turned the wrong way only because of a smaller same-side neighbour that it overlaps
         // (a big circle inserted next to the one it was entered beside, which pokes out of it on
@@ -284,7 +284,7 @@ class Tightener : public FunnelCircles {
   /// inserted there, the piece running past portals first to last) enters by `depth` at the point
   /// `at`, where the piece runs in direction `dir`, for the best hit.
   void consider(Hit& best, int c, Vec2 at, Vec2 dir, double depth, Node a, Node b, int first, int last) {
-    if (!(depth > kEnterDepthM) || depth <= best.depth) return;
+    if (!(depth > tol::enter_depth_m) || depth <= best.depth) return;
     if (c == a.circle || c == b.circle) return;
     Hit hit{c, 1, depth};
     side_for(hit, at, dir, first, last, a, b);
@@ -342,7 +342,7 @@ class Tightener : public FunnelCircles {
     for (std::size_t j = 1; j + 1 < path.size(); ++j) {
       if (!path[j].fresh) continue;
       const double raw = turn_at(path, j);
-      if (raw >= -kSweepNoiseRad) continue;
+      if (raw >= -tol::sweep_noise_rad) continue;
       WrapEstimate e = estimate_wrap(path, j);
       const double wrap = raw + 2.0 * std::numbers::pi;
       if (!e.valid || std::abs(e.wrap - wrap) >= std::abs(e.wrap - raw)) continue;
@@ -410,7 +410,7 @@ class Tightener : public FunnelCircles {
     grid_.visit_segment(a, b, [&](int c) {
       const Circle& o = circles_[static_cast<std::size_t>(c)];
       const double depth = o.radius - distance_to_segment(o.center, a, b);
-      if (!(depth > kEnterDepthM)) return;
+      if (!(depth > tol::enter_depth_m)) return;
       if (x < 0) {
         const int from = departure_portal(path[k - 1], a);
         const int to = arrival_portal(path[k], b);
@@ -428,12 +428,12 @@ class Tightener : public FunnelCircles {
   bool check_arc(const std::vector<Wrapped>& path, std::size_t i, Vec2 from, Vec2 to, std::vector<Hit>& hits) {
     const Node node = path[i].node;
     const Circle own = circle(node.circle);
-    if (!(own.radius > kEnterDepthM)) return false;
+    if (!(own.radius > tol::enter_depth_m)) return false;
     const Vec2 a = from - own.center;
     const Vec2 b = to - own.center;
     double sweep = std::atan2(node.side * cross(a, b), dot(a, b));
     sweep = std::max(0.0, continue_wrap(sweep, path[i].wrap));
-    if (!(sweep * own.radius > kEnterDepthM)) return false;
+    if (!(sweep * own.radius > tol::enter_depth_m)) return false;
     Hit best_before;
     Hit best_after;
     grid_.begin();
@@ -457,7 +457,7 @@ class Tightener : public FunnelCircles {
         gap = std::min(d_from, d_to);
       }
       const double depth = o.radius - gap;
-      if (!(depth > kEnterDepthM)) return;
+      if (!(depth > tol::enter_depth_m)) return;
       const double c_ang = std::cos(node.side * at_angle);
       const double s_ang = std::sin(node.side * at_angle);
       const Vec2 radial = Vec2{c_ang * a.x - s_ang * a.y, s_ang * a.x + c_ang * a.y} / own.radius;

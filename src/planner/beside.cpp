@@ -97,7 +97,7 @@ bool ChannelPath::mark_cut() {
   std::vector<Beside>& beside = ws_.beside;
   ws_.beside_circles.clear();  // one pass over the path for all of them
   for (const Beside& b : beside) ws_.beside_circles.push_back(b.passed ? Circle{} : circle_of(b));
-  cut_circles(result_.path.points, ws_.beside_circles, kCircleTolerance_m, ws_.cut);
+  cut_circles(result_.path.points, ws_.beside_circles, tol::circle_entry_m, ws_.cut);
   for (const std::size_t k : ws_.cut) {
     Beside& b = beside[k];
     const Circle circle = ws_.beside_circles[k];
@@ -166,10 +166,10 @@ void ChannelPath::build_beside_portals() {
 /// gate ends', else those of the pedestrians given a portal.
 bool ChannelPath::keeps_beside_circles(bool kept_gate_ends) const {
   const std::vector<Vec2>& points = result_.path.points;
-  if (kept_gate_ends) return keeps_circles(points, circles_, kCircleTolerance_m);
+  if (kept_gate_ends) return keeps_circles(points, circles_, tol::circle_entry_m);
   return std::all_of(ws_.beside.begin(), ws_.beside.end(), [&](const Beside& b) {
     return !b.passed ||
-           keeps_circles(points, std::span(&circles_[static_cast<std::size_t>(b.slot)], 1), kCircleTolerance_m);
+           keeps_circles(points, std::span(&circles_[static_cast<std::size_t>(b.slot)], 1), tol::circle_entry_m);
   });
 }
 
@@ -192,7 +192,7 @@ bool ChannelPath::pass_beside(const SearchResult& found) {
   if (portals_given() == 0) return true;
   // Whether the funnel's own path keeps the gate ends' circles: then so must the new one.
   show_beside(false);
-  const bool kept_gate_ends = keeps_circles(result_.path.points, circles_, kCircleTolerance_m);
+  const bool kept_gate_ends = keeps_circles(result_.path.points, circles_, tol::circle_entry_m);
   show_beside(true);
   FunnelPath own = std::move(result_.funnel);
   std::vector<Vec2> own_points = std::move(result_.path.points);

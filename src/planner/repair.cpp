@@ -52,7 +52,7 @@ bool ChannelPath::repair_missed_gates() {
 // circle the funnel's local tests missed. The path is then planned again through a waypoint in the
 // free stretch of every gate, and kept if it does neither; else the funnel's own path stands.
 bool ChannelPath::repair_strays() {
-  if (in_order_ && keeps_circles(result_.path.points, circles_, kCircleTolerance_m)) return true;
+  if (in_order_ && keeps_circles(result_.path.points, circles_, tol::circle_entry_m)) return true;
   free_waypoints(circles_, portals_, through_);
   FunnelPath own = std::move(result_.funnel);
   std::vector<Vec2> own_points = std::move(result_.path.points);
@@ -61,7 +61,7 @@ bool ChannelPath::repair_strays() {
   if (better) {
     if (!sample()) return false;
     better = crosses_portals_in_order(result_.path.points, circles_, portals_) &&
-             keeps_circles(result_.path.points, circles_, kCircleTolerance_m);
+             keeps_circles(result_.path.points, circles_, tol::circle_entry_m);
   }
   if (!better) {
     result_.funnel = std::move(own);

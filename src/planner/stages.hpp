@@ -19,6 +19,7 @@
 #include "dynchan/plan.hpp"
 #include "dynchan/scene.hpp"
 #include "dynchan/timed_astar.hpp"
+#include "dynchan/tolerances.hpp"
 #include "dynchan/triangulation.hpp"
 
 namespace dynchan::planner_detail {
@@ -33,10 +34,6 @@ inline constexpr std::size_t kMaxFunnelWaypoints = 8;
 /// cycle to its work bound, which takes seconds there: the funnel's own path stays as it is.
 inline constexpr std::size_t kMaxBesidePortals = 16;
 inline constexpr std::size_t kMaxBesideGates = 1000;
-
-/// How far a path may reach into a clearance circle before plan() plans it again (m): far below
-/// any clearance that matters, far above the rounding of the tangents that touch the circles.
-inline constexpr double kCircleTolerance_m = 1e-6;
 
 // --- vertices.cpp -------------------------------------------------------------------------------
 

@@ -187,8 +187,6 @@ class GvoPlanner final : public Planner {
   [[nodiscard]] const GvoConfig& config() const { return config_; }
   /// Every control evaluated by the last decision (samples, then the preferred one if included).
   [[nodiscard]] const std::vector<GvoCandidate>& last_candidates() const { return candidates_; }
-  /// The preferred control of the last decision.
-  [[nodiscard]] Command last_preferred() const { return preferred_; }
 
  private:
   GvoConfig config_;
