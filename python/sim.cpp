@@ -25,6 +25,7 @@
 #include "dynchan/io/results.hpp"
 #include "dynchan/sim/planner.hpp"
 #include "dynchan/sim/pure_pursuit.hpp"
+#include "dynchan/sim/oracle.hpp"
 #include "dynchan/sim/trial.hpp"
 
 namespace dynchan::python {
@@ -116,15 +117,16 @@ std::vector<sim::NamedParam> named_params(py::handle params) {
 py::dict run_trials_py(const std::shared_ptr<TrialSetup>& setup, const std::string& planner, py::handle params, int jobs) {
   if (jobs < 1 || jobs > 256) throw py::value_error("jobs must be between 1 and 256");
   const std::vector<sim::NamedParam> overrides = named_params(params);
-  const auto probe = sim::make_planner(planner, overrides);  // validates the name and the parameters
+  // As `dynchan sim` runs them: any built-in planner or the oracle, the name and parameters checked first.
+  const std::vector<sim::NamedParam> used = sim::named_planner_params(planner, overrides);
   std::vector<sim::TrialResult> results;
   {
     py::gil_scoped_release release;
-    results = sim::run_trials(setup->specs, setup->crowds, [&] { return sim::make_planner(planner, overrides); }, setup->config, jobs);
+    results = sim::run_named_trials(planner, overrides, setup->specs, setup->crowds, setup->config, jobs);
   }
   py::dict out;
   out["csv"] = io::trials_csv(results);
-  out["summary"] = from_json(io::summary_json(setup->name, *probe, setup->config, results, setup->seed));
+  out["summary"] = from_json(io::summary_json(setup->name, planner, used, setup->config, results, setup->seed));
   return out;
 }
 

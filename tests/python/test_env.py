@@ -73,11 +73,14 @@ def test_an_episode_driven_by_an_experts_decisions_scores_as_dynchan_sim(data_di
         assert untimed(info["trial"]) == untimed(reference[k]), k
 
 
-@pytest.mark.parametrize("data, action", [("ucy_zara01", "command"), ("eth_univ", "path")])
-def test_the_experts_actions_in_either_action_space_drive_as_dynchan_sim(data_dir, data, action):
-    reference = dynchan.run_trials(data, data_dir=data_dir, planner="dc", trials=2).rows
+# dc answers with commands (pure pursuit of its route at the planned speed), dc-paper with paths.
+@pytest.mark.parametrize("data, action, planner",
+                         [("ucy_zara01", "command", "dc"), ("ucy_zara01", "command", "dc-paper"),
+                          ("eth_univ", "path", "dc-paper")])
+def test_the_experts_actions_in_either_action_space_drive_as_dynchan_sim(data_dir, data, action, planner):
+    reference = dynchan.run_trials(data, data_dir=data_dir, planner=planner, trials=2).rows
     env = dynchan.CrowdNavEnv(data, data_dir=data_dir, action=action)
-    expert = env.expert("dc")
+    expert = env.expert(planner)
     for k in range(2):
         _, _, _, _, info = run_episode(env, expert.act, k)
         for column in ("outcome", "travel_time_s", "path_length_m", "min_distance_m", "cycles"):
