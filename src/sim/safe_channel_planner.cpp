@@ -190,6 +190,8 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   candidates_.clear();
   Candidate kept;
   kept.status = "kept";
+  // Only hysteresis and a route period longer than one cycle read the previous route.
+  const bool keeps_routes = safety_.hysteresis || safety_.route_period > 1;
   // Between route replans the previous route is followed while it stays safe.
   const bool due = cycle_++ % safety_.route_period == 0;
   if (!due && previous_route(obs, kept.path)) {
@@ -200,7 +202,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   Decision fresh;
   if (candidates_.empty()) {
     fresh = route_.decide(obs);
-    if (fresh.kind == Decision::Kind::path) candidates_.push_back({{}, fresh.path, fresh.status});
+    if (fresh.kind == Decision::Kind::path) candidates_.push_back({{}, std::move(fresh.path), fresh.status});
     Candidate previous;
     previous.status = "kept";
     if (safety_.hysteresis && previous_route(obs, previous.path)) candidates_.push_back(std::move(previous));
@@ -208,20 +210,20 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   }
   // Safe before unsafe; of two safe ones the fresh route only when it arrives hysteresis_s
   // earlier; of two unsafe ones the later conflict.
-  const Candidate* chosen = candidates_.empty() ? nullptr : &candidates_[0];
+  Candidate* chosen = candidates_.empty() ? nullptr : &candidates_[0];
   if (candidates_.size() == 2) {
     const Candidate& f = candidates_[0];
     const Candidate& k = candidates_[1];
     const bool take_kept = f.safe != k.safe ? k.safe
                            : f.safe         ? k.arrival_s <= f.arrival_s + safety_.hysteresis_s
                                             : k.conflict_s > f.conflict_s;
-    if (take_kept) chosen = &k;
+    if (take_kept) chosen = &candidates_[1];
   }
   Decision d;
   if (chosen != nullptr && chosen->safe) {
-    d.path = chosen->path;
     d.status = chosen->status;
-    previous_ = chosen->route;
+    if (keeps_routes) previous_ = chosen->route;
+    d.path = std::move(chosen->path);
     if (!safety_.speed_planning) {
       d.kind = Decision::Kind::path;
       return d;
@@ -240,8 +242,8 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   d.command = {0.0, obs.robot.steering_rad};
   d.status = chosen == nullptr ? fresh.status : "conflict";
   if (chosen != nullptr) {
-    d.path = chosen->path;
-    previous_ = chosen->route;
+    if (keeps_routes) previous_ = chosen->route;
+    d.path = std::move(chosen->path);
   }
   if (safety_.evasion) {
     Command preferred = d.command;
