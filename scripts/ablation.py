@@ -22,7 +22,9 @@ VARIANTS = [
     ("dc-paper", "dc-paper", []),
     ("+ prediction check (brake on conflict)", "dc",
      ["speed_planning=0", "evasion=0", "hysteresis=0", "predict_check=1"]),
-    ("+ evasion", "dc", ["speed_planning=0", "evasion=1", "hysteresis=0", "predict_check=1"]),
+    ("+ evasion with passive safety (stand when no sooner hit)", "dc",
+     ["speed_planning=0", "evasion=1", "passive_safety=1", "hysteresis=0", "predict_check=1"]),
+    ("+ evasion least likely to collide", "dc", ["speed_planning=0", "evasion=1", "hysteresis=0", "predict_check=1"]),
     ("+ speed planning (dc)", "dc", []),
     ("+ hysteresis", "dc", ["hysteresis=1"]),
 ]

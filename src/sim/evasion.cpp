@@ -13,7 +13,7 @@
 namespace dynchan::sim {
 
 std::span<const ConfigField<EvasionConfig>> EvasionConfig::fields() {
-  static const std::array<ConfigField<EvasionConfig>, 8> f{{
+  static const std::array<ConfigField<EvasionConfig>, 9> f{{
       {"collision_distance_m", &EvasionConfig::collision_distance_m, "m", 0, true, 100,
        "collision distance, centre to centre"},
       {"margin_m", &EvasionConfig::margin_m, "m", 0, false, 10, "safety margin at the present instant"},
@@ -26,6 +26,8 @@ std::span<const ConfigField<EvasionConfig>> EvasionConfig::fields() {
        "clearance beyond the required distance a free manoeuvre is preferred to keep"},
       {"route_tolerance_m", &EvasionConfig::route_tolerance_m, "m", 0, false, 100,
        "largest distance from the preferred command's route at which a free manoeuvre still follows it"},
+      {"passive_safety", &EvasionConfig::passive_safety, "1", 0, false, 1,
+       "without a free manoeuvre: least likely to collide (0), or stand when no later to collide (1)"},
   }};
   return f;
 }
@@ -34,6 +36,10 @@ void validate(const EvasionConfig& config) { validate_fields(config, "EvasionCon
 
 double required_distance_m(const EvasionConfig& config, double ahead_s) {
   return config.collision_distance_m + config.margin_m + config.margin_growth_mps * ahead_s;
+}
+
+double margin_at_m(const EvasionConfig& config, double ahead_s) {
+  return std::max(kMinMarginM, required_distance_m(config, ahead_s) - config.collision_distance_m);
 }
 
 std::string_view to_string(EvasionStatus status) {
@@ -180,6 +186,7 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
     if (c == 0) preferred_end_heading = s.heading_rad;
     candidates_[c].ends_at_rest = stays_put || s.speed_mps == 0.0;
     candidates_[c].min_clearance_m = cap;
+    candidates_[c].normalized_clearance = 1.0;
   }
 
   // The preferred command's route (candidate 0), and how far each manoeuvre strays from it: off its
@@ -208,6 +215,7 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
   for (int k = 1; k <= rows; ++k) {
     const double required = required_distance_m(config_, crowd.time_s(k));
     const double reach = required + cap;
+    const double margin = margin_at_m(config_, crowd.time_s(k));
     const Vec2* p = positions_.data() + static_cast<std::size_t>(k - 1) * n;
     Vec2 lo = p[0];
     Vec2 hi = p[0];
@@ -223,12 +231,14 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
         continue;
       }
       for (std::size_t c = 0; c < n; ++c) {
-        const Vec2 d = p[c] - q;
-        const double d2 = dot(d, d);
+        const Vec2 offset = p[c] - q;
+        const double d2 = dot(offset, offset);
         if (d2 >= reach * reach) continue;
-        const double clearance = std::sqrt(d2) - required;
+        const double d = std::sqrt(d2);
+        const double clearance = d - required;
         Manoeuvre& m = candidates_[c];
         m.min_clearance_m = std::min(m.min_clearance_m, clearance);
+        m.normalized_clearance = std::min(m.normalized_clearance, (d - config_.collision_distance_m) / margin);
         if (clearance < 0.0 && collision_row_[c] > rows) collision_row_[c] = k;
       }
     }
@@ -257,7 +267,11 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
     }
     return closer(a, b);
   };
+  const bool least_risk = config_.passive_safety == 0;
   const auto effort_better = [&](std::size_t a, std::size_t b) {
+    const double na = candidates_[a].normalized_clearance;
+    const double nb = candidates_[b].normalized_clearance;
+    if (least_risk && na != nb) return na > nb;
     if (collision_row_[a] != collision_row_[b]) return collision_row_[a] > collision_row_[b];
     if (candidates_[a].min_clearance_m != candidates_[b].min_clearance_m) {
       return candidates_[a].min_clearance_m > candidates_[b].min_clearance_m;
@@ -274,7 +288,7 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
     if (candidates_[c].ends_at_rest && (best_rest == none || effort_better(c, best_rest))) best_rest = c;
   }
   if (best_free != none) return {candidates_[best_free], EvasionStatus::free};
-  if (best_rest != none && collision_row_[best] - collision_row_[best_rest] <= 1) {
+  if (!least_risk && best_rest != none && collision_row_[best] - collision_row_[best_rest] <= 1) {
     return {candidates_[best_rest], EvasionStatus::best_effort};
   }
   return {candidates_[best], EvasionStatus::best_effort};

@@ -15,12 +15,14 @@ namespace dynchan::sim {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
-  static const std::array<ConfigField<C>, 10> f{{
+  static const std::array<ConfigField<C>, 11> f{{
       {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
       {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
       {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
       {"hysteresis", &C::hysteresis, "1", 0, false, 1, "keep the previous route unless the new one is clearly better"},
       {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
+      {"passive_safety", &C::passive_safety, "1", 0, false, 1,
+       "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
       {"safety_horizon_s", &C::horizon_s, "s", 0, true, 60, "look-ahead of the check against the predictions"},
       {"safety_dt_s", &C::dt_s, "s", 0, true, 1, "time step of the predictions and the check"},
       {"clearance_m", &C::clearance_m, "m", 0, false, 100, "centre distance kept from where a pedestrian is now"},
@@ -45,10 +47,16 @@ SpeedPlanConfig speed_plan_config(const SafeChannelConfig& c) {
   return out;
 }
 
+EvasionConfig evasion_config(const SafeChannelConfig& c) {
+  EvasionConfig out;
+  out.passive_safety = c.passive_safety;
+  return out;
+}
+
 }  // namespace
 
 SafeChannelPlanner::SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety)
-    : route_(route), safety_(safety), speed_(speed_plan_config(safety)) {}
+    : route_(route), safety_(safety), evasion_(evasion_config(safety)), speed_(speed_plan_config(safety)) {}
 
 std::vector<NamedParam> SafeChannelPlanner::params() const {
   std::vector<NamedParam> out = route_.params();

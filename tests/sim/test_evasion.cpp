@@ -170,13 +170,31 @@ TEST(Evasion, APreferredCommandBeyondTheLimitsIsClampedToThem) {
   EXPECT_EQ(c.manoeuvre.command.steering_rad, -limits.max_steering_rad);
 }
 
-TEST(Evasion, AWallOfWalkersComingHeadOnIsMetStanding) {
+TEST(Evasion, AWalkerComingHeadOnAtAStandingRobotIsDodgedNotAwaited) {
+  // A walker comes straight at the robot, which stands facing it; too close to get clear of the
+  // margin in time, so no manoeuvre is free. Standing is walked into; the least likely to collide
+  // turns away, and keeps more distance from the walker than standing does.
+  const std::vector<Pedestrian> walker{{PedId{1}, {3.0, 0.0}, {-1.3, 0.0}}};
+  const RobotLimits limits;
+  Evasion evasion;
+  const EvasionChoice c = evasion.choose(car_at_origin(0.0), limits, predicted(walker), {0.0, 0.0});
+  ASSERT_EQ(c.status, EvasionStatus::best_effort);
+  EXPECT_FALSE(c.manoeuvre.ends_at_rest);
+  EXPECT_NE(c.manoeuvre.command.steering_rad, 0.0);
+  EXPECT_LT(straight_braking(evasion).normalized_clearance, 0.0) << "standing is walked into";
+  EXPECT_GT(c.manoeuvre.normalized_clearance, straight_braking(evasion).normalized_clearance);
+  for (const Manoeuvre& m : evasion.candidates()) EXPECT_LE(m.normalized_clearance, c.manoeuvre.normalized_clearance);
+}
+
+TEST(Evasion, WithPassiveSafetyAWallOfWalkersComingHeadOnIsMetStanding) {
   // Walkers 1 m apart across the whole sampled reach walk at the robot: every motion meets one
-  // sooner than standing does, so it stops (passive safety) rather than creeping forward.
+  // sooner than standing does, so with passive safety it stops rather than creeping forward.
   std::vector<Pedestrian> wall;
   for (int i = -8; i <= 8; ++i) wall.push_back({PedId{i + 9}, {4.5, 1.0 * i}, {-1.0, 0.0}});
   const RobotLimits limits;
-  Evasion evasion;
+  EvasionConfig passive;
+  passive.passive_safety = 1;
+  Evasion evasion(passive);
   const EvasionChoice c = evasion.choose(car_at_origin(0.3), limits, predicted(wall), {0.3, 0.0});
   EXPECT_EQ(c.status, EvasionStatus::best_effort);
   EXPECT_TRUE(c.manoeuvre.ends_at_rest);
@@ -372,6 +390,7 @@ struct Reference {
   int first_row_strict = 0;  ///< First grid row closer than required - tolerance (rows + 1: none).
   int first_row_loose = 0;   ///< First grid row closer than required + tolerance.
   double min_clearance_m = kInf;  ///< Over the grid rows, capped at the comfort clearance.
+  double normalized_clearance = 1.0;  ///< Over the grid rows, capped at 1.
   /// Largest amount by which a sample between rows, before the first row in collision, comes
   /// closer than required, beyond what the motion between it and its nearest row explains.
   double unexplained_m = 0.0;
@@ -401,8 +420,11 @@ Reference reference(const RandomCase& c, const Command& u, const RobotLimits& li
     const Sample& at = samples[static_cast<std::size_t>(k * kFine - 1)];
     const double required = required_distance_m(config, k * c.dt_s);
     for (const Pedestrian& p : c.peds) {
-      const double clearance = distance(at.p, p.position + p.velocity * (k * c.dt_s)) - required;
+      const double d = distance(at.p, p.position + p.velocity * (k * c.dt_s));
+      const double clearance = d - required;
       ref.min_clearance_m = std::min(ref.min_clearance_m, clearance);
+      ref.normalized_clearance = std::min(ref.normalized_clearance,
+                                          (d - config.collision_distance_m) / margin_at_m(config, k * c.dt_s));
       if (clearance < -kPathTolerance) ref.first_row_strict = std::min(ref.first_row_strict, k);
       if (clearance < kPathTolerance) ref.first_row_loose = std::min(ref.first_row_loose, k);
     }
@@ -442,6 +464,8 @@ TEST(EvasionProperty, EveryCandidatesTimeToCollisionAndClearanceMatchDenseBruteF
       EXPECT_GE(row, ref.first_row_loose) << which;
       EXPECT_LE(row, ref.first_row_strict) << which;
       EXPECT_NEAR(m.min_clearance_m, ref.min_clearance_m, kPathTolerance) << which;
+      EXPECT_NEAR(m.normalized_clearance, ref.normalized_clearance, kPathTolerance / kMinMarginM) << which;
+      EXPECT_EQ(m.normalized_clearance < 1.0, std::isfinite(m.time_to_collision_s)) << which;
       EXPECT_EQ(m.ends_at_rest, ref.ends_at_rest) << which;
       EXPECT_EQ(std::isinf(m.time_to_collision_s), m.min_clearance_m >= 0.0) << which;
       EXPECT_LE(ref.unexplained_m, kPathTolerance) << which;
@@ -453,9 +477,12 @@ TEST(EvasionProperty, EveryCandidatesTimeToCollisionAndClearanceMatchDenseBruteF
   EXPECT_GT(free, count);
 }
 
-TEST(EvasionProperty, TheChoiceFollowsItsRulesAndStaysWithinTheCarsLimits) {
+class EvasionChoiceProperty : public ::testing::TestWithParam<int> {};
+
+TEST_P(EvasionChoiceProperty, TheChoiceFollowsItsRulesAndStaysWithinTheCarsLimits) {
   const RobotLimits limits;
-  const EvasionConfig config;
+  EvasionConfig config;
+  config.passive_safety = GetParam();
   testkit::Random rng(testkit::test_seed() + 1 + testkit::test_first());
   const int count = testkit::test_count(300);
   Evasion evasion(config);
@@ -482,6 +509,11 @@ TEST(EvasionProperty, TheChoiceFollowsItsRulesAndStaysWithinTheCarsLimits) {
     EXPECT_EQ(std::isinf(m.time_to_collision_s), any_free);
     if (any_free) continue;
     ++best_effort;
+    if (config.passive_safety == 0) {
+      // The least likely to collide: no candidate keeps a larger normalized clearance.
+      for (const Manoeuvre& x : all) EXPECT_LE(x.normalized_clearance, m.normalized_clearance);
+      continue;
+    }
     double latest = 0.0;
     double latest_at_rest = -kInf;
     for (const Manoeuvre& x : all) {
@@ -498,6 +530,9 @@ TEST(EvasionProperty, TheChoiceFollowsItsRulesAndStaysWithinTheCarsLimits) {
   }
   EXPECT_GT(best_effort, count / 10) << "too few cases without a free manoeuvre to test the best effort";
 }
+
+INSTANTIATE_TEST_SUITE_P(BothRules, EvasionChoiceProperty, ::testing::Values(0, 1),
+                         [](const auto& info) { return info.param == 0 ? "least_risk" : "passive_safety"; });
 
 }  // namespace
 }  // namespace dynchan::sim

@@ -44,6 +44,12 @@ struct EvasionConfig {
   /// the same distance travelled, follows that route (m): it is preferred to one that leaves it,
   /// so the robot slows down on its route rather than swerving off it. [Limit: >= 0, <= 100]
   double route_tolerance_m = 0.25;
+  /// When no manoeuvre is free: take the one least likely to collide, the largest normalized
+  /// clearance (0); or passive safety (1): the latest time to collision, and standing whenever
+  /// standing meets its collision within one prediction step of that. 0 by default: the replayed
+  /// walkers do not react, and a car standing in a walker's line is walked into (docs/ablation.md).
+  /// [Limit: 0 or 1]
+  int passive_safety = 0;
 
   /// The fields by name.
   static std::span<const ConfigField<EvasionConfig>> fields();
@@ -56,6 +62,12 @@ void validate(const EvasionConfig& config);
 /// Required distance between robot and predicted pedestrian t seconds ahead (m):
 /// collision_distance_m + margin_m + margin_growth_mps * t.
 double required_distance_m(const EvasionConfig& config, double ahead_s);
+
+/// The margin at `ahead_s`: required_distance_m(ahead_s) - collision_distance_m, but never below
+/// kMinMarginM (the scale of normalized clearances).
+double margin_at_m(const EvasionConfig& config, double ahead_s);
+/// The floor of margin_at_m (m), so that a zero margin still scales clearances.
+inline constexpr double kMinMarginM = 1e-3;
 
 /// Most prediction rows one choice may check: ceil(horizon_s / crowd.dt_s) beyond this is misuse.
 inline constexpr int kMaxEvasionRows = 1000;
@@ -77,6 +89,11 @@ struct Manoeuvre {
   /// Smallest predicted distance minus required_distance_m over the rows k >= 1 of the horizon,
   /// capped at comfort_clearance_m (m): < 0 exactly when time_to_collision_s is finite.
   double min_clearance_m = 0.0;
+  /// Smallest (distance - collision_distance_m) / margin_at_m(k * dt) over the rows k >= 1 of the
+  /// horizon and the pedestrians near it, capped at 1: how far beyond the collision distance the
+  /// car stays, in units of the margin the prediction's error calls for at that look-ahead. < 1
+  /// exactly when time_to_collision_s is finite; < 0 when the car meets a predicted pedestrian.
+  double normalized_clearance = 1.0;
   bool ends_at_rest = false;        ///< The speed is 0 at the end of the horizon.
 };
 
@@ -107,12 +124,13 @@ struct EvasionChoice {
 ///      route) beats one leaving the route; then the smaller deviation (progress); then the larger
 ///      clearance. (Deviation alone would not do: circling at full lock stays nearer, on average,
 ///      to a straight run at full speed than braking on it does.)
-///   3. when none is free, the latest time to collision, then the largest min clearance; but when
-///      a manoeuvre that ends at rest has a time to collision within one prediction step of that
-///      best one, the best of those ending at rest is taken instead (passive safety). So a slow
-///      forward motion that shortens the time to collision is never chosen over standing when
-///      standing is no worse: motion wins only by meeting a collision more than a step later than
-///      every way of stopping;
+///   3. when none is free, the largest normalized clearance (the one least likely to meet a
+///      walker, whose prediction's error grows with the look-ahead as the margin does), then the
+///      latest time to collision, then the largest min clearance. With passive_safety = 1 instead:
+///      the latest time to collision, then the largest min clearance; but when a manoeuvre that
+///      ends at rest has a time to collision within one prediction step of that best one, the best
+///      of those ending at rest is taken (motion wins only by meeting a collision more than a step
+///      later than every way of stopping);
 ///   4. remaining ties: the smaller deviation, then the command nearest the preferred one by
 ///      |v - v_pref| / max_speed + |delta - delta_pref| / (2 max_steering).
 /// The first candidate wins exact ties.

@@ -44,6 +44,9 @@ struct SafeChannelConfig {
   /// while it stays safe (its speed planned afresh every cycle). 1 (every cycle) by default: a
   /// longer period lowered success (docs/ablation.md). [Limit: 1..100]
   int route_period = 1;
+  /// Evasion without a free manoeuvre: the least likely to collide (0), or stand whenever standing
+  /// is no sooner to collide (1, passive safety); EvasionConfig::passive_safety. [Limit: 0 or 1]
+  int passive_safety = 0;
   /// Look-ahead of the check (s). [Limit: > 0, <= 60]
   double horizon_s = 4.0;
   /// Time step of the predictions and the check (s). [Limit: > 0, <= 1]
