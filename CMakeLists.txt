@@ -117,8 +117,11 @@ dynchan_add_layer(results SOURCES src/io/results.cpp ${DYNCHAN_GIT_COMMIT_SOURCE
                   DEPS dynchan::sim nlohmann_json::nlohmann_json)
 add_dependencies(dynchan_results dynchan_git_commit)
 
-# The paper's experiments (resumable cells, aggregates, report) and the episode viewer.
-dynchan_add_layer(bench SOURCES src/bench/experiments.cpp src/bench/report.cpp src/bench/episode.cpp
+# The paper's experiments, one file each behind experiment.hpp (comparison, observability, scaling), run as
+# resumable cells (experiments, trial_cells, cell_files), merged from shards (merge), reported; and the episode viewer.
+dynchan_add_layer(bench SOURCES src/bench/experiments.cpp src/bench/comparison.cpp src/bench/observability.cpp
+                                 src/bench/scaling.cpp src/bench/trial_cells.cpp src/bench/cell_files.cpp
+                                 src/bench/merge.cpp src/bench/report.cpp src/bench/episode.cpp
                   DEPS dynchan::results dynchan::io)
 
 if(DYNCHAN_BUILD_CLI)

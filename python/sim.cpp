@@ -21,7 +21,9 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "dynchan/bench/cell_files.hpp"
 #include "dynchan/bench/experiments.hpp"
+#include "dynchan/bench/merge.hpp"
 #include "dynchan/io/results.hpp"
 #include "dynchan/sim/planner.hpp"
 #include "dynchan/sim/pure_pursuit.hpp"

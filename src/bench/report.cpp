@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "dynchan/bench/report.hpp"
 
+#include "dynchan/bench/cell_files.hpp"
 #include "dynchan/bench/experiments.hpp"
 
 #include <algorithm>

@@ -12,7 +12,10 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "dynchan/bench/cell_files.hpp"
+#include "dynchan/bench/experiment.hpp"
 #include "dynchan/bench/experiments.hpp"
+#include "dynchan/bench/merge.hpp"
 #include "dynchan/bench/report.hpp"
 
 #ifndef DYNCHAN_SOURCE_DIR
@@ -184,9 +187,7 @@ void write_report(const BenchOptions& o, const json& manifest, const fs::path& o
 
 bench::BenchConfig make_config(const BenchOptions& o) {
   bench::BenchConfig c;
-  c.comparison = o.which == "paper" || o.which == "comparison";
-  c.observability = o.which == "paper" || o.which == "observability";
-  c.scaling = o.which == "paper" || o.which == "scaling";
+  bench::select_experiments(c, o.which);
   c.comparison_config.data_dir = o.data_dir;
   c.comparison_config.seed = c.observability_config.seed = c.scaling_config.seed = o.seed;
   if (o.quick) c = bench::quick_config(c);
@@ -201,11 +202,7 @@ bench::BenchConfig make_config(const BenchOptions& o) {
   if (o.obs_trials != 0) c.observability_config.trials = o.obs_trials;
   c.sim.prediction = parse_prediction_option(o.prediction);
   const std::vector<std::string> planners = planner_list(o);
-  if (!planners.empty()) {
-    if (o.which == "paper" || o.which == "comparison") c.comparison_config.planners = planners;
-    if (o.which == "observability") c.observability_config.planners = planners;
-    if (o.which == "scaling") c.scaling_config.planners = planners;
-  }
+  if (!planners.empty()) bench::set_planners(c, o.which, planners);
   c.params = parse_params(o.params);
   bench::validate(c);
   if (c.comparison) {
@@ -334,17 +331,17 @@ Command add_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Reproduce the paper's experiments: results, figures and docs/results.md");
   bench->require_subcommand(1);
   std::vector<CLI::App*> runs;
-  const std::pair<const char*, const char*> kinds[] = {
-      {"paper", "All three experiments: comparison on real crowds, observability, scaling"},
-      {"comparison", "Experiment 1: the planners on the five ETH/UCY sets"},
-      {"observability", "Experiment 2: dc on the synthetic crowd against the sensor range"},
-      {"scaling", "Experiment 3: planning time against crowd size, every planner"}};
-  for (const auto& [name, help] : kinds) {
-    CLI::App* sub = bench->add_subcommand(name, help);
+  // `paper` runs every experiment; each experiment is also a subcommand of its own.
+  std::vector<std::pair<std::string, std::string>> kinds{
+      {"paper", "All three experiments: comparison on real crowds, observability, scaling"}};
+  for (const bench::Experiment* e : bench::experiments()) kinds.emplace_back(e->name(), e->description());
+  for (const auto& [kind, help] : kinds) {
+    CLI::App* sub = bench->add_subcommand(kind, help);
     // Each experiment has only the options that apply to it (--help lists exactly those).
-    const std::string kind = name;
-    const bool comparison = kind == "paper" || kind == "comparison";
-    const bool observability = kind == "paper" || kind == "observability";
+    bench::BenchConfig runs_of_kind;
+    bench::select_experiments(runs_of_kind, kind);
+    const bool comparison = runs_of_kind.comparison;
+    const bool observability = runs_of_kind.observability;
     if (comparison) sub->add_option("--data-dir", o->data_dir, "Folder holding the ETH/UCY sets (default: $DYNCHAN_DATA)");
     sub->add_option("--out", o->out, "Output folder (default: out/bench, with --quick out/bench-quick)");
     sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")

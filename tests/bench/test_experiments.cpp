@@ -6,7 +6,10 @@
 #include <cstdlib>
 #include <set>
 
+#include "dynchan/bench/cell_files.hpp"
+#include "dynchan/bench/experiment.hpp"
 #include "dynchan/bench/experiments.hpp"
+#include "dynchan/bench/merge.hpp"
 #include "dynchan/io/results.hpp"
 #include "testkit/testkit.hpp"
 
@@ -56,6 +59,36 @@ TEST(BenchCells, EveryExperimentGroupAndPlannerHasExactlyOneCell) {
   EXPECT_TRUE(ids.contains("observability/range_inf/dc"));
   EXPECT_TRUE(ids.contains("scaling/n_3000/social-force"));
   EXPECT_EQ(cells.front().csv_path(), fs::path("comparison/eth_hotel/dc.csv"));
+}
+
+TEST(BenchExperiments, EachIsFoundByItsNameAndPaperSelectsThemAll) {
+  std::vector<std::string> names;
+  for (const Experiment* e : experiments()) names.emplace_back(e->name());
+  EXPECT_EQ(names, (std::vector<std::string>{"comparison", "observability", "scaling"}));
+  for (const std::string& name : names) {
+    EXPECT_EQ(experiment(name).name(), name);
+    BenchConfig c;
+    select_experiments(c, name);
+    for (const Experiment* e : experiments()) EXPECT_EQ(e->enabled(c), e->name() == name) << name << " / " << e->name();
+    for (const Cell& cell : all_cells(c)) EXPECT_EQ(cell.experiment, name) << cell.id();
+  }
+  BenchConfig c;
+  c.comparison = c.observability = c.scaling = false;
+  select_experiments(c, "paper");
+  EXPECT_TRUE(c.comparison && c.observability && c.scaling);
+  EXPECT_THROW(select_experiments(c, "no-such-experiment"), std::invalid_argument);
+  EXPECT_THROW(experiment("paper"), std::invalid_argument) << "paper is every experiment, not one";
+}
+
+TEST(BenchExperiments, PlannersGivenForThePaperRunAreTheComparisons) {
+  BenchConfig c;
+  const BenchConfig defaults;
+  set_planners(c, "paper", {"gvo"});
+  EXPECT_EQ(c.comparison_config.planners, std::vector<std::string>{"gvo"});
+  EXPECT_EQ(c.observability_config.planners, defaults.observability_config.planners);
+  set_planners(c, "scaling", {"dc"});
+  EXPECT_EQ(c.scaling_config.planners, std::vector<std::string>{"dc"});
+  EXPECT_EQ(experiment("scaling").planners(c), std::vector<std::string>{"dc"});
 }
 
 TEST(BenchCells, ShardsAreDisjointAndTogetherCoverEveryCell) {

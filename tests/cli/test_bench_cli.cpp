@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_fixture.hpp"
+#include "dynchan/bench/cell_files.hpp"
 #include "dynchan/bench/experiments.hpp"
+#include "dynchan/bench/merge.hpp"
 
 namespace dynchan {
 namespace {

@@ -134,29 +134,4 @@ std::vector<nlohmann::json> write_aggregates(const nlohmann::json& manifest, con
 /// Reads <dir>/manifest.json; throws std::runtime_error when it is missing or unreadable.
 nlohmann::json read_manifest(const fs::path& dir);
 
-/// Copies the complete cells of every part into `out` (the parts must share one configuration;
-/// a cell in several parts must have equal results, timing excepted), writes the manifest and the
-/// aggregates, and returns the manifest. Throws std::runtime_error naming a disagreement.
-nlohmann::json merge(const std::vector<fs::path>& parts, const fs::path& out);
-
-/// `j` without its timing fields (plan_time_*, decide_time_*, wall_time_s, rate_hz, provenance, and
-/// csv_file, the checksum of a CSV that holds timings),
-/// recursively: what must agree between two runs of one configuration.
-nlohmann::json without_timing(const nlohmann::json& j);
-
-/// The FNV-1a 64-bit hash of `text` as 16 hex digits (scripts/plot_results.py computes the same).
-std::string fnv1a64_hex(std::string_view text);
-/// What a cell's summary records of its CSV ("csv_file"): {"bytes": size, "fnv1a64": hash}. A cell
-/// is complete only when its CSV still matches it, so a truncated or replaced CSV is run again.
-nlohmann::json csv_record(std::string_view csv_text);
-
-/// A CSV without its timing columns (those whose names start with plan_time or decide_time).
-std::string csv_without_timing(const std::string& csv);
-
-/// Writes `text` to `path` atomically, making the parent folders first.
-void write_text(const fs::path& path, const std::string& text);
-
-/// Reads a whole file; throws std::runtime_error naming it.
-std::string read_text(const fs::path& path);
-
 }  // namespace dynchan::bench
