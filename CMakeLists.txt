@@ -159,8 +159,8 @@ if(DYNCHAN_INSTALL)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 # Internal headers are not installed: the search's internals, plan()'s path timing, the tolerances
-# and the text helpers. No installed header includes one (tests/install/check_install.cmake checks).
-set(DYNCHAN_INTERNAL_HEADERS timed_astar.hpp speed_profile.hpp path_timing.hpp tolerances.hpp text.hpp)
+# and the text and statistics helpers. No installed header includes one (tests/install/check_install.cmake checks).
+set(DYNCHAN_INTERNAL_HEADERS timed_astar.hpp speed_profile.hpp path_timing.hpp tolerances.hpp text.hpp stats.hpp)
 set(dynchan_internal_excludes)
 foreach(header IN LISTS DYNCHAN_INTERNAL_HEADERS)
   list(APPEND dynchan_internal_excludes PATTERN ${header} EXCLUDE)

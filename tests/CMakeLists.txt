@@ -50,6 +50,7 @@ dynchan_add_test(test_robustness SOURCES robustness/test_hostile.cpp robustness/
                  robustness/test_regressions.cpp
                  DEPS dynchan::sim dynchan::io dynchan::datasets)
 dynchan_add_test(test_cli_edges SOURCES cli/test_cli_edges.cpp USES_CLI)
+dynchan_add_test(test_stats SOURCES util/test_stats.cpp)
 dynchan_add_test(test_bench SOURCES bench/test_experiments.cpp bench/test_report.cpp bench/test_episode.cpp DEPS dynchan::bench)
 dynchan_add_test(test_bench_cli SOURCES cli/test_bench_cli.cpp USES_CLI DEPS dynchan::bench nlohmann_json::nlohmann_json)
 dynchan_add_test(test_replay_browser SOURCES replay/test_replay_browser.cpp USES_CLI DEPS nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@
 #include "dynchan/io/results.hpp"
 #include "dynchan/random_scene.hpp"
 #include "dynchan/sim/oracle.hpp"
+#include "dynchan/stats.hpp"
 #include "stages.hpp"
 
 namespace dynchan::bench {
@@ -27,27 +28,6 @@ std::vector<std::string> scaling_planners(const ScalingConfig& c) {
 }
 
 std::string size_group(int n) { return "n_" + std::to_string(n); }
-
-struct Stats {
-  double mean = 0, std = 0, p50 = 0, max = 0;
-};
-
-Stats stats_of(std::vector<double> v) {
-  Stats s;
-  if (v.empty()) return s;
-  double sum = 0, sq = 0;
-  for (double x : v) {
-    sum += x;
-    sq += x * x;
-  }
-  const double n = static_cast<double>(v.size());
-  s.mean = sum / n;
-  s.std = std::sqrt(std::max(0.0, sq / n - s.mean * s.mean));
-  std::sort(v.begin(), v.end());
-  s.p50 = v[v.size() / 2];
-  s.max = v.back();
-  return s;
-}
 
 // What the planner sees of a random scene: the robot at rest with the config's limits.
 sim::Observation observation_of(const Scene& scene, const sim::RobotLimits& limits) {
@@ -150,7 +130,7 @@ class Scaling final : public Experiment {
   // The cell's decide() times as mean, spread, median and worst, and the rate they allow.
   static json summary(const BenchConfig& b, const Cell& cell, int n, const std::vector<double>& times, int ok) {
     const ScalingConfig& c = b.scaling_config;
-    const Stats s = stats_of(times);
+    const stats::Summary s = stats::summarize(times);
     json j;
     j["experiment"] = cell.experiment;
     j["cell"] = cell.id();

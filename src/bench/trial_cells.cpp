@@ -5,6 +5,7 @@
 
 #include "dynchan/io/results.hpp"
 #include "dynchan/sim/oracle.hpp"
+#include "dynchan/stats.hpp"
 #include "stages.hpp"
 
 namespace dynchan::bench {
@@ -30,12 +31,10 @@ json plan_time_by_peds(const std::vector<sim::TrialResult>& results) {
     json bin{{"peds_min", edges[b]}, {"peds_max", b + 1 < edges.size() ? json(edges[b + 1] - 1) : json(nullptr)},
              {"cycles", bins[b].size()}};
     if (!bins[b].empty()) {
-      double sum = 0.0;
-      for (double t : bins[b]) sum += t;
-      std::vector<double> sorted = bins[b];
-      std::sort(sorted.begin(), sorted.end());
-      bin["plan_time_mean_us"] = sum / static_cast<double>(sorted.size());
-      bin["plan_time_p99_us"] = sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(sorted.size())))];
+      stats::Moments m;
+      for (double t : bins[b]) m.add(t);
+      bin["plan_time_mean_us"] = m.mean();
+      bin["plan_time_p99_us"] = stats::quantile(bins[b], 0.99);
     }
     out.push_back(bin);
   }

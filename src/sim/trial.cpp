@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "dynchan/sim/trial.hpp"
 
+#include "dynchan/stats.hpp"
 #include "dynchan/text.hpp"
 
 #include <algorithm>
@@ -387,31 +388,11 @@ std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& specs, const C
   return run_trials_in_parallel(specs, crowds, run, jobs, progress);
 }
 
-namespace {
-
-struct Moments {
-  double sum = 0.0, sum_sq = 0.0;
-  std::size_t n = 0;
-  void add(double x) {
-    sum += x;
-    sum_sq += x * x;
-    ++n;
-  }
-  [[nodiscard]] double mean() const { return n > 0 ? sum / static_cast<double>(n) : 0.0; }
-  [[nodiscard]] double std() const {
-    if (n == 0) return 0.0;
-    const double m = mean();
-    return std::sqrt(std::max(0.0, sum_sq / static_cast<double>(n) - m * m));
-  }
-};
-
-}  // namespace
-
 Summary summarize(const std::vector<TrialResult>& results) {
   Summary s;
   s.trials = static_cast<int>(results.size());
   if (results.empty()) return s;
-  Moments travel, spl, min_d, personal, plan, peds;
+  stats::Moments travel, spl, min_d, personal, plan, peds;
   std::vector<double> all_plan;
   int success = 0, collision = 0, timeout = 0, error = 0;
   for (const TrialResult& r : results) {
@@ -457,11 +438,7 @@ Summary summarize(const std::vector<TrialResult>& results) {
   s.personal_space_mean_s = personal.mean();
   s.plan_time_mean_us = plan.mean();
   s.plan_time_std_us = plan.std();
-  if (!all_plan.empty()) {
-    const std::size_t k = std::min(all_plan.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(all_plan.size())));
-    std::nth_element(all_plan.begin(), all_plan.begin() + static_cast<std::ptrdiff_t>(k), all_plan.end());
-    s.plan_time_p99_us = all_plan[k];
-  }
+  if (!all_plan.empty()) s.plan_time_p99_us = stats::quantile(all_plan, 0.99);
   s.peds_per_frame_mean = peds.mean();
   s.peds_per_frame_std = peds.std();
   return s;
