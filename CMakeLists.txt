@@ -97,11 +97,14 @@ dynchan_add_layer(render SOURCES src/render/svg.cpp DEPS dynchan::core)
 dynchan_add_layer(datasets SOURCES src/datasets/dataset.cpp src/datasets/readers.cpp DEPS dynchan::core)
 
 # --- simulation layer: robot model, controller, synthetic crowd ---
+# The planners (src/planners/: the Planner interface, the registry, dc, dc-paper, dc-static, gvo,
+# wait-and-go, orca, social-force and velocity tracking) build into this library with the trials
+# that drive them: the planners steer the simulator's robot, and the trials create them by name.
 dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim/synthetic_crowd.cpp src/sim/prediction.cpp
-                      src/sim/dc_planner.cpp src/sim/safe_channel_planner.cpp src/sim/trial.cpp src/sim/collision_class.cpp src/sim/oracle.cpp
-                      src/sim/planner_registry.cpp src/sim/velocity_tracking.cpp src/sim/gvo.cpp
-                      src/sim/wait_and_go.cpp src/sim/dc_static.cpp src/sim/orca.cpp src/sim/social_force.cpp
-                      src/sim/evasion.cpp
+                      src/sim/trial.cpp src/sim/collision_class.cpp src/sim/oracle.cpp
+                      src/planners/registry.cpp src/planners/dc_planner.cpp src/planners/safe_channel_planner.cpp
+                      src/planners/evasion.cpp src/planners/dc_static.cpp src/planners/velocity_tracking.cpp
+                      src/planners/gvo.cpp src/planners/wait_and_go.cpp src/planners/orca.cpp src/planners/social_force.cpp
                   DEPS dynchan::core dynchan::datasets Threads::Threads)
 
 # Result files (CSV, JSON with provenance) sit on top of the simulator. The commit they name is

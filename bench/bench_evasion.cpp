@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "benchmark_crowds.hpp"
-#include "dynchan/sim/evasion.hpp"
+#include "dynchan/planners/evasion.hpp"
 #include "dynchan/sim/prediction.hpp"
 
 namespace {

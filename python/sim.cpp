@@ -25,9 +25,10 @@
 #include "dynchan/bench/experiments.hpp"
 #include "dynchan/bench/merge.hpp"
 #include "dynchan/io/results.hpp"
-#include "dynchan/sim/planner.hpp"
-#include "dynchan/sim/pure_pursuit.hpp"
+#include "dynchan/planners/planner.hpp"
+#include "dynchan/planners/registry.hpp"
 #include "dynchan/sim/oracle.hpp"
+#include "dynchan/sim/pure_pursuit.hpp"
 #include "dynchan/sim/trial.hpp"
 
 namespace dynchan::python {

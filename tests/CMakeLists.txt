@@ -41,11 +41,11 @@ dynchan_add_test(test_datasets SOURCES datasets/test_dataset.cpp datasets/test_r
 dynchan_add_test(test_sim_parts SOURCES sim/test_robot.cpp sim/test_pure_pursuit.cpp sim/test_synthetic_crowd.cpp DEPS dynchan::sim)
 dynchan_add_test(test_render SOURCES render/test_svg.cpp DEPS dynchan::render dynchan::io)
 dynchan_add_test(test_trial SOURCES sim/test_trial.cpp sim/test_prediction.cpp sim/test_collision_class.cpp
-                 sim/test_safe_channel_planner.cpp DEPS dynchan::sim)
+                 planners/test_safe_channel_planner.cpp DEPS dynchan::sim)
 dynchan_add_test(test_oracle SOURCES sim/test_oracle.cpp DEPS dynchan::sim)
-dynchan_add_test(test_baselines SOURCES sim/test_baselines.cpp sim/test_planner_conformance.cpp sim/test_planner_prediction.cpp
+dynchan_add_test(test_baselines SOURCES planners/test_baselines.cpp planners/test_planner_conformance.cpp planners/test_planner_prediction.cpp
                  DEPS dynchan::sim)
-dynchan_add_test(test_evasion SOURCES sim/test_evasion.cpp DEPS dynchan::sim)
+dynchan_add_test(test_evasion SOURCES planners/test_evasion.cpp DEPS dynchan::sim)
 dynchan_add_test(test_robustness SOURCES robustness/test_hostile.cpp robustness/test_sim_robustness.cpp
                  robustness/test_regressions.cpp
                  DEPS dynchan::sim dynchan::io dynchan::datasets)

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "dynchan/bench/episode.hpp"
-#include "dynchan/sim/safe_channel_planner.hpp"
+#include "dynchan/planners/safe_channel_planner.hpp"
 
 #include <cmath>
 #include <map>
 #include <set>
 
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/dc_planner.hpp"
+#include "dynchan/planners/dc_static.hpp"
 #include "dynchan/triangulation.hpp"
 
 namespace dynchan::bench {

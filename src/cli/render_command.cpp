@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "dynchan/io/scene_json.hpp"
+#include "dynchan/planners/dc_planner.hpp"
 #include "dynchan/render/svg.hpp"
 #include "dynchan/sim/trial.hpp"
 

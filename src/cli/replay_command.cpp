@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "dynchan/bench/episode.hpp"
+#include "dynchan/planners/registry.hpp"
 
 namespace dynchan::cli {
 namespace {

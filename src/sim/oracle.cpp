@@ -2,6 +2,7 @@
 // The omniscient oracle (oracle.hpp): the reachable set of a point robot of bounded speed through
 // the replay's whole future, one control cycle at a time, on a grid that keeps one reachable point
 // (a witness) per cell.
+#include "dynchan/planners/registry.hpp"
 #include "dynchan/sim/oracle.hpp"
 
 #include <algorithm>

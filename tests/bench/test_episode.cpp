@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "dynchan/bench/episode.hpp"
+#include "dynchan/planners/dc_planner.hpp"
+#include "dynchan/planners/registry.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan::bench {

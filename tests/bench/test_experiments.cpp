@@ -11,6 +11,7 @@
 #include "dynchan/bench/experiments.hpp"
 #include "dynchan/bench/merge.hpp"
 #include "dynchan/io/results.hpp"
+#include "dynchan/planners/registry.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan::bench {

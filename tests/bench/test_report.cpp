@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dynchan/bench/report.hpp"
+#include "dynchan/planners/dc_planner.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan::bench {

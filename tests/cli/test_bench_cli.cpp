@@ -10,6 +10,7 @@
 #include "dynchan/bench/cell_files.hpp"
 #include "dynchan/bench/experiments.hpp"
 #include "dynchan/bench/merge.hpp"
+#include "dynchan/planners/registry.hpp"
 
 namespace dynchan {
 namespace {

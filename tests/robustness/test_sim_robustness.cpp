@@ -13,8 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "dynchan/planners/dc_planner.hpp"
+#include "dynchan/planners/planner.hpp"
+#include "dynchan/planners/registry.hpp"
 #include "dynchan/random_scene.hpp"
-#include "dynchan/sim/planner.hpp"
 #include "dynchan/sim/trial.hpp"
 #include "testkit/testkit.hpp"
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "dynchan/planners/dc_planner.hpp"
+#include "dynchan/planners/registry.hpp"
 #include "dynchan/sim/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"

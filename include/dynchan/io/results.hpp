@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dynchan/sim/planner.hpp"
+#include "dynchan/planners/planner.hpp"
 #include "dynchan/sim/trial.hpp"
 
 namespace dynchan::io {

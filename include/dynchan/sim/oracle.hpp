@@ -23,7 +23,8 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/sim/planner.hpp"
+#include "dynchan/planners/planner.hpp"
+#include "dynchan/planners/registry.hpp"
 #include "dynchan/sim/trial.hpp"
 
 namespace dynchan::sim {

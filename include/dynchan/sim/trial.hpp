@@ -15,7 +15,7 @@
 
 #include "dynchan/datasets.hpp"
 #include "dynchan/sim/collision_class.hpp"
-#include "dynchan/sim/planner.hpp"
+#include "dynchan/planners/planner.hpp"
 #include "dynchan/sim/pure_pursuit.hpp"
 #include "dynchan/sim/robot.hpp"
 #include "dynchan/sim/synthetic_crowd.hpp"

@@ -5,7 +5,8 @@
 
 #include "dynchan/io/scene_json.hpp"
 #include "dynchan/plan.hpp"
-#include "dynchan/sim/planner.hpp"
+#include "dynchan/planners/planner.hpp"
+#include "dynchan/planners/registry.hpp"
 
 int main() {
   const dynchan::io::PlanRequest request = dynchan::io::parse_plan_request(R"({

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/sim/evasion.hpp"
+#include "dynchan/planners/evasion.hpp"
 #include "dynchan/sim/prediction.hpp"
 #include "dynchan/sim/trial.hpp"
 #include "testkit/sim_fixtures.hpp"

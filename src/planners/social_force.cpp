@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/social_force.hpp"
 
 namespace dynchan::sim {
 

@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "dynchan/sim/planner.hpp"
+#include "dynchan/planners/dc_planner.hpp"
 
 namespace dynchan::sim {
 
@@ -57,6 +57,6 @@ Decision DynamicChannelPlanner::decide(const Observation& obs) {
   return d;
 }
 
-// make_planner() and planner_names() live in planner_registry.cpp.
+// make_planner() and planner_names() live in registry.cpp.
 
 }  // namespace dynchan::sim

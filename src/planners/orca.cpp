@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/orca.hpp"
 
 namespace dynchan::sim {
 

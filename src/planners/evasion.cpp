@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Evasive manoeuvres: constant commands held over the horizon, simulated once each (independent of
 // the crowd), then tested against the predicted pedestrians near them.
-#include "dynchan/sim/evasion.hpp"
+#include "dynchan/planners/evasion.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dynchan/sim/safe_channel_planner.hpp"
+#include "dynchan/planners/safe_channel_planner.hpp"
 
 #include <algorithm>
 #include <array>

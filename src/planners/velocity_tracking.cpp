@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/velocity_tracking.hpp"
 
 namespace dynchan::sim {
 

@@ -62,41 +62,4 @@ class Planner {
   virtual Decision decide(const Observation& observation) = 0;
 };
 
-/// The Dynamic Channel planner behind the Planner interface. When plan() reports no_path the robot
-/// brakes to a stop and holds, steering unchanged: it stands inside its local free circle (the
-/// circumcircle of the Delaunay face it occupies, which no pedestrian centre enters) and replans
-/// next cycle.
-class DynamicChannelPlanner final : public Planner {
- public:
-  explicit DynamicChannelPlanner(PlannerConfig config = {});
-  [[nodiscard]] std::string_view name() const override { return "dc-paper"; }
-  [[nodiscard]] std::vector<NamedParam> params() const override;
-  void reset(std::uint64_t seed) override;
-  Decision decide(const Observation& observation) override;
-  /// The scene and result of the last cycle (for rendering and replays).
-  [[nodiscard]] const Scene& last_scene() const { return last_scene_; }
-  [[nodiscard]] const PlanResult& last_result() const { return last_result_; }
-  [[nodiscard]] const PlannerConfig& config() const { return config_; }
-
- private:
-  PlannerConfig config_;
-  std::optional<ChannelPlanner> planner_;  // config_ with v_max capped at the robot's limit
-  Scene last_scene_;
-  PlanResult last_result_;
-};
-
-/// Every config value of PlannerConfig by name (plus d_thresh).
-std::vector<NamedParam> planner_config_params(const PlannerConfig& config);
-
-/// PlannerConfig defaults overridden by name; throws std::invalid_argument naming `planner` for an
-/// unknown name or the derived d_thresh (range checks happen when the planner validates it).
-PlannerConfig dc_config(std::string_view planner, std::span<const NamedParam> overrides);
-
-/// Names accepted by make_planner().
-std::vector<std::string_view> planner_names();
-
-/// A fresh planner by name, with its default config overridden by `overrides` (name, value).
-/// Throws std::invalid_argument for an unknown planner or parameter, or a value out of range.
-std::unique_ptr<Planner> make_planner(std::string_view name, std::span<const NamedParam> overrides = {});
-
 }  // namespace dynchan::sim

@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "dynchan/planners/registry.hpp"
+#include "dynchan/planners/safe_channel_planner.hpp"
 #include "dynchan/random_scene.hpp"
-#include "dynchan/sim/safe_channel_planner.hpp"
 #include "dynchan/sim/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"

@@ -3,9 +3,14 @@
 #include <stdexcept>
 #include <string>
 
-#include "dynchan/sim/baselines.hpp"
-#include "dynchan/sim/planner.hpp"
-#include "dynchan/sim/safe_channel_planner.hpp"
+#include "dynchan/planners/dc_planner.hpp"
+#include "dynchan/planners/dc_static.hpp"
+#include "dynchan/planners/gvo.hpp"
+#include "dynchan/planners/orca.hpp"
+#include "dynchan/planners/registry.hpp"
+#include "dynchan/planners/safe_channel_planner.hpp"
+#include "dynchan/planners/social_force.hpp"
+#include "dynchan/planners/wait_and_go.hpp"
 
 namespace dynchan::sim {
 PlannerConfig dc_config(std::string_view planner, std::span<const NamedParam> overrides) {

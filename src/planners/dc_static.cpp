@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // dc-static: the Dynamic Channel planner with pedestrian motion ignored (the ablation).
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/dc_static.hpp"
 
 namespace dynchan::sim {
 

@@ -12,8 +12,9 @@
 #include <string_view>
 #include <vector>
 
+#include "dynchan/planners/config_fields.hpp"
+#include "dynchan/planners/velocity_tracking.hpp"
 #include "dynchan/predicted_crowd.hpp"
-#include "dynchan/sim/baselines.hpp"
 #include "dynchan/sim/robot.hpp"
 
 namespace dynchan::sim {

@@ -12,9 +12,15 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/dc_planner.hpp"
+#include "dynchan/planners/dc_static.hpp"
+#include "dynchan/planners/gvo.hpp"
+#include "dynchan/planners/orca.hpp"
+#include "dynchan/planners/registry.hpp"
+#include "dynchan/planners/social_force.hpp"
+#include "dynchan/planners/velocity_tracking.hpp"
+#include "dynchan/planners/wait_and_go.hpp"
 #include "dynchan/sim/trial.hpp"
-#include "testkit/sim_fixtures.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 

@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/dc_planner.hpp"
+#include "dynchan/planners/registry.hpp"
 #include "dynchan/sim/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/registry.hpp"
 
 namespace dynchan::sim {
 namespace {

@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/wait_and_go.hpp"
 
 namespace dynchan::sim {
 

@@ -16,10 +16,11 @@
 #include <vector>
 
 #include "dynchan/plan.hpp"
+#include "dynchan/planners/config_fields.hpp"
+#include "dynchan/planners/dc_planner.hpp"
+#include "dynchan/planners/evasion.hpp"
+#include "dynchan/planners/planner.hpp"
 #include "dynchan/predicted_crowd.hpp"
-#include "dynchan/sim/baselines.hpp"
-#include "dynchan/sim/evasion.hpp"
-#include "dynchan/sim/planner.hpp"
 #include "dynchan/sim/pure_pursuit.hpp"
 #include "dynchan/speed_plan.hpp"
 

@@ -8,7 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "dynchan/sim/baselines.hpp"
+#include "dynchan/planners/gvo.hpp"
+#include "dynchan/planners/velocity_tracking.hpp"
 
 namespace dynchan::sim {
 
