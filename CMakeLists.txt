@@ -74,7 +74,11 @@ dynchan_add_layer(gates SOURCES src/gates/gates.cpp)
 dynchan_add_layer(funnel SOURCES src/funnel/funnel_chain.cpp src/funnel/circle_grid.cpp src/funnel/tightener.cpp
                                  src/funnel/consistency.cpp src/funnel/path_assembly.cpp src/funnel/path_checks.cpp
                                  src/funnel/sampling.cpp)
+# The speed planner by stage: speed_plan (config, grid, plan()), speed_plan_problem (the path, the reach,
+# the free cells), speed_plan_sweep (the bitset sweep and the choice), speed_plan_profile.
 dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_astar.cpp src/search/speed_plan.cpp
+                                 src/search/speed_plan_problem.cpp src/search/speed_plan_sweep.cpp
+                                 src/search/speed_plan_profile.cpp
                   DEPS dynchan::triangulation dynchan::gates)
 # plan() and its stages: vertices, channel_circles, channel_path (the candidate choice and the
 # funnel stage), beside (pedestrians beside the channel), repair.

@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared test helpers (random crowds, brute-force references) are written once, here.
-add_library(dynchan_testkit STATIC testkit/testkit.cpp testkit/reference_path.cpp testkit/funnel_channels.cpp)
+add_library(dynchan_testkit STATIC testkit/testkit.cpp testkit/reference_path.cpp testkit/funnel_channels.cpp
+                               testkit/speed_plan_cases.cpp)
 target_include_directories(dynchan_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dynchan_testkit PUBLIC dynchan::core dynchan::sim GTest::gtest)
 
@@ -31,7 +32,8 @@ dynchan_add_test(test_triangulation SOURCES triangulation/test_triangulation.cpp
 dynchan_add_test(test_funnel SOURCES funnel/test_funnel_path.cpp funnel/test_funnel_regressions.cpp
                  funnel/test_funnel_properties.cpp funnel/test_consistency.cpp funnel/test_path_checks.cpp
                  funnel/test_sampling.cpp funnel/test_reference_path.cpp)
-dynchan_add_test(test_search SOURCES search/test_speed_profile.cpp search/test_timed_astar.cpp search/test_speed_plan.cpp)
+dynchan_add_test(test_search SOURCES search/test_speed_profile.cpp search/test_timed_astar.cpp search/test_speed_plan.cpp
+                 search/test_speed_plan_optimality.cpp)
 dynchan_add_test(test_planner SOURCES planner/test_plan.cpp planner/test_plan_properties.cpp planner/test_channel_planner.cpp
                  planner/test_path_timing.cpp)
 dynchan_add_test(test_io SOURCES io/test_scene_json.cpp DEPS dynchan::io)
