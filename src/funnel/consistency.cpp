@@ -88,30 +88,27 @@ struct OtherConflicts {
   std::vector<KeepOff> closers;
 };
 
-/// Each gate end's sides, and whether the channel may come back to it after leaving it, from the
-/// runs of portals that share an end (a fan repeats one end over many portals), sorted by circle.
-/// The overlapping left/right pairs: beyond a few dozen ends from a sweep, O(m log m + pairs) for
-/// m portals rather than all pairs of ends. The closers need the portals of the (rare) ends met in
-/// more than one stretch of portals. No array over all circles: plan() passes one circle per
-/// vertex of the triangulation, and few of them are gate ends.
-OtherConflicts other_conflicts(std::span<const Circle> circles, std::span<const Portal> portals) {
-  OtherConflicts out;
-  struct End {
-    double from;  // Interval of its circle on the sweep axis.
-    double to;
-    int circle;
-    int sides;  // Bit 0 left, bit 1 right.
-  };
+/// A gate end: its circle, the sides it is an end on, and its circle's interval on a sweep axis.
+struct GateEnd {
+  double from;  // Interval of its circle on the sweep axis.
+  double to;
+  int circle;
+  int sides;  // Bit 0 left, bit 1 right.
+};
+
+/// Each gate end once, sorted by circle, with its sides; `again` gets the ends the channel may
+/// come back to after leaving them (in more than one run of portals that share an end: a fan
+/// repeats one end over many portals), in circle order.
+std::vector<GateEnd> gate_ends(std::span<const Portal> portals, std::vector<int>& again) {
   // First one entry per run of portals with the same end on the same side, sorted by circle, then
   // merged into one per end.
-  std::vector<End> ends;
+  std::vector<GateEnd> ends;
   ends.reserve(portals.size() + 2);
   for (std::size_t k = 0; k < portals.size(); ++k) {
     if (k == 0 || portals[k].left != portals[k - 1].left) ends.push_back({0.0, 0.0, portals[k].left, 1});
     if (k == 0 || portals[k].right != portals[k - 1].right) ends.push_back({0.0, 0.0, portals[k].right, 2});
   }
-  std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) { return a.circle < b.circle; });
-  std::vector<int> again;  // Ends in more than one run: the channel may come back to them.
+  std::sort(ends.begin(), ends.end(), [](const GateEnd& a, const GateEnd& b) { return a.circle < b.circle; });
   std::size_t merged = 0;
   for (std::size_t i = 0; i < ends.size(); ++i) {
     if (merged > 0 && ends[merged - 1].circle == ends[i].circle) {
@@ -122,62 +119,75 @@ OtherConflicts other_conflicts(std::span<const Circle> circles, std::span<const 
     }
   }
   ends.resize(merged);
-  if (ends.size() < 2) return out;
+  return ends;
+}
 
-  // (2b) A left end and a right end whose circles overlap.
-  const auto check = [&](const End& a, const End& b) {
+/// Calls pair(a, b) for every two ends whose circles' intervals overlap along the longer axis of
+/// their centres' bounding box: a sweep, the ends ordered by where their interval begins (an end
+/// whose interval ended before the next one begins can meet none of the rest). Reorders `ends`.
+template <class Pair>
+void sweep_pairs(std::span<const Circle> circles, std::vector<GateEnd>& ends, const Pair& pair) {
+  Vec2 lo = circles[static_cast<std::size_t>(ends.front().circle)].center;
+  Vec2 hi = lo;
+  for (const GateEnd& e : ends) {
+    const Vec2 p = circles[static_cast<std::size_t>(e.circle)].center;
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  }
+  const bool along_x = hi.x - lo.x >= hi.y - lo.y;
+  for (GateEnd& e : ends) {
+    const Circle& x = circles[static_cast<std::size_t>(e.circle)];
+    const double at = along_x ? x.center.x : x.center.y;
+    e.from = at - x.radius;
+    e.to = at + x.radius;
+  }
+  std::sort(ends.begin(), ends.end(), [](const GateEnd& a, const GateEnd& b) {
+    return a.from != b.from ? a.from < b.from : a.circle < b.circle;
+  });
+  std::vector<std::size_t> active;
+  for (std::size_t k = 0; k < ends.size(); ++k) {
+    std::size_t kept = 0;
+    for (const std::size_t a : active) {
+      if (ends[a].to < ends[k].from) continue;
+      active[kept++] = a;
+      pair(ends[a], ends[k]);
+    }
+    active.resize(kept);
+    active.push_back(k);
+  }
+}
+
+/// (2b) The (left, right) ends of different portals whose circles overlap, in index order (so
+/// that the result does not depend on the order the pairs were found in).
+std::vector<std::pair<int, int>> overlapping_ends(std::span<const Circle> circles, std::vector<GateEnd>& ends) {
+  std::vector<std::pair<int, int>> out;
+  const auto check = [&](const GateEnd& a, const GateEnd& b) {
     const bool a_left = (a.sides & 1) != 0 && (b.sides & 2) != 0;
     if (!a_left && !((a.sides & 2) != 0 && (b.sides & 1) != 0)) return;
     const Circle& ca = circles[static_cast<std::size_t>(a.circle)];
     const Circle& cb = circles[static_cast<std::size_t>(b.circle)];
     const double sum = ca.radius + cb.radius;
     if (!(sum * sum > norm_sq(ca.center - cb.center) * (1.0 + 2.0 * tol::consistency_relative))) return;
-    out.opposite.emplace_back(a_left ? a.circle : b.circle, a_left ? b.circle : a.circle);
+    out.emplace_back(a_left ? a.circle : b.circle, a_left ? b.circle : a.circle);
   };
   // A few dozen ends (a channel through a thousand pedestrians has about twenty): every pair is
-  // cheaper than sorting them. More: a sweep along the longer axis of their bounding box, the
-  // ends ordered by where their circle's interval on the axis begins (an end whose interval ended
-  // before the next one begins can meet none of the rest).
+  // cheaper than sorting them. More: the sweep.
   constexpr std::size_t kAllPairsEnds = 32;
   if (ends.size() <= kAllPairsEnds) {
     for (std::size_t i = 0; i < ends.size(); ++i) {
       for (std::size_t j = i + 1; j < ends.size(); ++j) check(ends[i], ends[j]);
     }
   } else {
-    Vec2 lo = circles[static_cast<std::size_t>(ends.front().circle)].center;
-    Vec2 hi = lo;
-    for (const End& e : ends) {
-      const Vec2 p = circles[static_cast<std::size_t>(e.circle)].center;
-      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
-      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
-    }
-    const bool along_x = hi.x - lo.x >= hi.y - lo.y;
-    for (End& e : ends) {
-      const Circle& x = circles[static_cast<std::size_t>(e.circle)];
-      const double at = along_x ? x.center.x : x.center.y;
-      e.from = at - x.radius;
-      e.to = at + x.radius;
-    }
-    std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) {
-      return a.from != b.from ? a.from < b.from : a.circle < b.circle;
-    });
-    std::vector<std::size_t> active;
-    for (std::size_t k = 0; k < ends.size(); ++k) {
-      std::size_t kept = 0;
-      for (const std::size_t a : active) {
-        if (ends[a].to < ends[k].from) continue;
-        active[kept++] = a;
-        check(ends[a], ends[k]);
-      }
-      active.resize(kept);
-      active.push_back(k);
-    }
+    sweep_pairs(circles, ends, check);
   }
-  // In index order, so that the result does not depend on the order the pairs were found in.
-  std::sort(out.opposite.begin(), out.opposite.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
-  // (4) For every end v in more than one run: its portals, in stretches of consecutive ones;
-  // portals g before h of different stretches, the other end of each against the other's segment.
+/// (4) For every end v in `again`: its portals, in stretches of consecutive ones; portals g before
+/// h of different stretches, the other end of each against the other's segment.
+std::vector<KeepOff> closers(std::span<const Circle> circles, std::span<const Portal> portals, const std::vector<int>& again) {
+  std::vector<KeepOff> out;
   const auto comes_near = [&](int c, std::size_t k) {
     const Circle& x = circles[static_cast<std::size_t>(c)];
     const Portal& p = portals[k];
@@ -202,12 +212,113 @@ OtherConflicts other_conflicts(std::span<const Circle> circles, std::span<const 
         if (uses[j].second == uses[i].second) continue;
         const std::size_t g = uses[i].first;
         const std::size_t h = uses[j].first;
-        if (comes_near(other_end(g), h)) out.closers.push_back({other_end(g), h});
-        if (comes_near(other_end(h), g)) out.closers.push_back({other_end(h), g});
+        if (comes_near(other_end(g), h)) out.push_back({other_end(g), h});
+        if (comes_near(other_end(h), g)) out.push_back({other_end(h), g});
       }
     }
   }
   return out;
+}
+
+/// The overlapping left/right pairs: beyond a few dozen ends from a sweep, O(m log m + pairs) for
+/// m portals rather than all pairs of ends. The closers need the portals of the (rare) ends met in
+/// more than one stretch of portals. No array over all circles: plan() passes one circle per
+/// vertex of the triangulation, and few of them are gate ends.
+OtherConflicts other_conflicts(std::span<const Circle> circles, std::span<const Portal> portals) {
+  std::vector<int> again;
+  std::vector<GateEnd> ends = gate_ends(portals, again);
+  if (ends.size() < 2) return {};
+  OtherConflicts out;
+  out.opposite = overlapping_ends(circles, ends);
+  out.closers = closers(circles, portals, again);
+  return out;
+}
+
+/// (2) The two circles of each portal do not overlap: both shrink in proportion (a portal with
+/// one circle at both ends takes it to radius 0). Returns whether any shrank.
+bool fix_portals(std::span<Circle> circles, std::span<const Portal> portals) {
+  bool changed = false;
+  for (const Portal& p : portals) {
+    Circle& l = circles[static_cast<std::size_t>(p.left)];
+    Circle& r = circles[static_cast<std::size_t>(p.right)];
+    if (p.left == p.right) {
+      if (l.radius > 0.0) {
+        l.radius = 0.0;
+        changed = true;
+      }
+      continue;
+    }
+    changed |= fix_opposite_sides(l, r);
+  }
+  return changed;
+}
+
+/// (3) Consecutive distinct ends on the same side do not swallow one another: shrink the
+/// larger. Forward and backward, so that a shrink propagates along a wall in one pass.
+bool fix_walls(std::span<Circle> circles, std::span<const Portal> portals) {
+  bool changed = false;
+  for (int dir = 0; dir < 2; ++dir) {
+    int last_left = -1;
+    int last_right = -1;
+    for (std::size_t i = 0; i < portals.size(); ++i) {
+      const Portal& p = portals[dir == 0 ? i : portals.size() - 1 - i];
+      if (p.left != last_left) {
+        if (last_left >= 0) {
+          changed |= fix_same_side(circles[static_cast<std::size_t>(last_left)],
+                                   circles[static_cast<std::size_t>(p.left)]);
+        }
+        last_left = p.left;
+      }
+      if (p.right != last_right) {
+        if (last_right >= 0) {
+          changed |= fix_same_side(circles[static_cast<std::size_t>(last_right)],
+                                   circles[static_cast<std::size_t>(p.right)]);
+        }
+        last_right = p.right;
+      }
+    }
+  }
+  return changed;
+}
+
+/// (4) A circle does not close the gap of a portal it is not an end of, where the channel
+/// comes back to that portal's other end: with portals g = (x, v) and, later, h = (b, v), and
+/// the channel going elsewhere in between (round a vertex, through a triangle on the far side
+/// of one it already crossed), x's circle reaching h's gap closes off the corner between g's
+/// gap, x and h's gap, and a path through g's gap has to cross h right there, before the
+/// portals in between; likewise b's circle reaching g's gap, for the path leaving through h.
+/// The circle shrinks to keep just off the gap (a circle reaching the gap far from v, past
+/// the part the channel goes round, would not close the corner; it shrinks all the same).
+///
+/// Where the gap is nearest x's centre decides how: inside the gap, the distance is to the line
+/// through the portal's centres, which the ends' shrinking does not move, and x alone shrinks
+/// to keep off it. At an end of the gap, keeping off the gap is keeping off that end's circle
+/// (a circle clear of it is at least as far from the gap), and the two shrink in proportion,
+/// as opposite ends do: shrinking x alone there let the gap grow towards x whenever that end
+/// shrank, and two circles each closing the other's portal chased each other by a micrometre
+/// a pass, never settling.
+bool keep_gaps_open(std::span<Circle> circles, std::span<const Portal> portals, const std::vector<KeepOff>& closers) {
+  bool changed = false;
+  for (const KeepOff& k : closers) {
+    Vec2 a;
+    Vec2 b;
+    const Portal& p = portals[k.portal];
+    if (!free_gap(circles, p, a, b)) continue;
+    Circle& x = circles[static_cast<std::size_t>(k.circle)];
+    const double len_sq = norm_sq(b - a);
+    const double t = len_sq > 0.0 ? dot(x.center - a, b - a) / len_sq : 0.0;
+    if (!(t > 0.0 && t < 1.0)) {
+      Circle& end = circles[static_cast<std::size_t>(t <= 0.0 ? p.left : p.right)];
+      changed |= keep_apart(x, end, tol::out_of_order_clearance_m);
+      continue;
+    }
+    const double d = distance_to_segment(x.center, a, b);
+    if (x.radius > d - 0.5 * tol::out_of_order_clearance_m) {
+      x.radius = std::max(0.0, d - tol::out_of_order_clearance_m);
+      changed = true;
+    }
+  }
+  return changed;
 }
 
 }  // namespace
@@ -221,33 +332,16 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
     c.radius = std::clamp(c.radius, 0.0,
                           std::min(distance(c.center, start), distance(c.center, goal)));
   }
-  // (2) The two circles of a portal do not overlap: shrink both in proportion.
-  const auto fix_portals = [&] {
-    bool changed = false;
-    for (const Portal& p : portals) {
-      Circle& l = circles[static_cast<std::size_t>(p.left)];
-      Circle& r = circles[static_cast<std::size_t>(p.right)];
-      if (p.left == p.right) {
-        if (l.radius > 0.0) {
-          l.radius = 0.0;
-          changed = true;
-        }
-        continue;
-      }
-      changed |= fix_opposite_sides(l, r);
-    }
-    return changed;
-  };
   // The conflicts of (2b) and (4) below, found once, after a first round of (2) so that the
   // portals' own pairs are no longer among them (radii only shrink from here).
-  bool changed = fix_portals();
+  bool changed = fix_portals(circles, portals);
   const OtherConflicts other = other_conflicts(circles, portals);
   // Each pass only shrinks radii, and a shrink happens only when a condition is violated by more
   // than the slack, so the loop ends; the bound is a safety net for pathological input (the
   // tangent code clamps whatever is left).
   constexpr int kMaxPasses = 200;
   for (int pass = 0; pass < kMaxPasses; ++pass) {
-    if (pass > 0) changed = fix_portals();
+    if (pass > 0) changed = fix_portals(circles, portals);
     // (2b) No left circle overlaps a right circle, whether or not they are the ends of one portal:
     // the path runs between such a pair (it has the one on its left, the other on its right), so
     // overlapping, no path could keep both. Same rule as (2). (A pair whose centres' segment runs
@@ -256,64 +350,8 @@ void make_circles_consistent(Vec2 start, Vec2 goal, std::span<Circle> circles,
     for (const auto& [l, r] : other.opposite) {
       changed |= fix_opposite_sides(circles[static_cast<std::size_t>(l)], circles[static_cast<std::size_t>(r)]);
     }
-    // (3) Consecutive distinct ends on the same side do not swallow one another: shrink the
-    // larger. Forward and backward, so that a shrink propagates along a wall in one pass.
-    for (int dir = 0; dir < 2; ++dir) {
-      int last_left = -1;
-      int last_right = -1;
-      for (std::size_t i = 0; i < portals.size(); ++i) {
-        const Portal& p = portals[dir == 0 ? i : portals.size() - 1 - i];
-        if (p.left != last_left) {
-          if (last_left >= 0) {
-            changed |= fix_same_side(circles[static_cast<std::size_t>(last_left)],
-                                     circles[static_cast<std::size_t>(p.left)]);
-          }
-          last_left = p.left;
-        }
-        if (p.right != last_right) {
-          if (last_right >= 0) {
-            changed |= fix_same_side(circles[static_cast<std::size_t>(last_right)],
-                                     circles[static_cast<std::size_t>(p.right)]);
-          }
-          last_right = p.right;
-        }
-      }
-    }
-    // (4) A circle does not close the gap of a portal it is not an end of, where the channel
-    // comes back to that portal's other end: with portals g = (x, v) and, later, h = (b, v), and
-    // the channel going elsewhere in between (round a vertex, through a triangle on the far side
-    // of one it already crossed), x's circle reaching h's gap closes off the corner between g's
-    // gap, x and h's gap, and a path through g's gap has to cross h right there, before the
-    // portals in between; likewise b's circle reaching g's gap, for the path leaving through h.
-    // The circle shrinks to keep just off the gap (a circle reaching the gap far from v, past
-    // the part the channel goes round, would not close the corner; it shrinks all the same).
-    //
-    // Where the gap is nearest x's centre decides how: inside the gap, the distance is to the line
-    // through the portal's centres, which the ends' shrinking does not move, and x alone shrinks
-    // to keep off it. At an end of the gap, keeping off the gap is keeping off that end's circle
-    // (a circle clear of it is at least as far from the gap), and the two shrink in proportion,
-    // as opposite ends do: shrinking x alone there let the gap grow towards x whenever that end
-    // shrank, and two circles each closing the other's portal chased each other by a micrometre
-    // a pass, never settling.
-    for (const KeepOff& k : other.closers) {
-      Vec2 a;
-      Vec2 b;
-      const Portal& p = portals[k.portal];
-      if (!free_gap(circles, p, a, b)) continue;
-      Circle& x = circles[static_cast<std::size_t>(k.circle)];
-      const double len_sq = norm_sq(b - a);
-      const double t = len_sq > 0.0 ? dot(x.center - a, b - a) / len_sq : 0.0;
-      if (!(t > 0.0 && t < 1.0)) {
-        Circle& end = circles[static_cast<std::size_t>(t <= 0.0 ? p.left : p.right)];
-        changed |= keep_apart(x, end, tol::out_of_order_clearance_m);
-        continue;
-      }
-      const double d = distance_to_segment(x.center, a, b);
-      if (x.radius > d - 0.5 * tol::out_of_order_clearance_m) {
-        x.radius = std::max(0.0, d - tol::out_of_order_clearance_m);
-        changed = true;
-      }
-    }
+    changed |= fix_walls(circles, portals);
+    changed |= keep_gaps_open(circles, portals, other.closers);
     if (!changed) break;
   }
 }

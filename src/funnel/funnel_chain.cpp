@@ -4,6 +4,7 @@
 // guess, which the tightener then pulls taut (tightener.cpp).
 #include <cstddef>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -59,132 +60,136 @@ class Funnel : public FunnelCircles {
     Chain& own = v.side > 0 ? left_ : right_;
     Chain& other = v.side > 0 ? right_ : left_;
     if (!own.empty() && own.back() == v) return;
-
-    // Pop the outer end of the own chain while it would not be wrapped in its own turning
-    // direction on the way to v (the chain must stay convex, as in the point funnel).
-    while (!own.empty()) {
-      const Node u = own.back();
-      const Node pred = own.size() > 1 ? own[own.size() - 2] : apex_;
-      const Tangent in = tangent_between(pred, u);
-      const Tangent out = tangent_between(u, v);
-      // u coincides with its predecessor or with v: it adds nothing, drop it.
-      if (in.degenerate || out.degenerate) {
-        own.pop_back();
-        continue;
-      }
-      // Keep u when the path turns around it the right way, unless the direct tangent from its
-      // predecessor to v leaves it on its own side (hidden behind v), or ends before it and v
-      // overlaps it (a same-side neighbour that the tightener wraps in whatever order the path
-      // meets them). A tangent that ends before u and leaves it on the wrong side would change
-      // the homotopy: u stays.
-      if (u.side * cross(in.dir, out.dir) <= 0.0) {
-        // A turn that looks the wrong way is a wrap of more than half a turn when the direct
-        // tangent would pass u's centre on its wrong side before it ends (a goal on the far side
-        // of a circle its radius was clamped to): u stays.
-        // So is it when the direct tangent would leave a pinch backwards, through the portal
-        // whose two circles touch there (u one of them, and the channel coming round it), and
-        // when v is the goal and the direct tangent misses the last portal, which u ends, beyond u.
-        const Tangent direct = tangent_between(pred, v);
-        if (passes_on_wrong_side(direct, circle(u.circle), u.side)) break;
-        if (pred.circle == kStartIndex && leaves_backwards(direct)) break;
-        if (v.circle == kGoalIndex && u == (u.side > 0 ? last_left_ : last_right_) &&
-            misses_last_portal(direct, u.side)) {
-          break;
-        }
-      } else {
-        const Tangent direct = tangent_between(pred, v);
-        const Circle cu = circle(u.circle);
-        const Circle cv = circle(v.circle);
-        // From a point predecessor (start or pinch), a u behind it is no turning point: the
-        // chain only seems to turn the right way at u because v's circle reaches back past the
-        // predecessor (a circle clamped to reach the start, or one beside it, with a corner
-        // anchor behind the start first in the chain: the "turn" is a U-turn around the anchor).
-        // The line of the direct tangent says nothing about u then; u goes unless a circle of
-        // the other chain lies inside the loop that dropping u would cut off.
-        if (circle(pred.circle).radius == 0.0 && dot(cu.center - direct.from, direct.dir) < 0.0 &&
-            !other_chain_inside(in.from, in.to, out.to, other)) {
-          own.pop_back();
-          continue;
-        }
-        if (reaches(direct, cu, u.side)) break;
-        // A point u (an anchor, or a circle shrunk to nothing) that the direct tangent ends short
-        // of is no obstacle between them: the path via u and the direct one bound a loop with u on
-        // its edge, not inside, so dropping u keeps the homotopy unless a circle of the other
-        // chain lies inside that loop. (A goal on a workspace edge, just past a circle that bulges
-        // across the edge, with a corner anchor further up the same edge: keeping the corner sent
-        // the path up to it and back.)
-        if (cu.radius == 0.0 && dot(cu.center - direct.to, direct.dir) > 0.0 &&
-            !other_chain_inside(in.from, in.to, out.to, other)) {
-          own.pop_back();
-          continue;
-        }
-        const bool overlap = distance(cu.center, cv.center) < cu.radius + cv.radius;
-        if (!clears(direct, cu, u.side) && !overlap) break;
-      }
-      own.pop_back();
-    }
-
-    // With fat circles the tangent from the kept end of the own chain to v can swing past a
-    // circle of the other chain, passing its centre on the wrong side (a big circle on the right
-    // whose tangent runs outside a radius-0 anchor on the left). The path must wrap that circle
-    // between the two: the own chain is committed up to its end, and v is then seen from there.
-    if (!own.empty() && crosses_other_chain(own, v, other)) {
-      while (!own.empty()) {
-        advance_apex(own.front());
-        own.pop_front();
-      }
-      drop_passed_front(other);
-    }
-
-    Tangent to_v;  // From the apex to v, when to_v_known (for the apex as it is).
-    bool to_v_known = false;
+    drop_outer_ends(own, other, v);
+    commit_if_crossing(own, other, v);
+    std::optional<Tangent> to_v;  // From the apex to v, for the apex as it is.
     if (own.empty()) {
-      // v is seen directly from the apex. If its tangent passes beyond the first circle of the
-      // other side, the path must wrap that circle: the apex advances to it (and on, as far as v
-      // crosses the other chain).
-      while (!other.empty()) {
-        const Node o = other.front();
-        const Tangent to_o = tangent_between(apex_, o);
-        if (to_o.degenerate) {  // o sits on the apex: moving there costs nothing.
-          advance_apex(o);
-          other.pop_front();
-          to_v_known = false;
-          continue;
-        }
-        to_v = tangent_between(apex_, v);
-        to_v_known = true;
-        if (to_v.degenerate) break;
-        // For v on the left, crossing means its tangent turns clockwise past o's, and does so
-        // before it ends: with circles v may be reached before the line runs into o. Where the
-        // directions mislead, v's tangent still crosses when it passes o's centre on its wrong
-        // side (from an apex on o's circle the two tangents can point nearly opposite ways, and
-        // turn either way by rounding), or when it crosses the line of the portal at which o
-        // joined its chain beyond o (the channel going round o from a start on its circle).
-        const bool misses_o_portal = crosses_beyond(to_v, o.circle, other.front_partner());
-        if (v.side * cross(to_o.dir, to_v.dir) >= 0.0 &&
-            !passes_on_wrong_side(to_v, circle(o.circle), o.side) && !misses_o_portal) {
-          break;
-        }
-        // Not reaching o, v is still not reached before it when its tangent passes a circle
-        // further along the other chain on its wrong side (o nearly inside the apex's circle: the
-        // short tangent to it says little about the direction of the chain beyond), when the apex
-        // sees the portal v ends from its far side (the channel winds round an end of it), when
-        // the tangent misses o's portal beyond o, or when v is the goal (or the pinch a part ends
-        // at) and the line to it misses the last portal beyond its end on o's side (the path
-        // would end with o unpassed).
-        if (!reaches(to_v, circle(o.circle), o.side) && !passes_later_circle(to_v, other) &&
-            !sees_portal_from_behind(to_v.from, v, other.back()) && !misses_o_portal &&
-            !(v.circle == kGoalIndex && misses_last_portal(to_v, o.side))) {
-          break;
-        }
-        advance_apex(o);
-        other.pop_front();
-        to_v_known = false;
-      }
+      to_v = advance_apex_towards(v, other);
       if (v == apex_) return;
     }
     own.push_back(v, (v.side > 0 ? last_right_ : last_left_).circle);
-    if (own.size() == 1) track_apex_turn(to_v_known ? to_v : tangent_between(apex_, v), v);
+    if (own.size() == 1) track_apex_turn(to_v ? *to_v : tangent_between(apex_, v), v);
+  }
+
+  /// Pops the outer end of the own chain while it would not be wrapped in its own turning
+  /// direction on the way to v (the chain must stay convex, as in the point funnel).
+  void drop_outer_ends(Chain& own, const Chain& other, Node v) const {
+    while (!own.empty() && !keeps_outer_end(own.back(), own.size() > 1 ? own[own.size() - 2] : apex_, v, other)) {
+      own.pop_back();
+    }
+  }
+
+  /// Whether the own chain's outer end u, after pred, stays a turning point on the way to v.
+  [[nodiscard]] bool keeps_outer_end(Node u, Node pred, Node v, const Chain& other) const {
+    const Tangent in = tangent_between(pred, u);
+    const Tangent out = tangent_between(u, v);
+    // u coincides with its predecessor or with v: it adds nothing, drop it.
+    if (in.degenerate || out.degenerate) return false;
+    // Keep u when the path turns around it the right way, unless the direct tangent from its
+    // predecessor to v leaves it on its own side (hidden behind v), or ends before it and v
+    // overlaps it (a same-side neighbour that the tightener wraps in whatever order the path
+    // meets them). A tangent that ends before u and leaves it on the wrong side would change
+    // the homotopy: u stays.
+    if (u.side * cross(in.dir, out.dir) <= 0.0) {
+      // A turn that looks the wrong way is a wrap of more than half a turn when the direct
+      // tangent would pass u's centre on its wrong side before it ends (a goal on the far side
+      // of a circle its radius was clamped to): u stays.
+      // So is it when the direct tangent would leave a pinch backwards, through the portal
+      // whose two circles touch there (u one of them, and the channel coming round it), and
+      // when v is the goal and the direct tangent misses the last portal, which u ends, beyond u.
+      const Tangent direct = tangent_between(pred, v);
+      if (passes_on_wrong_side(direct, circle(u.circle), u.side)) return true;
+      if (pred.circle == kStartIndex && leaves_backwards(direct)) return true;
+      if (v.circle == kGoalIndex && u == (u.side > 0 ? last_left_ : last_right_) &&
+          misses_last_portal(direct, u.side)) {
+        return true;
+      }
+    } else {
+      const Tangent direct = tangent_between(pred, v);
+      const Circle cu = circle(u.circle);
+      const Circle cv = circle(v.circle);
+      // From a point predecessor (start or pinch), a u behind it is no turning point: the
+      // chain only seems to turn the right way at u because v's circle reaches back past the
+      // predecessor (a circle clamped to reach the start, or one beside it, with a corner
+      // anchor behind the start first in the chain: the "turn" is a U-turn around the anchor).
+      // The line of the direct tangent says nothing about u then; u goes unless a circle of
+      // the other chain lies inside the loop that dropping u would cut off.
+      if (circle(pred.circle).radius == 0.0 && dot(cu.center - direct.from, direct.dir) < 0.0 &&
+          !other_chain_inside(in.from, in.to, out.to, other)) {
+        return false;
+      }
+      if (reaches(direct, cu, u.side)) return true;
+      // A point u (an anchor, or a circle shrunk to nothing) that the direct tangent ends short
+      // of is no obstacle between them: the path via u and the direct one bound a loop with u on
+      // its edge, not inside, so dropping u keeps the homotopy unless a circle of the other
+      // chain lies inside that loop. (A goal on a workspace edge, just past a circle that bulges
+      // across the edge, with a corner anchor further up the same edge: keeping the corner sent
+      // the path up to it and back.)
+      if (cu.radius == 0.0 && dot(cu.center - direct.to, direct.dir) > 0.0 &&
+          !other_chain_inside(in.from, in.to, out.to, other)) {
+        return false;
+      }
+      const bool overlap = distance(cu.center, cv.center) < cu.radius + cv.radius;
+      if (!clears(direct, cu, u.side) && !overlap) return true;
+    }
+    return false;
+  }
+
+  /// With fat circles the tangent from the kept end of the own chain to v can swing past a
+  /// circle of the other chain, passing its centre on the wrong side (a big circle on the right
+  /// whose tangent runs outside a radius-0 anchor on the left). The path must wrap that circle
+  /// between the two: the own chain is committed up to its end, and v is then seen from there.
+  void commit_if_crossing(Chain& own, Chain& other, Node v) {
+    if (own.empty() || !crosses_other_chain(own, v, other)) return;
+    while (!own.empty()) {
+      advance_apex(own.front());
+      own.pop_front();
+    }
+    drop_passed_front(other);
+  }
+
+  /// v is seen directly from the apex. If its tangent passes beyond the first circle of the
+  /// other side, the path must wrap that circle: the apex advances to it (and on, as far as v
+  /// crosses the other chain). Returns the tangent from the apex to v when it was found for the
+  /// apex as it ends.
+  std::optional<Tangent> advance_apex_towards(Node v, Chain& other) {
+    while (!other.empty()) {
+      const Node o = other.front();
+      const Tangent to_o = tangent_between(apex_, o);
+      if (to_o.degenerate) {  // o sits on the apex: moving there costs nothing.
+        advance_apex(o);
+        other.pop_front();
+        continue;
+      }
+      const Tangent to_v = tangent_between(apex_, v);
+      if (to_v.degenerate) return to_v;
+      // For v on the left, crossing means its tangent turns clockwise past o's, and does so
+      // before it ends: with circles v may be reached before the line runs into o. Where the
+      // directions mislead, v's tangent still crosses when it passes o's centre on its wrong
+      // side (from an apex on o's circle the two tangents can point nearly opposite ways, and
+      // turn either way by rounding), or when it crosses the line of the portal at which o
+      // joined its chain beyond o (the channel going round o from a start on its circle).
+      const bool misses_o_portal = crosses_beyond(to_v, o.circle, other.front_partner());
+      if (v.side * cross(to_o.dir, to_v.dir) >= 0.0 &&
+          !passes_on_wrong_side(to_v, circle(o.circle), o.side) && !misses_o_portal) {
+        return to_v;
+      }
+      // Not reaching o, v is still not reached before it when its tangent passes a circle
+      // further along the other chain on its wrong side (o nearly inside the apex's circle: the
+      // short tangent to it says little about the direction of the chain beyond), when the apex
+      // sees the portal v ends from its far side (the channel winds round an end of it), when
+      // the tangent misses o's portal beyond o, or when v is the goal (or the pinch a part ends
+      // at) and the line to it misses the last portal beyond its end on o's side (the path
+      // would end with o unpassed).
+      if (!reaches(to_v, circle(o.circle), o.side) && !passes_later_circle(to_v, other) &&
+          !sees_portal_from_behind(to_v.from, v, other.back()) && !misses_o_portal &&
+          !(v.circle == kGoalIndex && misses_last_portal(to_v, o.side))) {
+        return to_v;
+      }
+      advance_apex(o);
+      other.pop_front();
+    }
+    return std::nullopt;
   }
 
   /// After the apex moved along the other chain's opposite (see add()), the front of `chain` may
