@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Every planner by name: make_planner() and planner_names().
+// Every planner by name: one table of name, factory and parameters.
+#include <algorithm>
+#include <array>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -53,22 +56,67 @@ Config baseline_config(std::string_view planner, std::span<const NamedParam> ove
   return config;
 }
 
+/// A planner's name as a template argument, so that one factory template serves every entry.
+template <std::size_t N>
+struct FixedName {
+  char text[N];
+  constexpr FixedName(const char (&s)[N]) { std::copy_n(s, N, text); }  // NOLINT: implicit by design
+  [[nodiscard]] constexpr std::string_view view() const { return {text, N - 1}; }
+};
+
+template <FixedName name, class P, class Config>
+std::unique_ptr<Planner> make_baseline(std::span<const NamedParam> overrides) {
+  return std::make_unique<P>(baseline_config<Config>(name.view(), overrides));
+}
+
+template <FixedName name, class P>
+std::unique_ptr<Planner> make_route_planner(std::span<const NamedParam> overrides) {
+  return std::make_unique<P>(dc_config(name.view(), overrides));
+}
+
+template <class Config>
+std::vector<NamedParam> defaults() {
+  return config_params(Config{});
+}
+
+std::vector<NamedParam> route_defaults() { return planner_config_params(PlannerConfig{}); }
+
+std::vector<NamedParam> dc_defaults() {
+  std::vector<NamedParam> out = route_defaults();
+  for (const NamedParam& p : config_params(SafeChannelConfig{})) out.push_back(p);
+  return out;
+}
+
+const std::array<PlannerEntry, 7> kPlanners{{
+    {"dc", make_safe_channel_planner, dc_defaults},
+    {"dc-paper", make_route_planner<"dc-paper", DynamicChannelPlanner>, route_defaults},
+    {"dc-static", make_route_planner<"dc-static", StaticChannelPlanner>, route_defaults},
+    {"gvo", make_baseline<"gvo", GvoPlanner, GvoConfig>, defaults<GvoConfig>},
+    {"wait-and-go", make_baseline<"wait-and-go", WaitAndGoPlanner, WaitAndGoConfig>, defaults<WaitAndGoConfig>},
+    {"orca", make_baseline<"orca", OrcaPlanner, OrcaConfig>, defaults<OrcaConfig>},
+    {"social-force", make_baseline<"social-force", SocialForcePlanner, SocialForceConfig>, defaults<SocialForceConfig>},
+}};
+
 }  // namespace
 
-std::vector<std::string_view> planner_names() { return {"dc", "dc-paper", "dc-static", "gvo", "wait-and-go", "orca", "social-force"}; }
+std::span<const PlannerEntry> planner_registry() { return kPlanners; }
+
+const PlannerEntry* find_planner(std::string_view name) {
+  for (const PlannerEntry& e : kPlanners)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+std::vector<std::string_view> planner_names() {
+  std::vector<std::string_view> out;
+  for (const PlannerEntry& e : kPlanners) out.push_back(e.name);
+  return out;
+}
 
 std::unique_ptr<Planner> make_planner(std::string_view name, std::span<const NamedParam> overrides) {
-  if (name == "dc") return make_safe_channel_planner(overrides);
-  if (name == "dc-paper") return std::make_unique<DynamicChannelPlanner>(dc_config(name, overrides));
-  if (name == "dc-static") return std::make_unique<StaticChannelPlanner>(dc_config(name, overrides));
-  if (name == "gvo") return std::make_unique<GvoPlanner>(baseline_config<GvoConfig>(name, overrides));
-  if (name == "wait-and-go") return std::make_unique<WaitAndGoPlanner>(baseline_config<WaitAndGoConfig>(name, overrides));
-  if (name == "orca") return std::make_unique<OrcaPlanner>(baseline_config<OrcaConfig>(name, overrides));
-  if (name == "social-force") {
-    return std::make_unique<SocialForcePlanner>(baseline_config<SocialForceConfig>(name, overrides));
-  }
+  if (const PlannerEntry* entry = find_planner(name)) return entry->make(overrides);
   std::string known;
-  for (auto n : planner_names()) known += (known.empty() ? "" : ", ") + std::string(n);
+  for (const PlannerEntry& e : kPlanners) known += (known.empty() ? "" : ", ") + std::string(e.name);
   throw std::invalid_argument("unknown planner '" + std::string(name) + "' (known: " + known + ")");
 }
 

@@ -594,13 +594,10 @@ std::vector<std::string_view> planner_and_oracle_names() {
 
 std::vector<NamedParam> named_planner_params(std::string_view planner, std::span<const NamedParam> overrides) {
   if (planner == kOracleName) return oracle_params(oracle_config(overrides));
-  const std::vector<std::string_view> names = planner_and_oracle_names();
-  if (std::find(names.begin(), names.end(), planner) == names.end()) {
-    std::string known;
-    for (std::string_view n : names) known += (known.empty() ? "" : ", ") + std::string(n);
-    throw std::invalid_argument("unknown planner '" + std::string(planner) + "' (known: " + known + ")");
-  }
-  return make_planner(planner, overrides)->params();
+  if (const PlannerEntry* entry = find_planner(planner)) return entry->make(overrides)->params();
+  std::string known;
+  for (std::string_view n : planner_and_oracle_names()) known += (known.empty() ? "" : ", ") + std::string(n);
+  throw std::invalid_argument("unknown planner '" + std::string(planner) + "' (known: " + known + ")");
 }
 
 std::vector<TrialResult> run_named_trials(std::string_view planner, std::span<const NamedParam> overrides,

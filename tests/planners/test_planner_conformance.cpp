@@ -73,6 +73,13 @@ TEST_P(PlannerConformance, MakePlannerGivesAPlannerOfThatName) {
   EXPECT_FALSE(planner->params().empty());
 }
 
+TEST_P(PlannerConformance, TheRegistrysParameterTableIsWhatAFreshPlannerReports) {
+  const PlannerEntry* entry = find_planner(GetParam());
+  ASSERT_NE(entry, nullptr);
+  EXPECT_EQ(entry->name, GetParam());
+  EXPECT_EQ(entry->defaults(), make_planner(GetParam())->params());
+}
+
 TEST_P(PlannerConformance, DecisionsOnRandomCrowdsAreNeverNaN) {
   const std::uint64_t seed = testkit::test_seed();
   const int count = testkit::test_count(25);
@@ -252,6 +259,16 @@ TEST(PlannerRegistry, ListsTheDynamicChannelPlannerAndEveryBaseline) {
   }
 }
 
+TEST(PlannerRegistry, NamesAreTheTablesInItsOrderEachOnce) {
+  const std::vector<std::string_view> names = planner_names();
+  ASSERT_EQ(names.size(), planner_registry().size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ(names[i], planner_registry()[i].name);
+    EXPECT_EQ(std::count(names.begin(), names.end(), names[i]), 1) << names[i];
+  }
+  EXPECT_EQ(find_planner("teleport"), nullptr);
+}
+
 TEST(PlannerRegistry, AnUnknownPlannerNameIsRejectedListingTheKnownOnes) {
   try {
     (void)make_planner("teleport");
@@ -259,7 +276,8 @@ TEST(PlannerRegistry, AnUnknownPlannerNameIsRejectedListingTheKnownOnes) {
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("teleport"), std::string::npos) << m;
-    EXPECT_NE(m.find("wait-and-go"), std::string::npos) << m;
+    for (const PlannerEntry& e : planner_registry()) EXPECT_NE(m.find(e.name), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
   }
 }
 

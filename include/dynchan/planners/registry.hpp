@@ -11,10 +11,26 @@
 
 namespace dynchan::sim {
 
-/// Names accepted by make_planner().
+/// One registered planner.
+struct PlannerEntry {
+  std::string_view name;  ///< The name on the command line and in results, e.g. "dc".
+  /// A fresh planner with its defaults overridden by name; throws std::invalid_argument for an
+  /// unknown parameter (listing the planner's) or a value out of range.
+  std::unique_ptr<Planner> (*make)(std::span<const NamedParam> overrides);
+  /// Every parameter with its default, in the order the planner's params() reports them.
+  std::vector<NamedParam> (*defaults)();
+};
+
+/// Every planner, in the order the CLI and the benchmark list them.
+std::span<const PlannerEntry> planner_registry();
+
+/// The registry's entry called `name`, or nullptr.
+const PlannerEntry* find_planner(std::string_view name);
+
+/// The registry's names, in its order.
 std::vector<std::string_view> planner_names();
 
-/// A fresh planner by name, with its default config overridden by `overrides` (name, value).
+/// A fresh planner by name (the registry entry's make), with its default config overridden by `overrides` (name, value).
 /// Throws std::invalid_argument for an unknown planner or parameter, or a value out of range.
 std::unique_ptr<Planner> make_planner(std::string_view name, std::span<const NamedParam> overrides = {});
 
