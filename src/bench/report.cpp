@@ -170,167 +170,195 @@ std::string to_string(Verdict v) {
   return "unknown";
 }
 
-std::vector<Claim> evaluate_claims(const json& comparison, const json& scaling) {
-  std::vector<Claim> claims;
+namespace {
+
+// Claim 1: highest success rate on all five sets.
+Claim claim_highest_success(const json& comparison) {
   const std::vector<std::string> datasets = config_list(comparison, "datasets");
   const std::vector<std::string> planners = config_list(comparison, "planners");
-
-  {  // 1. Highest success rate on all five sets.
-    Claim c{"The Dynamic Channel planner has the highest success rate on all five data sets.", Verdict::not_measured, ""};
-    int held = 0, tested = 0;
-    std::vector<std::string> ev;
-    for (const std::string& d : datasets) {
-      const json* dc = find_cell(comparison, d, "dc");
-      if (!dc) continue;
-      double best = -1.0;
-      std::string best_name;
-      for (const std::string& p : planners) {
-        if (p == "dc" || p == sim::kOracleName) continue;  // the oracle is the upper bound, not a rival
-        if (const json* o = find_cell(comparison, d, p); o && num(*o, "success_rate") > best) {
-          best = num(*o, "success_rate");
-          best_name = p;
-        }
+  Claim c{"The Dynamic Channel planner has the highest success rate on all five data sets.", Verdict::not_measured, ""};
+  int held = 0, tested = 0;
+  std::vector<std::string> ev;
+  for (const std::string& d : datasets) {
+    const json* dc = find_cell(comparison, d, "dc");
+    if (!dc) continue;
+    double best = -1.0;
+    std::string best_name;
+    for (const std::string& p : planners) {
+      if (p == "dc" || p == sim::kOracleName) continue;  // the oracle is the upper bound, not a rival
+      if (const json* o = find_cell(comparison, d, p); o && num(*o, "success_rate") > best) {
+        best = num(*o, "success_rate");
+        best_name = p;
       }
-      if (best < 0.0) continue;
-      ++tested;
-      const double s = num(*dc, "success_rate");
-      held += s >= best ? 1 : 0;
-      ev.push_back(d + ": dc " + pct(s) + " vs " + best_name + " " + pct(best) + (s >= best ? "" : " (**lower**)"));
     }
-    c.verdict = tally(held, tested);
-    c.evidence = tested ? std::to_string(held) + " of " + std::to_string(tested) + " sets. " + join(ev, "; ") + "."
-                        : "needs dc and another planner on the comparison sets.";
-    claims.push_back(c);
+    if (best < 0.0) continue;
+    ++tested;
+    const double s = num(*dc, "success_rate");
+    held += s >= best ? 1 : 0;
+    ev.push_back(d + ": dc " + pct(s) + " vs " + best_name + " " + pct(best) + (s >= best ? "" : " (**lower**)"));
   }
+  c.verdict = tally(held, tested);
+  c.evidence = tested ? std::to_string(held) + " of " + std::to_string(tested) + " sets. " + join(ev, "; ") + "."
+                      : "needs dc and another planner on the comparison sets.";
+  return c;
+}
 
-  {  // 2. Up to 6x GVO's success on the most crowded set.
-    Claim c{"On the most crowded set the Dynamic Channel planner reaches up to 6x GVO's success rate.", Verdict::not_measured, ""};
-    std::string crowded;
-    double most = -1.0;
-    for (const std::string& d : datasets)
-      if (const json* dc = find_cell(comparison, d, "dc"); dc && num(*dc, "peds_per_frame_mean") > most) {
-        most = num(*dc, "peds_per_frame_mean");
-        crowded = d;
-      }
-    const json* dc = crowded.empty() ? nullptr : find_cell(comparison, crowded, "dc");
-    const json* gvo = crowded.empty() ? nullptr : find_cell(comparison, crowded, "gvo");
-    if (dc && gvo) {
-      const double a = num(*dc, "success_rate"), b = num(*gvo, "success_rate");
-      const double ratio = b > 0 ? a / b : (a > 0 ? std::numeric_limits<double>::infinity() : 1.0);
-      c.verdict = ratio >= 6.0 ? Verdict::holds : (ratio > 1.0 ? Verdict::partly : Verdict::fails);
-      c.evidence = "most crowded set (pedestrians per frame seen by dc): " + crowded + " (" + fmt("%.1f", most) + "); dc " + pct(a) +
-                   ", gvo " + pct(b) + ": " + (std::isfinite(ratio) ? fmt("%.2f", ratio) + "x" : std::string("gvo never succeeded")) +
-                   (ratio >= 6.0 ? "" : (ratio > 1.0 ? " (better, but not 6x)" : " (not better)")) + ".";
-    } else {
-      c.evidence = "needs dc and gvo on the comparison sets.";
+// Claim 2: up to 6x GVO's success on the most crowded set.
+Claim claim_six_times_gvo(const json& comparison) {
+  const std::vector<std::string> datasets = config_list(comparison, "datasets");
+  Claim c{"On the most crowded set the Dynamic Channel planner reaches up to 6x GVO's success rate.", Verdict::not_measured, ""};
+  std::string crowded;
+  double most = -1.0;
+  for (const std::string& d : datasets)
+    if (const json* dc = find_cell(comparison, d, "dc"); dc && num(*dc, "peds_per_frame_mean") > most) {
+      most = num(*dc, "peds_per_frame_mean");
+      crowded = d;
     }
-    claims.push_back(c);
+  const json* dc = crowded.empty() ? nullptr : find_cell(comparison, crowded, "dc");
+  const json* gvo = crowded.empty() ? nullptr : find_cell(comparison, crowded, "gvo");
+  if (dc && gvo) {
+    const double a = num(*dc, "success_rate"), b = num(*gvo, "success_rate");
+    const double ratio = b > 0 ? a / b : (a > 0 ? std::numeric_limits<double>::infinity() : 1.0);
+    c.verdict = ratio >= 6.0 ? Verdict::holds : (ratio > 1.0 ? Verdict::partly : Verdict::fails);
+    c.evidence = "most crowded set (pedestrians per frame seen by dc): " + crowded + " (" + fmt("%.1f", most) + "); dc " + pct(a) +
+                 ", gvo " + pct(b) + ": " + (std::isfinite(ratio) ? fmt("%.2f", ratio) + "x" : std::string("gvo never succeeded")) +
+                 (ratio >= 6.0 ? "" : (ratio > 1.0 ? " (better, but not 6x)" : " (not better)")) + ".";
+  } else {
+    c.evidence = "needs dc and gvo on the comparison sets.";
   }
+  return c;
+}
 
-  {  // 3. Travel time below wait-and-go.
-    Claim c{"The Dynamic Channel planner's travel time is below wait-and-go's.", Verdict::not_measured, ""};
-    int held = 0, tested = 0;
-    std::vector<std::string> ev;
-    for (const std::string& d : datasets) {
-      const json* dc = find_cell(comparison, d, "dc");
-      const json* wg = find_cell(comparison, d, "wait-and-go");
-      if (!dc || !wg || num(*dc, "success_rate") <= 0 || num(*wg, "success_rate") <= 0) continue;
-      ++tested;
-      const double a = num(*dc, "travel_time_mean_s"), b = num(*wg, "travel_time_mean_s");
-      held += a < b ? 1 : 0;
-      ev.push_back(d + ": " + fmt("%.1f", a) + " s vs " + fmt("%.1f", b) + " s" + (a < b ? "" : " (**not below**)"));
-    }
-    c.verdict = tally(held, tested);
-    c.evidence = tested ? std::to_string(held) + " of " + std::to_string(tested) + " sets (mean over each planner's successful trials). " +
-                              join(ev, "; ") + "."
+// dc against `rival` on every data set with both cells that `counts` accepts: where dc's `key` is
+// below the rival's, and each set's numbers in words (`describe`).
+struct SetTally {
+  int held = 0, tested = 0;
+  std::vector<std::string> evidence;
+};
+
+template <class Counts, class Describe>
+SetTally dc_below(const json& comparison, const std::string& rival, const char* key, const Counts& counts,
+                  const Describe& describe) {
+  SetTally t;
+  for (const std::string& d : config_list(comparison, "datasets")) {
+    const json* dc = find_cell(comparison, d, "dc");
+    const json* other = find_cell(comparison, d, rival);
+    if (!dc || !other || !counts(*dc, *other)) continue;
+    ++t.tested;
+    const double a = num(*dc, key), b = num(*other, key);
+    t.held += a < b ? 1 : 0;
+    t.evidence.push_back(d + ": " + describe(a, b));
+  }
+  return t;
+}
+
+// Claim 3: travel time below wait-and-go.
+Claim claim_faster_than_wait_and_go(const json& comparison) {
+  Claim c{"The Dynamic Channel planner's travel time is below wait-and-go's.", Verdict::not_measured, ""};
+  const SetTally t = dc_below(
+      comparison, "wait-and-go", "travel_time_mean_s",
+      [](const json& dc, const json& wg) { return !(num(dc, "success_rate") <= 0) && !(num(wg, "success_rate") <= 0); },
+      [](double a, double b) { return fmt("%.1f", a) + " s vs " + fmt("%.1f", b) + " s" + (a < b ? "" : " (**not below**)"); });
+  c.verdict = tally(t.held, t.tested);
+  c.evidence = t.tested ? std::to_string(t.held) + " of " + std::to_string(t.tested) +
+                              " sets (mean over each planner's successful trials). " + join(t.evidence, "; ") + "."
                         : "needs dc and wait-and-go with successful trials.";
-    claims.push_back(c);
-  }
+  return c;
+}
 
-  {  // 4. Planning cheaper than GVO.
-    Claim c{"Planning is significantly cheaper than GVO's.", Verdict::not_measured, ""};
-    int held = 0, tested = 0;
-    std::vector<std::string> ev;
-    for (const std::string& d : datasets) {
-      const json* dc = find_cell(comparison, d, "dc");
-      const json* gvo = find_cell(comparison, d, "gvo");
+// Claim 4: planning cheaper than GVO.
+Claim claim_cheaper_than_gvo(const json& comparison, const json& scaling) {
+  Claim c{"Planning is significantly cheaper than GVO's.", Verdict::not_measured, ""};
+  const SetTally t = dc_below(
+      comparison, "gvo", "plan_time_mean_us", [](const json&, const json&) { return true; },
+      [](double a, double b) {
+        return fmt("%.2f", a / 1000) + " vs " + fmt("%.2f", b / 1000) + " ms" + (a < b ? "" : " (**not cheaper**)");
+      });
+  const int held = t.held, tested = t.tested;
+  const std::vector<std::string>& ev = t.evidence;
+  int s_held = 0, s_tested = 0;
+  if (scaling.is_object() && scaling.contains("config"))
+    for (const json& n : scaling["config"]["sizes"]) {
+      const std::string g = "n_" + std::to_string(n.get<int>());
+      const json* dc = find_cell(scaling, g, "dc");
+      const json* gvo = find_cell(scaling, g, "gvo");
       if (!dc || !gvo) continue;
-      ++tested;
-      const double a = num(*dc, "plan_time_mean_us"), b = num(*gvo, "plan_time_mean_us");
-      held += a < b ? 1 : 0;
-      ev.push_back(d + ": " + fmt("%.2f", a / 1000) + " vs " + fmt("%.2f", b / 1000) + " ms" + (a < b ? "" : " (**not cheaper**)"));
+      ++s_tested;
+      s_held += num(*dc, "decide_time_mean_us") < num(*gvo, "decide_time_mean_us") ? 1 : 0;
     }
-    int s_held = 0, s_tested = 0;
-    if (scaling.is_object() && scaling.contains("config"))
-      for (const json& n : scaling["config"]["sizes"]) {
-        const std::string g = "n_" + std::to_string(n.get<int>());
-        const json* dc = find_cell(scaling, g, "dc");
-        const json* gvo = find_cell(scaling, g, "gvo");
-        if (!dc || !gvo) continue;
-        ++s_tested;
-        s_held += num(*dc, "decide_time_mean_us") < num(*gvo, "decide_time_mean_us") ? 1 : 0;
-      }
-    c.verdict = tally(held + s_held, tested + s_tested);
-    c.evidence = (tested ? "Real crowds, mean per frame: " + std::to_string(held) + " of " + std::to_string(tested) + " sets. " +
-                               join(ev, "; ") + ". "
-                         : std::string()) +
-                 (s_tested ? "Scaling: cheaper at " + std::to_string(s_held) + " of " + std::to_string(s_tested) + " crowd sizes." : "");
-    if (tested + s_tested == 0) c.evidence = "needs dc and gvo.";
-    claims.push_back(c);
-  }
+  c.verdict = tally(held + s_held, tested + s_tested);
+  c.evidence = (tested ? "Real crowds, mean per frame: " + std::to_string(held) + " of " + std::to_string(tested) + " sets. " +
+                             join(ev, "; ") + ". "
+                       : std::string()) +
+               (s_tested ? "Scaling: cheaper at " + std::to_string(s_held) + " of " + std::to_string(s_tested) + " crowd sizes." : "");
+  if (tested + s_tested == 0) c.evidence = "needs dc and gvo.";
+  return c;
+}
 
-  {  // 5. 50 Hz with over 50 pedestrians, 100 Hz under 30.
-    Claim c{"It replans at 50 Hz with over 50 pedestrians and at 100 Hz with fewer than 30.", Verdict::not_measured, ""};
-    std::vector<std::string> ev;
-    int held = 0, tested = 0;
-    if (scaling.is_object() && scaling.contains("config"))
-      for (const json& jn : scaling["config"]["sizes"]) {
-        const int n = jn.get<int>();
-        const json* dc = find_cell(scaling, "n_" + std::to_string(n), "dc");
-        if (!dc) continue;
-        const double ms = num(*dc, "decide_time_mean_us") / 1000.0;
-        if (n < 30) {
-          ++tested;
-          held += ms <= 10.0 ? 1 : 0;
-          ev.push_back(std::to_string(n) + " pedestrians: " + fmt("%.2f", ms) + " ms (" + fmt("%.0f", 1000 / ms) + " Hz, needs 100)");
-        } else if (n > 50 && n <= 100) {
-          ++tested;
-          held += ms <= 20.0 ? 1 : 0;
-          ev.push_back(std::to_string(n) + " pedestrians: " + fmt("%.2f", ms) + " ms (" + fmt("%.0f", 1000 / ms) + " Hz, needs 50)");
+// dc's mean planning time over the real crowds' cycles with fewer than 30 pedestrians seen and
+// with 50 or more, in words (empty when there are none).
+std::string real_crowd_cycles(const json& comparison) {
+  double under30_sum = 0, under30_n = 0, over50_sum = 0, over50_n = 0;
+  if (comparison.is_object() && comparison.contains("cells"))
+    for (const json& cell : comparison["cells"]) {
+      if (cell.value("planner", "") != "dc" || !cell.contains("plan_time_by_peds")) continue;
+      for (const json& b : cell["plan_time_by_peds"]) {
+        const double k = b.value("cycles", 0.0);
+        if (k <= 0) continue;
+        const double mean = b.value("plan_time_mean_us", 0.0);
+        if (b["peds_max"].is_number() && b["peds_max"].get<int>() < 30) {
+          under30_sum += mean * k;
+          under30_n += k;
+        }
+        if (b["peds_min"].get<int>() >= 50) {
+          over50_sum += mean * k;
+          over50_n += k;
         }
       }
-    // The real crowds' cycles, binned by pedestrians seen.
-    double under30_sum = 0, under30_n = 0, over50_sum = 0, over50_n = 0;
-    if (comparison.is_object() && comparison.contains("cells"))
-      for (const json& cell : comparison["cells"]) {
-        if (cell.value("planner", "") != "dc" || !cell.contains("plan_time_by_peds")) continue;
-        for (const json& b : cell["plan_time_by_peds"]) {
-          const double k = b.value("cycles", 0.0);
-          if (k <= 0) continue;
-          const double mean = b.value("plan_time_mean_us", 0.0);
-          if (b["peds_max"].is_number() && b["peds_max"].get<int>() < 30) {
-            under30_sum += mean * k;
-            under30_n += k;
-          }
-          if (b["peds_min"].get<int>() >= 50) {
-            over50_sum += mean * k;
-            over50_n += k;
-          }
-        }
+    }
+  std::string real;
+  if (under30_n > 0) real += "real-crowd dc cycles with < 30 pedestrians: " + fmt("%.2f", under30_sum / under30_n / 1000) + " ms mean over " +
+                             fmt("%.0f", under30_n) + " cycles";
+  if (over50_n > 0) real += std::string(real.empty() ? "" : "; ") + "with >= 50: " + fmt("%.2f", over50_sum / over50_n / 1000) + " ms over " +
+                            fmt("%.0f", over50_n) + " cycles";
+  else if (under30_n > 0) real += "; no real-crowd cycle saw 50 or more pedestrians";
+  return real;
+}
+
+// Claim 5: 50 Hz with over 50 pedestrians, 100 Hz under 30.
+Claim claim_replanning_rate(const json& comparison, const json& scaling) {
+  Claim c{"It replans at 50 Hz with over 50 pedestrians and at 100 Hz with fewer than 30.", Verdict::not_measured, ""};
+  std::vector<std::string> ev;
+  int held = 0, tested = 0;
+  if (scaling.is_object() && scaling.contains("config"))
+    for (const json& jn : scaling["config"]["sizes"]) {
+      const int n = jn.get<int>();
+      const json* dc = find_cell(scaling, "n_" + std::to_string(n), "dc");
+      if (!dc) continue;
+      const double ms = num(*dc, "decide_time_mean_us") / 1000.0;
+      if (n < 30) {
+        ++tested;
+        held += ms <= 10.0 ? 1 : 0;
+        ev.push_back(std::to_string(n) + " pedestrians: " + fmt("%.2f", ms) + " ms (" + fmt("%.0f", 1000 / ms) + " Hz, needs 100)");
+      } else if (n > 50 && n <= 100) {
+        ++tested;
+        held += ms <= 20.0 ? 1 : 0;
+        ev.push_back(std::to_string(n) + " pedestrians: " + fmt("%.2f", ms) + " ms (" + fmt("%.0f", 1000 / ms) + " Hz, needs 50)");
       }
-    std::string real;
-    if (under30_n > 0) real += "real-crowd dc cycles with < 30 pedestrians: " + fmt("%.2f", under30_sum / under30_n / 1000) + " ms mean over " +
-                               fmt("%.0f", under30_n) + " cycles";
-    if (over50_n > 0) real += std::string(real.empty() ? "" : "; ") + "with >= 50: " + fmt("%.2f", over50_sum / over50_n / 1000) + " ms over " +
-                              fmt("%.0f", over50_n) + " cycles";
-    else if (under30_n > 0) real += "; no real-crowd cycle saw 50 or more pedestrians";
-    c.verdict = tally(held, tested);
-    c.evidence = (tested ? "Scaling (mean decide() time, random crowds of 0.2 /m²): " + join(ev, "; ") + ". " : std::string()) +
-                 (real.empty() ? "" : "Also " + real + ".");
-    if (c.evidence.empty()) c.evidence = "needs the scaling experiment with dc.";
-    claims.push_back(c);
-  }
-  return claims;
+    }
+  const std::string real = real_crowd_cycles(comparison);
+  c.verdict = tally(held, tested);
+  c.evidence = (tested ? "Scaling (mean decide() time, random crowds of 0.2 /m²): " + join(ev, "; ") + ". " : std::string()) +
+               (real.empty() ? "" : "Also " + real + ".");
+  if (c.evidence.empty()) c.evidence = "needs the scaling experiment with dc.";
+  return c;
+}
+
+}  // namespace
+
+std::vector<Claim> evaluate_claims(const json& comparison, const json& scaling) {
+  return {claim_highest_success(comparison), claim_six_times_gvo(comparison), claim_faster_than_wait_and_go(comparison),
+          claim_cheaper_than_gvo(comparison, scaling), claim_replanning_rate(comparison, scaling)};
 }
 
 namespace {
@@ -447,18 +475,8 @@ void missing_note(std::ostringstream& md, const json& agg) {
   md << join(ids, ", ") << ".\n\n";
 }
 
-}  // namespace
-
-std::string report_markdown(const ReportInput& in) {
-  std::ostringstream md;
-  const json& comparison = find_aggregate(in.aggregates, "comparison");
-  const json& observability = find_aggregate(in.aggregates, "observability");
-  const json& scaling = find_aggregate(in.aggregates, "scaling");
-
-  md << "# Results: the paper's experiments, reproduced\n\n"
-     << "Generated by `dynchan bench` from the files it wrote (do not edit by hand). The numbers below are our\n"
-     << "measurements; nothing was tuned to agree with the paper. The files are described under Files, at the end.\n\n";
-
+// How the numbers were made: the command and the provenance.
+void provenance_section(std::ostringstream& md, const ReportInput& in) {
   md << "## How these numbers were made\n\n";
   const std::string command =
       in.manifest.is_object() ? in.manifest.value("command", std::string()) : std::string();
@@ -477,122 +495,129 @@ std::string report_markdown(const ReportInput& in) {
     for (const json& a : in.aggregates) wall += a.value("wall_time_s", 0.0);
     md << "| compute time | " << fmt("%.0f", wall) << " s (sum of the cells' wall times) |\n\n";
   }
+}
 
-  // --- 1. Comparison ---
-  if (comparison.is_object()) {
-    const json& cfg = comparison["config"];
-    md << "## 1. Comparison on real crowds\n\n";
-    md << "The paper's protocol (`sim::paper_schedule`): start times every " << fmt("%g", cfg.value("start_interval_s", 3.0))
-       << " s on the cyclic timeline, four trials per start time (boundary midpoint to antipode), collision within "
-       << fmt("%g", comparison["sim"].value("collision_distance_m", 1.0)) << " m, timeout after one cycle. ";
-    const int stride = cfg.value("start_stride", 1);
-    const int max_trials = cfg.value("max_trials", 0);
-    if (stride > 1)
-      md << "**Sub-sampled:** every " << stride << "th start time (one every " << fmt("%g", stride * cfg.value("start_interval_s", 3.0))
-         << " s; trial indices and seeds as in the full protocol); `--trials paper` runs all. ";
-    if (max_trials > 0) md << "At most " << max_trials << " trials per cell. ";
-    const std::string prediction = comparison["sim"].value("prediction", std::string("cv"));
-    md << "The planners are told the pedestrians' future by "
-       << (prediction == "truth" ? "**the replay itself** (`--prediction truth`, for analysis only)"
-                                 : "constant-velocity prediction (`--prediction cv`, the paper's)")
-       << ". ";
-    md << "Travel time is over successful trials; planning time is per control cycle (10 Hz), over every cycle; pedestrians "
-          "per frame are those given to the planner.\n\n";
-    missing_note(md, comparison);
-    md << "| data set | planner | trials (of protocol) | success | collision | timeout | travel time (s) | planning (ms/frame) | "
-          "pedestrians/frame | SPL | min distance (m) |\n";
-    md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const std::string& d : config_list(comparison, "datasets"))
-      for (const std::string& p : config_list(comparison, "planners")) {
-        const json* c = find_cell(comparison, d, p);
-        if (!c) continue;
-        md << "| " << d << " | " << p << " | " << c->value("trials", 0) << " (" << c->value("protocol_trials", 0) << ") | "
-           << pct(num(*c, "success_rate")) << " | " << pct(num(*c, "collision_rate")) << " | " << pct(num(*c, "timeout_rate"))
-           << " | " << pm(num(*c, "travel_time_mean_s"), num(*c, "travel_time_std_s"), "%.1f") << " | "
-           << pm(num(*c, "plan_time_mean_us") / 1000, num(*c, "plan_time_std_us") / 1000, "%.3g") << " | "
-           << pm(num(*c, "peds_per_frame_mean"), num(*c, "peds_per_frame_std"), "%.1f") << " | " << fmt("%.2f", num(*c, "spl_mean"))
-           << " | " << fmt("%.2f", num(*c, "min_distance_mean_m")) << " |\n";
-      }
-    md << "\n";
-    figure(md, in, "comparison", "Success rate, travel time, planning time per frame and pedestrians per frame, per data set and planner (bars: mean, whiskers: one standard deviation, cut at zero).");
-    md << "### Why trials fail\n\n";
+// Section 1's table: every data set and planner.
+void comparison_table(std::ostringstream& md, const json& comparison) {
+  md << "| data set | planner | trials (of protocol) | success | collision | timeout | travel time (s) | planning (ms/frame) | "
+        "pedestrians/frame | SPL | min distance (m) |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& d : config_list(comparison, "datasets"))
+    for (const std::string& p : config_list(comparison, "planners")) {
+      const json* c = find_cell(comparison, d, p);
+      if (!c) continue;
+      md << "| " << d << " | " << p << " | " << c->value("trials", 0) << " (" << c->value("protocol_trials", 0) << ") | "
+         << pct(num(*c, "success_rate")) << " | " << pct(num(*c, "collision_rate")) << " | " << pct(num(*c, "timeout_rate"))
+         << " | " << pm(num(*c, "travel_time_mean_s"), num(*c, "travel_time_std_s"), "%.1f") << " | "
+         << pm(num(*c, "plan_time_mean_us") / 1000, num(*c, "plan_time_std_us") / 1000, "%.3g") << " | "
+         << pm(num(*c, "peds_per_frame_mean"), num(*c, "peds_per_frame_std"), "%.1f") << " | " << fmt("%.2f", num(*c, "spl_mean"))
+         << " | " << fmt("%.2f", num(*c, "min_distance_mean_m")) << " |\n";
+    }
+  md << "\n";
+}
+
+// Section 1: the protocol, the table, the collision taxonomy, the oracle and the figures.
+void comparison_section(std::ostringstream& md, const ReportInput& in, const json& comparison) {
+  const json& cfg = comparison["config"];
+  md << "## 1. Comparison on real crowds\n\n";
+  md << "The paper's protocol (`sim::paper_schedule`): start times every " << fmt("%g", cfg.value("start_interval_s", 3.0))
+     << " s on the cyclic timeline, four trials per start time (boundary midpoint to antipode), collision within "
+     << fmt("%g", comparison["sim"].value("collision_distance_m", 1.0)) << " m, timeout after one cycle. ";
+  const int stride = cfg.value("start_stride", 1);
+  const int max_trials = cfg.value("max_trials", 0);
+  if (stride > 1)
+    md << "**Sub-sampled:** every " << stride << "th start time (one every " << fmt("%g", stride * cfg.value("start_interval_s", 3.0))
+       << " s; trial indices and seeds as in the full protocol); `--trials paper` runs all. ";
+  if (max_trials > 0) md << "At most " << max_trials << " trials per cell. ";
+  const std::string prediction = comparison["sim"].value("prediction", std::string("cv"));
+  md << "The planners are told the pedestrians' future by "
+     << (prediction == "truth" ? "**the replay itself** (`--prediction truth`, for analysis only)"
+                               : "constant-velocity prediction (`--prediction cv`, the paper's)")
+     << ". ";
+  md << "Travel time is over successful trials; planning time is per control cycle (10 Hz), over every cycle; pedestrians "
+        "per frame are those given to the planner.\n\n";
+  missing_note(md, comparison);
+  comparison_table(md, comparison);
+  figure(md, in, "comparison", "Success rate, travel time, planning time per frame and pedestrians per frame, per data set and planner (bars: mean, whiskers: one standard deviation, cut at zero).");
+  md << "### Why trials fail\n\n";
+  taxonomy_legend(md);
+  std::vector<std::pair<std::string, std::string>> sets;
+  for (const std::string& d : config_list(comparison, "datasets")) sets.emplace_back(d, d);
+  taxonomy_table(md, comparison, sets, "data set");
+  oracle_table(md, in.oracle);
+  figure(md, in, "outcomes", "Every trial of each data set and planner by outcome: success, the collision classes in their order of precedence, timeout, error.");
+}
+
+// Section 2: success and planning against the sensor range (the taxonomy's legend unless section 1 gave it).
+void observability_section(std::ostringstream& md, const ReportInput& in, const json& observability, bool legend_given) {
+  const json& cfg = observability["config"];
+  md << "## 2. Observability\n\n";
+  md << "The synthetic crowd (30 m x 20 m, a pair of pedestrians every 5 s, goals and speeds re-drawn every 3 s), "
+     << cfg.value("trials", 0) << " trials per sensor range, alternating the two diagonals, each trial in its own seeded crowd "
+     << "(the same crowds for every range), " << fmt("%g", cfg.value("warmup_s", 30.0)) << " s warm-up, timeout after "
+     << fmt("%g", cfg.value("time_limit_s", 120.0)) << " s.\n\n";
+  missing_note(md, observability);
+  md << "| sensor range | planner | trials | success | collision | timeout | travel time (s) | planning (ms/frame) | pedestrians seen/frame |\n";
+  md << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const json& r : cfg["ranges_m"]) {
+    const std::string g = range_group(r);
+    for (const std::string& p : config_list(observability, "planners")) {
+      const json* c = find_cell(observability, g, p);
+      if (!c) continue;
+      md << "| " << range_label(r) << " | " << p << " | "
+         << c->value("trials", 0) << " | " << pct(num(*c, "success_rate")) << " | " << pct(num(*c, "collision_rate")) << " | "
+         << pct(num(*c, "timeout_rate")) << " | " << pm(num(*c, "travel_time_mean_s"), num(*c, "travel_time_std_s"), "%.1f")
+         << " | " << pm(num(*c, "plan_time_mean_us") / 1000, num(*c, "plan_time_std_us") / 1000, "%.3g") << " | "
+         << pm(num(*c, "peds_per_frame_mean"), num(*c, "peds_per_frame_std"), "%.1f") << " |\n";
+    }
+  }
+  md << "\n";
+  if (legend_given) {
+    md << "Outcome classes, as defined under *Why trials fail* in section 1:\n\n";
+  } else {
     taxonomy_legend(md);
-    std::vector<std::pair<std::string, std::string>> sets;
-    for (const std::string& d : config_list(comparison, "datasets")) sets.emplace_back(d, d);
-    taxonomy_table(md, comparison, sets, "data set");
-    oracle_table(md, in.oracle);
-    figure(md, in, "outcomes", "Every trial of each data set and planner by outcome: success, the collision classes in their order of precedence, timeout, error.");
   }
+  std::vector<std::pair<std::string, std::string>> ranges;
+  for (const json& r : cfg["ranges_m"])
+    ranges.emplace_back(range_group(r), range_label(r));
+  taxonomy_table(md, observability, ranges, "sensor range");
+  figure(md, in, "observability", "Success rate, travel time, planning time and pedestrians seen against the sensor range (unlimited drawn at the right).");
+}
 
-  // --- 2. Observability ---
-  if (observability.is_object()) {
-    const json& cfg = observability["config"];
-    md << "## 2. Observability\n\n";
-    md << "The synthetic crowd (30 m x 20 m, a pair of pedestrians every 5 s, goals and speeds re-drawn every 3 s), "
-       << cfg.value("trials", 0) << " trials per sensor range, alternating the two diagonals, each trial in its own seeded crowd "
-       << "(the same crowds for every range), " << fmt("%g", cfg.value("warmup_s", 30.0)) << " s warm-up, timeout after "
-       << fmt("%g", cfg.value("time_limit_s", 120.0)) << " s.\n\n";
-    missing_note(md, observability);
-    md << "| sensor range | planner | trials | success | collision | timeout | travel time (s) | planning (ms/frame) | pedestrians seen/frame |\n";
-    md << "|---|---|---|---|---|---|---|---|---|\n";
-    for (const json& r : cfg["ranges_m"]) {
-      const std::string g = range_group(r);
-      for (const std::string& p : config_list(observability, "planners")) {
-        const json* c = find_cell(observability, g, p);
-        if (!c) continue;
-        md << "| " << range_label(r) << " | " << p << " | "
-           << c->value("trials", 0) << " | " << pct(num(*c, "success_rate")) << " | " << pct(num(*c, "collision_rate")) << " | "
-           << pct(num(*c, "timeout_rate")) << " | " << pm(num(*c, "travel_time_mean_s"), num(*c, "travel_time_std_s"), "%.1f")
-           << " | " << pm(num(*c, "plan_time_mean_us") / 1000, num(*c, "plan_time_std_us") / 1000, "%.3g") << " | "
-           << pm(num(*c, "peds_per_frame_mean"), num(*c, "peds_per_frame_std"), "%.1f") << " |\n";
+// Section 3: decide() time against crowd size, every planner.
+void scaling_section(std::ostringstream& md, const ReportInput& in, const json& scaling) {
+  const json& cfg = scaling["config"];
+  md << "## 3. Scaling (beyond the paper)\n\n";
+  md << "Planning time of one `decide()` call against crowd size: `dynchan::random_crowd` squares of "
+     << fmt("%g", cfg.value("density_per_m2", 0.2)) << " pedestrians/m² (speeds 1.3 ± 0.3 m/s, random headings), the robot at rest "
+     << "on the left edge, the goal on the right; " << cfg.value("scenes", 0) << " scenes per size, " << cfg.value("repeats", 0)
+     << " timed calls per scene, one thread. Mean ms per call (rate in Hz):\n\n";
+  missing_note(md, scaling);
+  const std::vector<std::string> planners = config_list(scaling, "planners");
+  md << "| pedestrians |";
+  for (const std::string& p : planners) md << " " << p << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < planners.size(); ++i) md << "---|";
+  md << "\n";
+  for (const json& jn : cfg["sizes"]) {
+    const std::string g = "n_" + std::to_string(jn.get<int>());
+    md << "| " << jn.get<int>() << " |";
+    for (const std::string& p : planners) {
+      const json* c = find_cell(scaling, g, p);
+      if (!c) {
+        md << " – |";
+        continue;
       }
+      md << " " << fmt("%.3g", num(*c, "decide_time_mean_us") / 1000) << " (" << fmt("%.0f", num(*c, "rate_hz")) << " Hz) |";
     }
     md << "\n";
-    if (comparison.is_object()) {
-      md << "Outcome classes, as defined under *Why trials fail* in section 1:\n\n";
-    } else {
-      taxonomy_legend(md);
-    }
-    std::vector<std::pair<std::string, std::string>> ranges;
-    for (const json& r : cfg["ranges_m"])
-      ranges.emplace_back(range_group(r), range_label(r));
-    taxonomy_table(md, observability, ranges, "sensor range");
-    figure(md, in, "observability", "Success rate, travel time, planning time and pedestrians seen against the sensor range (unlimited drawn at the right).");
   }
+  md << "\n";
+  figure(md, in, "scaling", "Planning time per cycle against the number of pedestrians, every planner (log-log; mean, whiskers: one standard deviation upwards).");
+}
 
-  // --- 3. Scaling ---
-  if (scaling.is_object()) {
-    const json& cfg = scaling["config"];
-    md << "## 3. Scaling (beyond the paper)\n\n";
-    md << "Planning time of one `decide()` call against crowd size: `dynchan::random_crowd` squares of "
-       << fmt("%g", cfg.value("density_per_m2", 0.2)) << " pedestrians/m² (speeds 1.3 ± 0.3 m/s, random headings), the robot at rest "
-       << "on the left edge, the goal on the right; " << cfg.value("scenes", 0) << " scenes per size, " << cfg.value("repeats", 0)
-       << " timed calls per scene, one thread. Mean ms per call (rate in Hz):\n\n";
-    missing_note(md, scaling);
-    const std::vector<std::string> planners = config_list(scaling, "planners");
-    md << "| pedestrians |";
-    for (const std::string& p : planners) md << " " << p << " |";
-    md << "\n|---|";
-    for (std::size_t i = 0; i < planners.size(); ++i) md << "---|";
-    md << "\n";
-    for (const json& jn : cfg["sizes"]) {
-      const std::string g = "n_" + std::to_string(jn.get<int>());
-      md << "| " << jn.get<int>() << " |";
-      for (const std::string& p : planners) {
-        const json* c = find_cell(scaling, g, p);
-        if (!c) {
-          md << " – |";
-          continue;
-        }
-        md << " " << fmt("%.3g", num(*c, "decide_time_mean_us") / 1000) << " (" << fmt("%.0f", num(*c, "rate_hz")) << " Hz) |";
-      }
-      md << "\n";
-    }
-    md << "\n";
-    figure(md, in, "scaling", "Planning time per cycle against the number of pedestrians, every planner (log-log; mean, whiskers: one standard deviation upwards).");
-  }
-
-  // --- Claims ---
+// The paper's claims held against the measurements.
+void claims_section(std::ostringstream& md, const json& comparison, const json& scaling) {
   md << "## The paper's claims against these measurements\n\n";
   md << "| claim | verdict | measured |\n|---|---|---|\n";
   for (const Claim& c : evaluate_claims(comparison, scaling))
@@ -601,7 +626,23 @@ std::string report_markdown(const ReportInput& in) {
   md << "Where a claim does not hold, that is what we measured with this implementation and these baselines (see "
         "`docs/design.md` for the choices the paper leaves open: our trial schedule gives other trial counts than the "
         "paper's, the baselines are our implementations, and planning times depend on the machine).\n\n";
+}
 
+}  // namespace
+
+std::string report_markdown(const ReportInput& in) {
+  std::ostringstream md;
+  const json& comparison = find_aggregate(in.aggregates, "comparison");
+  const json& observability = find_aggregate(in.aggregates, "observability");
+  const json& scaling = find_aggregate(in.aggregates, "scaling");
+  md << "# Results: the paper's experiments, reproduced\n\n"
+     << "Generated by `dynchan bench` from the files it wrote (do not edit by hand). The numbers below are our\n"
+     << "measurements; nothing was tuned to agree with the paper. The files are described under Files, at the end.\n\n";
+  provenance_section(md, in);
+  if (comparison.is_object()) comparison_section(md, in, comparison);
+  if (observability.is_object()) observability_section(md, in, observability, comparison.is_object());
+  if (scaling.is_object()) scaling_section(md, in, scaling);
+  claims_section(md, comparison, scaling);
   md << "## Files\n\n"
      << "Under the output folder: `manifest.json` (configuration, command, every cell), per cell "
         "`<experiment>/<group>/<planner>.csv` (one row per trial, or per timed call for scaling) and `.json` (summary with "
