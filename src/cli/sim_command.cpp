@@ -177,7 +177,8 @@ std::string trace_text(const std::vector<sim::TrialResult>& results, std::vector
   return text;
 }
 
-int run_sim(const SimOptions& o, const CLI::App& sub) {
+// Every option that contradicts another, or names an output over an input, refused before anything runs.
+void check_sim_options(const SimOptions& o, const CLI::App& sub) {
   if (!o.synthetic && o.source.data.empty()) throw UsageError("give --data PATH (or --synthetic)");
   if (o.synthetic && !o.source.data.empty()) throw UsageError("give --data PATH or --synthetic, not both");
   if (o.synthetic) {
@@ -205,6 +206,59 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
   if (!o.out.empty()) check_output_path(o.out, "--out");
   if (!o.trace.empty()) check_output_path(o.trace, "--trace");
   if (!o.summary.empty()) check_output_path(o.summary, "--summary");
+}
+
+// The trials of a run: the synthetic crowd's or the data set's schedule.
+struct SimTrials {
+  std::vector<sim::TrialSpec> specs;
+  sim::CrowdFactory crowds;
+  std::string name;  // the data set's, or "synthetic"
+};
+
+SimTrials sim_trials(const SimOptions& o) {
+  SimTrials t;
+  if (o.synthetic) {
+    if (o.trials == "paper") throw UsageError("--synthetic needs --trials N");
+    const int n = parse_trial_count(o.trials);
+    sim::SyntheticCrowdConfig cc;
+    const double warmup_s = 30.0, limit_s = 120.0;
+    cc.duration_s = warmup_s + limit_s + 1.0;
+    t.specs = sim::synthetic_schedule(cc, n, o.seed, warmup_s, limit_s);
+    t.crowds = [cc](const sim::TrialSpec& s) { return std::make_shared<sim::SyntheticCrowdSource>(cc, s.seed); };
+    t.name = "synthetic";
+  } else {
+    const std::size_t wanted = o.trials == "paper" ? std::numeric_limits<std::size_t>::max()  // all of it
+                                                   : static_cast<std::size_t>(parse_trial_count(o.trials));
+    auto crowd = std::make_shared<sim::DatasetCrowd>(load_data(o.source));
+    t.specs = paper_trials(*crowd, o.start_interval_s, o.seed, wanted);
+    t.crowds = [crowd](const sim::TrialSpec&) { return crowd; };
+    t.name = crowd->name();
+  }
+  return t;
+}
+
+// The run's outcome on standard error: the rates, the travel and planning times, and the collisions by class.
+void print_outcome(const std::string& name, const std::string& planner, const std::vector<sim::TrialResult>& results) {
+  const sim::Summary s = sim::summarize(results);
+  std::fprintf(stderr, "dynchan sim: %s, %s: %d trials, success %.1f%%, collision %.1f%%, timeout %.1f%%, error %.1f%%, "
+               "travel %.1f +- %.1f s, plan %.0f us/cycle\n",
+               name.c_str(), planner.c_str(), s.trials, 100 * s.success_rate, 100 * s.collision_rate,
+               100 * s.timeout_rate, 100 * s.error_rate, s.travel_time_mean_s, s.travel_time_std_s, s.plan_time_mean_us);
+  std::string classes;
+  for (std::size_t k = 0; k < sim::kCollisionClasses.size(); ++k) {
+    classes += (k ? ", " : "") + std::string(sim::to_string(sim::kCollisionClasses[k])) + " " +
+               std::to_string(s.collision_classes[k]);
+  }
+  char rate[32] = "none (every trial is)";
+  if (std::isfinite(s.success_rate_not_start_blocked)) {
+    std::snprintf(rate, sizeof rate, "%.1f%%", 100 * s.success_rate_not_start_blocked);
+  }
+  std::fprintf(stderr, "dynchan sim: collisions by class: %s; success over the trials not start_blocked: %s\n",
+               classes.c_str(), rate);
+}
+
+int run_sim(const SimOptions& o, const CLI::App& sub) {
+  check_sim_options(o, sub);
   const std::vector<sim::NamedParam> params = parse_params(o.source.params);
   sim::SimConfig config;
   config.control_hz = o.control_hz;
@@ -212,27 +266,10 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
   config.prediction = parse_prediction_option(o.prediction);
   sim::validate(config);
   const std::vector<sim::NamedParam> planner_params = sim::named_planner_params(o.planner, params);  // validates them
-
-  std::vector<sim::TrialSpec> specs;
-  sim::CrowdFactory crowds;
-  std::string name;
-  if (o.synthetic) {
-    if (o.trials == "paper") throw UsageError("--synthetic needs --trials N");
-    const int n = parse_trial_count(o.trials);
-    sim::SyntheticCrowdConfig cc;
-    const double warmup_s = 30.0, limit_s = 120.0;
-    cc.duration_s = warmup_s + limit_s + 1.0;
-    specs = sim::synthetic_schedule(cc, n, o.seed, warmup_s, limit_s);
-    crowds = [cc](const sim::TrialSpec& s) { return std::make_shared<sim::SyntheticCrowdSource>(cc, s.seed); };
-    name = "synthetic";
-  } else {
-    const std::size_t wanted = o.trials == "paper" ? std::numeric_limits<std::size_t>::max()  // all of it
-                                                   : static_cast<std::size_t>(parse_trial_count(o.trials));
-    auto crowd = std::make_shared<sim::DatasetCrowd>(load_data(o.source));
-    specs = paper_trials(*crowd, o.start_interval_s, o.seed, wanted);
-    crowds = [crowd](const sim::TrialSpec&) { return crowd; };
-    name = crowd->name();
-  }
+  const SimTrials trials = sim_trials(o);
+  const std::vector<sim::TrialSpec>& specs = trials.specs;
+  const sim::CrowdFactory& crowds = trials.crowds;
+  const std::string& name = trials.name;
 
   try {
     for (const sim::TrialSpec& spec : specs) sim::trial_cycles(spec, config);  // before any trial runs
@@ -260,22 +297,7 @@ int run_sim(const SimOptions& o, const CLI::App& sub) {
   if (!o.trace.empty()) outputs.add(o.trace, trace_text(results, traces, crowds));
   outputs.add(o.summary.empty() ? std::string("-") : o.summary, summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   outputs.commit();
-  const sim::Summary s = sim::summarize(results);
-  std::fprintf(stderr, "dynchan sim: %s, %s: %d trials, success %.1f%%, collision %.1f%%, timeout %.1f%%, error %.1f%%, "
-               "travel %.1f +- %.1f s, plan %.0f us/cycle\n",
-               name.c_str(), o.planner.c_str(), s.trials, 100 * s.success_rate, 100 * s.collision_rate,
-               100 * s.timeout_rate, 100 * s.error_rate, s.travel_time_mean_s, s.travel_time_std_s, s.plan_time_mean_us);
-  std::string classes;
-  for (std::size_t k = 0; k < sim::kCollisionClasses.size(); ++k) {
-    classes += (k ? ", " : "") + std::string(sim::to_string(sim::kCollisionClasses[k])) + " " +
-               std::to_string(s.collision_classes[k]);
-  }
-  char rate[32] = "none (every trial is)";
-  if (std::isfinite(s.success_rate_not_start_blocked)) {
-    std::snprintf(rate, sizeof rate, "%.1f%%", 100 * s.success_rate_not_start_blocked);
-  }
-  std::fprintf(stderr, "dynchan sim: collisions by class: %s; success over the trials not start_blocked: %s\n",
-               classes.c_str(), rate);
+  print_outcome(name, o.planner, results);
   return kExitOk;
 }
 

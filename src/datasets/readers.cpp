@@ -258,87 +258,116 @@ std::optional<Vec2> apply_homography(const Homography& H, Vec2 uv) {
 
 // --- UCY ------------------------------------------------------------------------------------
 
-Dataset read_ucy(const fs::path& vsp, const Homography& H, std::string name) {
-  const TextFile f = read_text_file(vsp);
-  // Content lines: the comment (from " - " to the end) and blank lines removed.
+namespace {
+
+/// A UCY .vsp file's splines, read one content line at a time (the comment, from " - " to the
+/// end, and blank lines removed); every message names the line.
+class UcySplines {
+ public:
+  UcySplines(const TextFile& f, const Homography& H) : f_(f), H_(H) {
+    for (const Line& line : f.lines) {
+      std::string_view text = line.text;
+      const std::size_t dash = text.find(" - ");
+      if (dash != std::string_view::npos) text = text.substr(0, dash);
+      if (tokens(text).empty()) continue;
+      content_.push_back({{line.number, text}, line.text});
+    }
+    last_line_ = f.lines.empty() ? 1 : f.lines.back().number;
+  }
+
+  /// The spline count, then each spline as one track (ids 1, 2, ...), then what may follow.
+  std::vector<Track> read() {
+    if (content_.empty()) f_.fail(std::nullopt, "empty file: no spline count (empty data set)");
+    const std::int64_t n_splines = read_count("number of splines");
+    std::vector<Track> tracks;
+    tracks.reserve(static_cast<std::size_t>(std::min<std::int64_t>(n_splines, 1 << 20)));
+    for (std::int64_t s = 1; s <= n_splines; ++s) {
+      if (next_ == content_.size()) {
+        f_.fail(last_line_, "the file ends after " + std::to_string(s - 1) + " splines; the header announces " +
+                                std::to_string(n_splines));
+      }
+      tracks.push_back(read_spline(s));
+    }
+    check_after_splines(n_splines);
+    return tracks;
+  }
+
+ private:
   struct Content {
     Line line;  // text without the comment
     std::string_view raw;
   };
-  std::vector<Content> content;
-  for (const Line& line : f.lines) {
-    std::string_view text = line.text;
-    const std::size_t dash = text.find(" - ");
-    if (dash != std::string_view::npos) text = text.substr(0, dash);
-    if (tokens(text).empty()) continue;
-    content.push_back({{line.number, text}, line.text});
-  }
-  const std::size_t last_line = f.lines.empty() ? 1 : f.lines.back().number;
-  std::size_t next = 0;
 
-  const auto read_count = [&](std::string_view what) {
-    const Line& line = content[next].line;
+  std::int64_t read_count(std::string_view what) {
+    const Line& line = content_[next_].line;
     const auto t = tokens(line.text);
     if (t.size() != 1) {
-      f.fail(line.number, "expected the " + std::string(what) + " (one whole number), found " +
-                              std::to_string(t.size()) + " fields: a count does not match the lines that follow");
+      f_.fail(line.number, "expected the " + std::string(what) + " (one whole number), found " +
+                               std::to_string(t.size()) + " fields: a count does not match the lines that follow");
     }
-    const std::int64_t n = parse_integer(f, line, t[0], what);
-    if (n < 1) f.fail(line.number, "the " + std::string(what) + " must be at least 1, found " + std::to_string(n));
-    ++next;
+    const std::int64_t n = parse_integer(f_, line, t[0], what);
+    if (n < 1) f_.fail(line.number, "the " + std::string(what) + " must be at least 1, found " + std::to_string(n));
+    ++next_;
     return n;
-  };
+  }
 
-  if (content.empty()) f.fail(std::nullopt, "empty file: no spline count (empty data set)");
-  const std::int64_t n_splines = read_count("number of splines");
-  std::vector<Track> tracks;
-  tracks.reserve(static_cast<std::size_t>(std::min<std::int64_t>(n_splines, 1 << 20)));
-  for (std::int64_t s = 1; s <= n_splines; ++s) {
-    if (next == content.size()) {
-      f.fail(last_line, "the file ends after " + std::to_string(s - 1) + " splines; the header announces " +
-                            std::to_string(n_splines));
-    }
+  // Spline s: its count of control points, then each as (u v frame gaze), frames increasing.
+  Track read_spline(std::int64_t s) {
     const std::int64_t k = read_count("number of control points");
     Track track{PedId{s}, {}};
     std::int64_t previous_frame = 0;
     for (std::int64_t j = 0; j < k; ++j) {
-      if (next == content.size()) {
-        f.fail(last_line, "the file ends inside spline " + std::to_string(s) + ": expected " + std::to_string(k) +
-                              " control points, found " + std::to_string(j));
+      if (next_ == content_.size()) {
+        f_.fail(last_line_, "the file ends inside spline " + std::to_string(s) + ": expected " + std::to_string(k) +
+                                " control points, found " + std::to_string(j));
       }
-      const Line& line = content[next++].line;
+      const Line& line = content_[next_++].line;
       const auto t = tokens(line.text);
       if (t.size() != 4) {
-        f.fail(line.number, "expected 4 numbers (u v frame gaze) for control point " + std::to_string(j + 1) + " of " +
-                                std::to_string(k) + " of spline " + std::to_string(s) + ", found " +
-                                std::to_string(t.size()));
+        f_.fail(line.number, "expected 4 numbers (u v frame gaze) for control point " + std::to_string(j + 1) + " of " +
+                                 std::to_string(k) + " of spline " + std::to_string(s) + ", found " +
+                                 std::to_string(t.size()));
       }
-      const double u = parse_number(f, line, t[0], "u");
-      const double v = parse_number(f, line, t[1], "v");
-      const std::int64_t frame = parse_integer(f, line, t[2], "frame");
-      (void)parse_number(f, line, t[3], "gaze");
+      const double u = parse_number(f_, line, t[0], "u");
+      const double v = parse_number(f_, line, t[1], "v");
+      const std::int64_t frame = parse_integer(f_, line, t[2], "frame");
+      (void)parse_number(f_, line, t[3], "gaze");
       if (j > 0 && frame <= previous_frame) {
-        f.fail(line.number, "frame " + std::to_string(frame) + " is not after the previous frame " +
-                                std::to_string(previous_frame) + " of spline " + std::to_string(s));
+        f_.fail(line.number, "frame " + std::to_string(frame) + " is not after the previous frame " +
+                                 std::to_string(previous_frame) + " of spline " + std::to_string(s));
       }
       previous_frame = frame;
-      const auto p = apply_homography(H, {u, v});
-      if (!p) f.fail(line.number, "the homography maps (u, v) = (" + number_text(u) + ", " + number_text(v) +
-                                      ") to infinity (W = 0)");
+      const auto p = apply_homography(H_, {u, v});
+      if (!p) f_.fail(line.number, "the homography maps (u, v) = (" + number_text(u) + ", " + number_text(v) +
+                                       ") to infinity (W = 0)");
       track.samples.push_back({static_cast<double>(frame) / ucy_fps, *p});
     }
-    tracks.push_back(std::move(track));
+    return track;
   }
+
   // Only an obstacle section (ucy_univ) may follow the splines; anything else means the
   // spline count does not match the file.
-  if (next < content.size()) {
-    const Content& c = content[next];
+  void check_after_splines(std::int64_t n_splines) const {
+    if (next_ == content_.size()) return;
+    const Content& c = content_[next_];
     if (lowercase(std::string(c.raw)).find("obstacle") == std::string::npos) {
-      f.fail(c.line.number, "data after the " + std::to_string(n_splines) +
-                                " splines the header announces: the spline count does not match");
+      f_.fail(c.line.number, "data after the " + std::to_string(n_splines) +
+                                 " splines the header announces: the spline count does not match");
     }
   }
-  return Dataset(std::move(name), std::move(tracks));
+
+  const TextFile& f_;
+  const Homography& H_;
+  std::vector<Content> content_;
+  std::size_t last_line_ = 1;
+  std::size_t next_ = 0;
+};
+
+}  // namespace
+
+Dataset read_ucy(const fs::path& vsp, const Homography& H, std::string name) {
+  const TextFile f = read_text_file(vsp);
+  return Dataset(std::move(name), UcySplines(f, H).read());
 }
 
 // --- plain text -----------------------------------------------------------------------------
