@@ -107,11 +107,12 @@ std::string_view to_string(PursuitMode mode) {
   return "unknown";
 }
 
-PursuitResult pure_pursuit(const CarState& state, std::span<const Vec2> points, std::span<const double> times_s,
-                           const RobotLimits& limits, const PurePursuitConfig& config,
-                           std::optional<double> previous_progress_m) {
-  validate(limits);
-  validate(config);
+namespace {
+
+/// Throws std::invalid_argument naming the first input that is not finite, or time stamps that do
+/// not match the points or decrease.
+void check_inputs(const CarState& state, std::span<const Vec2> points, std::span<const double> times_s,
+                  std::optional<double> previous_progress_m) {
   if (!is_finite(state.position) || !std::isfinite(state.heading_rad) || !std::isfinite(state.speed_mps) ||
       !std::isfinite(state.steering_rad)) {
     throw std::invalid_argument("pure_pursuit: the car state must be finite");
@@ -132,24 +133,13 @@ PursuitResult pure_pursuit(const CarState& state, std::span<const Vec2> points, 
   if (previous_progress_m && !std::isfinite(*previous_progress_m)) {
     throw std::invalid_argument("pure_pursuit: previous_progress_m is not finite");
   }
+}
 
-  PursuitResult r;
-  if (points.empty()) {
-    r.mode = PursuitMode::no_path;
-    r.command = {0.0, 0.0};
-    r.projection = state.position;
-    r.goal_point = state.position;
-    return r;
-  }
-
-  const std::vector<Vertex> v = merge_vertices(points, times_s);
-  const Vec2 p = state.position;
-  const double speed = std::clamp(state.speed_mps, 0.0, limits.max_speed_mps);
-  const double v_max = limits.max_speed_mps;
-  r.lookahead_m = std::clamp(config.lookahead_gain_s * speed + config.min_lookahead_m, config.min_lookahead_m,
-                             config.max_lookahead_m);
-
-  // Projection, goal point, remaining length and the path's own speed there.
+/// The projection of p onto the path (within the search window after previous_progress_m), the
+/// goal point a look-ahead further and the length that remains, in r; returns the path's own speed
+/// there (v_max without time stamps).
+double locate(PursuitResult& r, const std::vector<Vertex>& v, Vec2 p, bool timed, double v_max,
+              const PurePursuitConfig& config, std::optional<double> previous_progress_m) {
   double path_speed = v_max;
   if (v.size() == 1) {
     r.projection = v.front().p;
@@ -169,12 +159,68 @@ PursuitResult pure_pursuit(const CarState& state, std::span<const Vec2> points, 
     r.progress_m = proj.s;
     r.remaining_m = std::max(0.0, total - proj.s);
     r.goal_point = point_at(v, std::min(total, proj.s + r.lookahead_m));
-    if (!times_s.empty()) {
+    if (timed) {
       const std::size_t j = segment_at(v, proj.s);
       const double dt = v[j + 1].t_first - v[j].t_last;
       path_speed = dt > 0.0 ? (v[j + 1].s - v[j].s) / dt : v_max;
     }
   }
+  return path_speed;
+}
+
+/// The command towards the goal point: steering by the pure-pursuit law, at the path's speed
+/// slowed for the turn and for stopping at the end; turning tightly and slowly when the goal point
+/// is behind.
+void steer(PursuitResult& r, const CarState& state, double path_speed, const RobotLimits& limits,
+           const PurePursuitConfig& config) {
+  const Vec2 p = state.position;
+  const double v_max = limits.max_speed_mps;
+  const Vec2 heading{std::cos(state.heading_rad), std::sin(state.heading_rad)};
+  const Vec2 to_goal = r.goal_point - p;
+  r.alpha_rad = std::atan2(cross(heading, to_goal), dot(heading, to_goal));
+  const double v_stop =
+      std::sqrt(2.0 * config.stop_brake_fraction * limits.max_brake_mps2 * r.remaining_m);
+  const double v_path = std::min(path_speed, v_max);
+
+  if (std::abs(r.alpha_rad) > 0.5 * std::numbers::pi) {
+    // Goal point behind: a car cannot turn in place, so turn as tightly as it can, slowly.
+    r.mode = PursuitMode::behind;
+    r.command.steering_rad = r.alpha_rad >= 0.0 ? limits.max_steering_rad : -limits.max_steering_rad;
+    r.command.speed_mps = std::min({config.creep_speed_mps, v_path, v_stop});
+    return;
+  }
+
+  r.mode = PursuitMode::track;
+  const double chord = std::max(norm(to_goal), config.min_lookahead_m);
+  const double steering = std::atan(2.0 * limits.wheelbase_m * std::sin(r.alpha_rad) / chord);
+  r.command.steering_rad = std::clamp(steering, -limits.max_steering_rad, limits.max_steering_rad);
+  // Slow down for large |alpha|, but turning alone never drops the speed below creep speed.
+  const double v_turn = std::max(v_path * std::cos(r.alpha_rad), std::min(v_path, config.creep_speed_mps));
+  r.command.speed_mps = std::min(v_turn, v_stop);
+}
+
+}  // namespace
+
+PursuitResult pure_pursuit(const CarState& state, std::span<const Vec2> points, std::span<const double> times_s,
+                           const RobotLimits& limits, const PurePursuitConfig& config,
+                           std::optional<double> previous_progress_m) {
+  validate(limits);
+  validate(config);
+  check_inputs(state, points, times_s, previous_progress_m);
+  PursuitResult r;
+  if (points.empty()) {
+    r.mode = PursuitMode::no_path;
+    r.command = {0.0, 0.0};
+    r.projection = state.position;
+    r.goal_point = state.position;
+    return r;
+  }
+  const std::vector<Vertex> v = merge_vertices(points, times_s);
+  const Vec2 p = state.position;
+  const double speed = std::clamp(state.speed_mps, 0.0, limits.max_speed_mps);
+  r.lookahead_m = std::clamp(config.lookahead_gain_s * speed + config.min_lookahead_m, config.min_lookahead_m,
+                             config.max_lookahead_m);
+  double path_speed = locate(r, v, p, !times_s.empty(), limits.max_speed_mps, config, previous_progress_m);
   r.cross_track_m = distance(p, r.projection);
   // A wait at the first point, still under way now, holds the robot there.
   if (!times_s.empty() && v.front().t_last > v.front().t_first && v.front().t_last > 0.0 &&
@@ -189,28 +235,7 @@ PursuitResult pure_pursuit(const CarState& state, std::span<const Vec2> points, 
     return r;
   }
 
-  const Vec2 heading{std::cos(state.heading_rad), std::sin(state.heading_rad)};
-  const Vec2 to_goal = r.goal_point - p;
-  r.alpha_rad = std::atan2(cross(heading, to_goal), dot(heading, to_goal));
-  const double v_stop =
-      std::sqrt(2.0 * config.stop_brake_fraction * limits.max_brake_mps2 * r.remaining_m);
-  const double v_path = std::min(path_speed, v_max);
-
-  if (std::abs(r.alpha_rad) > 0.5 * std::numbers::pi) {
-    // Goal point behind: a car cannot turn in place, so turn as tightly as it can, slowly.
-    r.mode = PursuitMode::behind;
-    r.command.steering_rad = r.alpha_rad >= 0.0 ? limits.max_steering_rad : -limits.max_steering_rad;
-    r.command.speed_mps = std::min({config.creep_speed_mps, v_path, v_stop});
-    return r;
-  }
-
-  r.mode = PursuitMode::track;
-  const double chord = std::max(norm(to_goal), config.min_lookahead_m);
-  const double steer = std::atan(2.0 * limits.wheelbase_m * std::sin(r.alpha_rad) / chord);
-  r.command.steering_rad = std::clamp(steer, -limits.max_steering_rad, limits.max_steering_rad);
-  // Slow down for large |alpha|, but turning alone never drops the speed below creep speed.
-  const double v_turn = std::max(v_path * std::cos(r.alpha_rad), std::min(v_path, config.creep_speed_mps));
-  r.command.speed_mps = std::min(v_turn, v_stop);
+  steer(r, state, path_speed, limits, config);
   return r;
 }
 
