@@ -220,90 +220,114 @@ std::string collision_reason(const CarState& robot, const Pedestrian& p) {
 
 }  // namespace
 
-TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
-                      const StepObserver& observer) {
-  validate(config);
-  TrialResult r;
-  r.spec = spec;
-  planner.reset(spec.seed);
-  const double dt = 1.0 / config.control_hz;
-  const int max_cycles = trial_cycles(spec, config);
-  CarState state;
-  state.position = spec.start;
-  state.heading_rad = spec.heading_rad;
-  std::vector<Pedestrian> present;
-  std::vector<Pedestrian> sensed;
-  TruthPredictor truth(crowd);
-  const Predictor* predictor =
-      config.prediction == Prediction::truth ? static_cast<const Predictor*>(&truth) : &constant_velocity_predictor();
-  double peds_sum = 0.0;
-  double plan_sum = 0.0;
-  const auto finish = [&](Outcome o, int cycle, std::string reason = {}) {
-    r.outcome = o;
-    r.reason = std::move(reason);
-    r.travel_time_s = cycle * dt;
-    r.final_state = state;
-  };
-  int cycle = 0;
-  for (;; ++cycle) {
-    const double t = cycle * dt;
-    crowd.observe(spec.start_time_s + t, present);
-    // Score this instant: closeness to everyone present (sensed or not).
+namespace {
+
+/// One trial, cycle by cycle: score the instant, sense, decide, drive.
+class TrialRun {
+ public:
+  TrialRun(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
+           const StepObserver& observer)
+      : crowd_(crowd), planner_(planner), spec_(spec), config_(config), observer_(observer), truth_(crowd),
+        dt_(1.0 / config.control_hz) {
+    r_.spec = spec;
+    planner_.reset(spec.seed);
+    max_cycles_ = trial_cycles(spec, config);
+    state_.position = spec.start;
+    state_.heading_rad = spec.heading_rad;
+    predictor_ = config.prediction == Prediction::truth ? static_cast<const Predictor*>(&truth_) : &constant_velocity_predictor();
+  }
+
+  TrialResult run() {
+    for (int cycle = 0;; ++cycle) {
+      const double t = cycle * dt_;
+      crowd_.observe(spec_.start_time_s + t, present_);
+      if (ended(cycle, t)) break;
+      sense(t);
+      Decision decision;
+      if (!decide(cycle, t, decision)) break;
+      if (!drive(cycle, t, decision)) break;
+    }
+    return result();
+  }
+
+ private:
+  void finish(Outcome o, int cycle, std::string reason = {}) {
+    r_.outcome = o;
+    r_.reason = std::move(reason);
+    r_.travel_time_s = cycle * dt_;
+    r_.final_state = state_;
+  }
+
+  // Scores this instant (closeness to everyone present, sensed or not); true when the trial ends
+  // here: a collision, the goal reached, or the time up.
+  bool ended(int cycle, double t) {
     double nearest = std::numeric_limits<double>::infinity();
     const Pedestrian* closest = nullptr;
-    for (const Pedestrian& p : present) {
-      if (const double d = distance(p.position, state.position); d < nearest) {
+    for (const Pedestrian& p : present_) {
+      if (const double d = distance(p.position, state_.position); d < nearest) {
         nearest = d;
         closest = &p;
       }
     }
-    r.min_distance_m = std::min(r.min_distance_m, nearest);
-    if (nearest < config.collision_distance_m) {
-      finish(Outcome::collision, cycle, collision_reason(state, *closest));
-      r.collision = classify_collision(crowd, CollisionEvent{spec.start_time_s, spec.start, t, dt, state, *closest});
-      break;
+    r_.min_distance_m = std::min(r_.min_distance_m, nearest);
+    if (nearest < config_.collision_distance_m) {
+      finish(Outcome::collision, cycle, collision_reason(state_, *closest));
+      r_.collision = classify_collision(crowd_, CollisionEvent{spec_.start_time_s, spec_.start, t, dt_, state_, *closest});
+      return true;
     }
-    if (distance(state.position, spec.goal) <= config.goal_tolerance_m) {
+    if (distance(state_.position, spec_.goal) <= config_.goal_tolerance_m) {
       finish(Outcome::success, cycle);
-      break;
+      return true;
     }
-    if (cycle >= max_cycles) {
+    if (cycle >= max_cycles_) {
       finish(Outcome::timeout, cycle);
-      break;
+      return true;
     }
-    if (nearest < config.personal_space_m) r.personal_space_s += dt;
+    if (nearest < config_.personal_space_m) r_.personal_space_s += dt_;
+    return false;
+  }
 
-    sensed.clear();
-    for (const Pedestrian& p : present) {
-      if (distance(p.position, state.position) <= config.sensor_range_m) sensed.push_back(p);
+  // The pedestrians within the sensor range, and the truth predictor set to now.
+  void sense(double t) {
+    sensed_.clear();
+    for (const Pedestrian& p : present_) {
+      if (distance(p.position, state_.position) <= config_.sensor_range_m) sensed_.push_back(p);
     }
-    truth.set_now(spec.start_time_s + t);
-    Observation obs{t, state, config.robot, spec.goal, sensed, crowd.workspace(), predictor};
-    Decision decision;
+    truth_.set_now(spec_.start_time_s + t);
+  }
+
+  // The planner's decision, timed; false when the planner threw (the trial ends in an error).
+  bool decide(int cycle, double t, Decision& decision) {
+    Observation obs{t, state_, config_.robot, spec_.goal, sensed_, crowd_.workspace(), predictor_};
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      decision = planner.decide(obs);
+      decision = planner_.decide(obs);
     } catch (const std::exception& e) {
       finish(Outcome::error, cycle, std::string("planner failed: ") + e.what());
-      break;
+      return false;
     }
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    r.plan_times_us.push_back(us);
-    plan_sum += us;
-    r.plan_time_max_us = std::max(r.plan_time_max_us, us);
-    peds_sum += static_cast<double>(sensed.size());
-    r.peds_per_cycle.push_back(static_cast<int>(sensed.size()));
-    ++r.cycles;
-    if (!decision.ok) ++r.no_solution_cycles;
-    r.planner_status = decision.status;
+    r_.plan_times_us.push_back(us);
+    plan_sum_ += us;
+    r_.plan_time_max_us = std::max(r_.plan_time_max_us, us);
+    peds_sum_ += static_cast<double>(sensed_.size());
+    r_.peds_per_cycle.push_back(static_cast<int>(sensed_.size()));
+    ++r_.cycles;
+    if (!decision.ok) ++r_.no_solution_cycles;
+    r_.planner_status = decision.status;
+    return true;
+  }
 
+  // The decision's command (a path is tracked by pure pursuit), shown to the observer, then one
+  // step of the car; false when the trial ends in an error (a non-finite path, command or state).
+  bool drive(int cycle, double t, const Decision& decision) {
     Command command = decision.command;
     std::optional<std::string> failure;
     try {
       if (decision.kind == Decision::Kind::path) {
         if (!finite_path(decision.path)) throw std::runtime_error("planner returned a non-finite path");
         // A new path every cycle: project afresh (the progress hint is only valid on one path).
-        const PursuitResult pr = pure_pursuit(state, decision.path, config.robot, config.pursuit);
+        const PursuitResult pr = pure_pursuit(state_, decision.path, config_.robot, config_.pursuit);
         command = pr.command;
       }
       if (std::isnan(command.speed_mps) || std::isnan(command.steering_rad)) {
@@ -312,31 +336,60 @@ TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpe
     } catch (const std::exception& e) {
       failure = e.what();
     }
-    if (observer) observer(StepRecord{t, &state, present, sensed, &decision, &planner, &command});
+    if (observer_) observer_(StepRecord{t, &state_, present_, sensed_, &decision, &planner_, &command});
     if (failure) {
       finish(Outcome::error, cycle, *failure);
-      break;
+      return false;
     }
     try {
-      const Vec2 before = state.position;
-      state = step(state, command, config.robot, dt);
-      if (!finite_state(state)) throw std::runtime_error("robot state became non-finite");
-      r.path_length_m += distance(before, state.position);
+      const Vec2 before = state_.position;
+      state_ = step(state_, command, config_.robot, dt_);
+      if (!finite_state(state_)) throw std::runtime_error("robot state became non-finite");
+      r_.path_length_m += distance(before, state_.position);
     } catch (const std::exception& e) {
       finish(Outcome::error, cycle, e.what());
-      break;
+      return false;
     }
+    return true;
   }
-  if (r.cycles > 0) {
-    r.plan_time_mean_us = plan_sum / r.cycles;
-    r.peds_mean = peds_sum / r.cycles;
+
+  // The per-trial means, the minimum distance (-1: nobody was ever present) and the SPL.
+  TrialResult result() {
+    if (r_.cycles > 0) {
+      r_.plan_time_mean_us = plan_sum_ / r_.cycles;
+      r_.peds_mean = peds_sum_ / r_.cycles;
+    }
+    if (!std::isfinite(r_.min_distance_m)) r_.min_distance_m = -1.0;  // nobody was ever present
+    if (r_.outcome == Outcome::success) {
+      const double straight = distance(spec_.start, spec_.goal);
+      r_.spl = straight / std::max(straight, r_.path_length_m);
+    }
+    return std::move(r_);
   }
-  if (!std::isfinite(r.min_distance_m)) r.min_distance_m = -1.0;  // nobody was ever present
-  if (r.outcome == Outcome::success) {
-    const double straight = distance(spec.start, spec.goal);
-    r.spl = straight / std::max(straight, r.path_length_m);
-  }
-  return r;
+
+  const CrowdSource& crowd_;
+  Planner& planner_;
+  const TrialSpec& spec_;
+  const SimConfig& config_;
+  const StepObserver& observer_;
+  TruthPredictor truth_;
+  const Predictor* predictor_ = nullptr;
+  double dt_;
+  int max_cycles_ = 0;
+  TrialResult r_;
+  CarState state_;
+  std::vector<Pedestrian> present_;
+  std::vector<Pedestrian> sensed_;
+  double peds_sum_ = 0.0;
+  double plan_sum_ = 0.0;
+};
+
+}  // namespace
+
+TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
+                      const StepObserver& observer) {
+  validate(config);
+  return TrialRun(crowd, planner, spec, config, observer).run();
 }
 
 std::vector<TrialResult> run_trials_in_parallel(const std::vector<TrialSpec>& specs, const CrowdFactory& crowds,
