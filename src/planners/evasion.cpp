@@ -13,7 +13,7 @@
 namespace dynchan::sim {
 
 std::span<const ConfigField<EvasionConfig>> EvasionConfig::fields() {
-  static const std::array<ConfigField<EvasionConfig>, 9> f{{
+  static const std::array<ConfigField<EvasionConfig>, 10> f{{
       {"collision_distance_m", &EvasionConfig::collision_distance_m, "m", 0, true, 100,
        "collision distance, centre to centre"},
       {"margin_m", &EvasionConfig::margin_m, "m", 0, false, 10, "safety margin at the present instant"},
@@ -28,6 +28,8 @@ std::span<const ConfigField<EvasionConfig>> EvasionConfig::fields() {
        "largest distance from the preferred command's route at which a free manoeuvre still follows it"},
       {"passive_safety", &EvasionConfig::passive_safety, "1", 0, false, 1,
        "without a free manoeuvre: least likely to collide (0), or stand when no later to collide (1)"},
+      {"switch_s", &EvasionConfig::switch_s, "s", 0, false, 60,
+       "when no constant manoeuvre is free, also try switching to another command at this time (0: never)"},
   }};
   return f;
 }
@@ -52,6 +54,8 @@ std::string_view to_string(EvasionStatus status) {
 
 namespace {
 
+/// A candidate with no trunk: rolled out from the robot's state.
+constexpr std::size_t kNoTrunk = std::numeric_limits<std::size_t>::max();
 /// State values this close outside a limit are rounding (as sim::step treats them).
 constexpr double kStateSlack = 1e-9;
 /// horizon_s / dt_s within this of a whole number of rows is that number (rounding of the quotient).
@@ -115,7 +119,7 @@ double command_distance(const Command& u, const Command& preferred, const RobotL
 void sample_commands(const Command& preferred, const RobotLimits& limits, const EvasionConfig& config,
                      std::vector<Manoeuvre>& out) {
   out.clear();
-  out.push_back({preferred});
+  out.push_back({preferred, preferred});
   const int ns = config.steering_levels;
   const int nv = config.speed_levels;
   for (int i = 0; i < ns; ++i) {
@@ -124,7 +128,29 @@ void sample_commands(const Command& preferred, const RobotLimits& limits, const 
     for (int j = 0; j <= nv; ++j) {
       const Command u{limits.max_speed_mps * j / nv, delta};
       if (u.speed_mps == preferred.speed_mps && u.steering_rad == preferred.steering_rad) continue;
-      out.push_back({u});
+      out.push_back({u, u});
+    }
+  }
+}
+
+/// Appends, for every candidate held so far (its trunk), a switch at `switch_s` to each of the
+/// commands `then_commands` gives that differs from the trunk's: braking or full speed, at full
+/// lock either way or straight (turn back, straighten, stop). `trunk` gets each one's trunk index.
+void add_switching(double switch_s, const RobotLimits& limits, std::vector<Manoeuvre>& out,
+                   std::vector<std::size_t>& trunk) {
+  const std::size_t held = out.size();
+  trunk.assign(held, kNoTrunk);
+  for (std::size_t a = 0; a < held; ++a) {
+    for (const double speed : {0.0, limits.max_speed_mps}) {
+      for (const double steering : {-limits.max_steering_rad, 0.0, limits.max_steering_rad}) {
+        if (speed == out[a].command.speed_mps && steering == out[a].command.steering_rad) continue;
+        Manoeuvre m;
+        m.command = out[a].command;
+        m.then = {speed, steering};
+        m.switch_s = switch_s;
+        out.push_back(m);
+        trunk.push_back(a);
+      }
     }
   }
 }
@@ -166,27 +192,52 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
   check_state(robot, limits);
   const Command preferred = clamped_preferred(preferred_in, limits);
   const int rows = horizon_rows(crowd, config_);
+  sample_commands(preferred, limits, config_, candidates_);
+  trunk_.assign(candidates_.size(), kNoTrunk);
+  const int switch_row = static_cast<int>(std::lround(config_.switch_s / crowd.dt_s));
+  const bool switching = config_.switch_s > 0.0 && switch_row >= 1 && switch_row < rows;
+  score(robot, limits, crowd, rows, switching ? switch_row : 0);
+  const bool none_free = std::none_of(collision_row_.begin(), collision_row_.end(), [&](int r) { return r > rows; });
+  if (switching && none_free) {
+    add_switching(switch_row * crowd.dt_s, limits, candidates_, trunk_);
+    score(robot, limits, crowd, rows, switch_row);
+  }
+  return pick(preferred, limits, rows);
+}
+
+void Evasion::score(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd, int rows,
+                    int switch_row) {
   const double dt = crowd.dt_s;
   const double cap = config_.comfort_clearance_m;
-
-  sample_commands(preferred, limits, config_, candidates_);
   const std::size_t n = candidates_.size();
 
-  // One rollout per candidate, independent of the crowd.
+  // One rollout per candidate, independent of the crowd; a switching one continues its trunk's
+  // state at the switch.
   positions_.resize(static_cast<std::size_t>(rows) * n);
+  at_switch_.resize(n);
   double preferred_end_heading = robot.heading_rad;
   for (std::size_t c = 0; c < n; ++c) {
+    Manoeuvre& m = candidates_[c];
+    const std::size_t trunk = trunk_[c];
     // Braking at rest: sim::step would move the car by exactly zero, whatever the steering does.
-    const bool stays_put = robot.speed_mps <= 0.0 && candidates_[c].command.speed_mps == 0.0;
-    CarState s = robot;
+    const bool stays_put = robot.speed_mps <= 0.0 && m.command.speed_mps == 0.0 &&
+                           (trunk == kNoTrunk || m.then.speed_mps == 0.0);
+    CarState s = trunk == kNoTrunk ? robot : at_switch_[trunk];
     for (int k = 1; k <= rows; ++k) {
-      if (!stays_put) s = step(s, candidates_[c].command, limits, dt);
-      positions_[static_cast<std::size_t>(k - 1) * n + c] = s.position;
+      const std::size_t at = static_cast<std::size_t>(k - 1) * n;
+      if (trunk != kNoTrunk && k <= switch_row) {
+        positions_[at + c] = positions_[at + trunk];
+        continue;
+      }
+      if (!stays_put) s = step(s, trunk == kNoTrunk ? m.command : m.then, limits, dt);
+      positions_[at + c] = s.position;
+      // Standing still, the wheels still turn towards the command's steering angle.
+      if (k == switch_row) at_switch_[c] = stays_put ? step(robot, m.command, limits, k * dt) : s;
     }
     if (c == 0) preferred_end_heading = s.heading_rad;
-    candidates_[c].ends_at_rest = stays_put || s.speed_mps == 0.0;
-    candidates_[c].min_clearance_m = cap;
-    candidates_[c].normalized_clearance = 1.0;
+    m.ends_at_rest = stays_put || s.speed_mps == 0.0;
+    m.min_clearance_m = cap;
+    m.normalized_clearance = 1.0;
   }
 
   // The preferred command's route (candidate 0), and how far each manoeuvre strays from it: off its
@@ -247,7 +298,11 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
     candidates_[c].time_to_collision_s =
         collision_row_[c] > rows ? std::numeric_limits<double>::infinity() : crowd.time_s(collision_row_[c]);
   }
+}
 
+EvasionChoice Evasion::pick(const Command& preferred, const RobotLimits& limits, int rows) const {
+  const double cap = config_.comfort_clearance_m;
+  const std::size_t n = candidates_.size();
   // The lexicographic choice (see the header).
   const auto closer = [&](std::size_t a, std::size_t b) {
     if (deviation_[a] != deviation_[b]) return deviation_[a] < deviation_[b];

@@ -50,6 +50,7 @@ SpeedPlanConfig speed_plan_config(const SafeChannelConfig& c) {
 EvasionConfig evasion_config(const SafeChannelConfig& c) {
   EvasionConfig out;
   out.passive_safety = c.passive_safety;
+  out.horizon_s = c.horizon_s;
   return out;
 }
 
@@ -192,9 +193,9 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   if (!safety_.predict_check && !safety_.speed_planning && !safety_.hysteresis && !safety_.evasion) {
     return route_.decide(obs);
   }
-  const double horizon = std::max(safety_.horizon_s, evasion_.config().horizon_s);
+  // The speed planner and the evasion look equally far ahead.
   predict_crowd(predictor_of(obs), obs.pedestrians, safety_.dt_s,
-                static_cast<int>(std::ceil(horizon / safety_.dt_s - 1e-9)), predicted_);
+                static_cast<int>(std::ceil(safety_.horizon_s / safety_.dt_s - 1e-9)), predicted_);
   candidates_.clear();
   Candidate kept;
   kept.status = "kept";

@@ -186,6 +186,32 @@ TEST(Evasion, AWalkerComingHeadOnAtAStandingRobotIsDodgedNotAwaited) {
   for (const Manoeuvre& m : evasion.candidates()) EXPECT_LE(m.normalized_clearance, c.manoeuvre.normalized_clearance);
 }
 
+TEST(Evasion, WhenNoConstantManoeuvreIsFreeOneThatSwitchesOnceIs) {
+  // Driving at full speed along +x between a walker closing in from behind on the right and one
+  // crossing ahead from the right: every constant arc or braking meets one of them, but veering
+  // left and then turning back right at 1 s keeps clear of both.
+  const std::vector<Pedestrian> walkers{{PedId{1}, {-2.5, -1.5}, {1.5, 0.9}}, {PedId{2}, {3.5, -2.0}, {-1.1, 0.6}}};
+  const RobotLimits limits;
+  Evasion evasion;
+  ASSERT_EQ(evasion.config().switch_s, 1.0);
+  const EvasionChoice c = evasion.choose(car_at_origin(1.2), limits, predicted(walkers), {1.2, 0.0});
+  EXPECT_EQ(c.status, EvasionStatus::free);
+  EXPECT_EQ(c.manoeuvre.switch_s, 1.0);
+  EXPECT_GT(c.manoeuvre.command.steering_rad, 0.0) << "veers left";
+  EXPECT_LT(c.manoeuvre.then.steering_rad, 0.0) << "then turns back right";
+  for (const Manoeuvre& m : evasion.candidates()) {
+    if (!std::isfinite(m.switch_s)) {
+      EXPECT_LT(m.time_to_collision_s, kInf) << "a constant manoeuvre is free";
+    }
+  }
+  // Without switching the same encounter has only a best effort.
+  EvasionConfig constant;
+  constant.switch_s = 0.0;
+  Evasion held(constant);
+  EXPECT_EQ(held.choose(car_at_origin(1.2), limits, predicted(walkers), {1.2, 0.0}).status, EvasionStatus::best_effort);
+  EXPECT_LT(held.candidates().size(), evasion.candidates().size());
+}
+
 TEST(Evasion, WithPassiveSafetyAWallOfWalkersComingHeadOnIsMetStanding) {
   // Walkers 1 m apart across the whole sampled reach walk at the robot: every motion meets one
   // sooner than standing does, so with passive safety it stops rather than creeping forward.
@@ -397,7 +423,7 @@ struct Reference {
   bool ends_at_rest = false;
 };
 
-Reference reference(const RandomCase& c, const Command& u, const RobotLimits& limits, const EvasionConfig& config,
+Reference reference(const RandomCase& c, const Manoeuvre& u, const RobotLimits& limits, const EvasionConfig& config,
                     int rows) {
   constexpr int kFine = 10;
   const double h = c.dt_s / kFine;
@@ -412,7 +438,9 @@ Reference reference(const RandomCase& c, const Command& u, const RobotLimits& li
   std::vector<Sample> samples;
   CarState s = c.robot;
   for (int j = 1; j <= rows * kFine; ++j) {
-    s = step(s, u, limits, h);
+    // The fine step j lies in the grid step ceil(j / kFine); `then` takes over after switch_s.
+    const double grid_step_end = std::ceil(static_cast<double>(j) / kFine) * c.dt_s;
+    s = step(s, grid_step_end <= u.switch_s + 1e-9 ? u.command : u.then, limits, h);
     samples.push_back({j * h, s.position});
   }
   ref.ends_at_rest = s.speed_mps == 0.0;
@@ -450,17 +478,21 @@ TEST(EvasionProperty, EveryCandidatesTimeToCollisionAndClearanceMatchDenseBruteF
   Evasion evasion(config);
   int colliding = 0;
   int free = 0;
+  int switching = 0;
   for (int k = 0; k < count; ++k) {
     const RandomCase c = random_case(rng, limits);
     SCOPED_TRACE("case " + std::to_string(k) + ": " + describe(c));
     const int rows = static_cast<int>(std::ceil(config.horizon_s / c.dt_s - 1e-9));
     evasion.choose(c.robot, limits, predicted(c.peds, c.dt_s, rows), c.preferred);
     for (const Manoeuvre& m : evasion.candidates()) {
-      const Reference ref = reference(c, m.command, limits, config, rows);
+      const Reference ref = reference(c, m, limits, config, rows);
       const int row = std::isinf(m.time_to_collision_s) ? rows + 1
                                                         : static_cast<int>(std::lround(m.time_to_collision_s / c.dt_s));
       const std::string which = "command {" + std::to_string(m.command.speed_mps) + ", " +
-                                std::to_string(m.command.steering_rad) + "}";
+                                std::to_string(m.command.steering_rad) + "} then {" +
+                                std::to_string(m.then.speed_mps) + ", " + std::to_string(m.then.steering_rad) +
+                                "} from " + std::to_string(m.switch_s) + " s";
+      if (std::isfinite(m.switch_s)) ++switching;
       EXPECT_GE(row, ref.first_row_loose) << which;
       EXPECT_LE(row, ref.first_row_strict) << which;
       EXPECT_NEAR(m.min_clearance_m, ref.min_clearance_m, kPathTolerance) << which;
@@ -475,6 +507,7 @@ TEST(EvasionProperty, EveryCandidatesTimeToCollisionAndClearanceMatchDenseBruteF
   // Both kinds of candidate must be common for the comparison to mean something.
   EXPECT_GT(colliding, count);
   EXPECT_GT(free, count);
+  EXPECT_GT(switching, count) << "too few cases without a free constant manoeuvre to test the switching ones";
 }
 
 class EvasionChoiceProperty : public ::testing::TestWithParam<int> {};

@@ -8,6 +8,7 @@
 // angle; reverse and sideways motion are not among them.
 #pragma once
 
+#include <limits>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -51,6 +52,12 @@ struct EvasionConfig {
   /// walkers do not react, and a car standing in a walker's line is walked into (docs/ablation.md).
   /// [Limit: 0 or 1]
   int passive_safety = 0;
+  /// When no constant manoeuvre is free, manoeuvres that switch once, at this time, from each
+  /// candidate's command to braking or full speed, at full lock either way or straight, are tried
+  /// too (s): turn away, then straighten or turn back; or brake, let a walker pass, then go.
+  /// 0, or a time not strictly within the horizon: never.
+  /// [Limit: >= 0, <= 60]
+  double switch_s = 1.0;
 
   /// The fields by name.
   static std::span<const ConfigField<EvasionConfig>> fields();
@@ -83,7 +90,11 @@ std::string_view to_string(EvasionStatus status);
 
 /// One candidate manoeuvre, evaluated against the prediction.
 struct Manoeuvre {
-  Command command;                  ///< Desired speed and steering, held over the horizon.
+  Command command;                  ///< Desired speed and steering, applied now (until switch_s).
+  Command then;                     ///< The command held from switch_s to the horizon.
+  /// When `then` takes over (s, a whole number of prediction steps); +infinity: `command` is held
+  /// over the whole horizon (and `then` equals it).
+  double switch_s = std::numeric_limits<double>::infinity();
   /// First prediction time k * dt (k >= 1) at which some pedestrian is closer than
   /// required_distance_m(k * dt); +infinity when none is within the horizon (s).
   double time_to_collision_s = 0.0;
@@ -107,7 +118,8 @@ struct EvasionChoice {
 /// Chooses evasive manoeuvres; one instance holds its working memory, so serves one thread.
 /// Candidates, in this order: the preferred command (clamped to the limits), then every sampled
 /// steering angle with braking to rest and with every sampled speed (one equal to the preferred
-/// command is not repeated).
+/// command is not repeated); when none of those is free and switch_s lies within the horizon,
+/// each of them switching at switch_s to the six commands of EvasionConfig::switch_s besides.
 /// Each is held from the robot's state for the horizon and simulated with sim::step at the
 /// prediction's times k * dt, k = 1..ceil(horizon_s / dt); its positions are tested against every
 /// pedestrian the prediction puts near any candidate at that time (the pedestrians outside the box
@@ -151,8 +163,16 @@ class Evasion {
   [[nodiscard]] const EvasionConfig& config() const { return config_; }
 
  private:
+  /// Rolls out every candidate and scores it against the prediction's rows 1..rows.
+  /// A switching candidate's rows up to switch_row are its trunk's.
+  void score(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd, int rows, int switch_row);
+  /// The lexicographic choice among the scored candidates.
+  [[nodiscard]] EvasionChoice pick(const Command& preferred, const RobotLimits& limits, int rows) const;
+
   EvasionConfig config_;
   std::vector<Manoeuvre> candidates_;
+  std::vector<std::size_t> trunk_;   // per candidate: the candidate it switches from, or none
+  std::vector<CarState> at_switch_;  // per candidate: its state at the switch row
   std::vector<int> collision_row_;  // per candidate: first row in collision, or rows + 1
   std::vector<Vec2> positions_;     // row-major: rows x candidates, rows 1..rows
   std::vector<double> deviation_;   // per candidate: mean distance from the preferred command's rollout

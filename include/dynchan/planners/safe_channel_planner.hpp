@@ -48,7 +48,7 @@ struct SafeChannelConfig {
   /// Evasion without a free manoeuvre: the least likely to collide (0), or stand whenever standing
   /// is no sooner to collide (1, passive safety); EvasionConfig::passive_safety. [Limit: 0 or 1]
   int passive_safety = 0;
-  /// Look-ahead of the check (s). [Limit: > 0, <= 60]
+  /// Look-ahead of the check, the speed planner and the evasion (s). [Limit: > 0, <= 60]
   double horizon_s = 4.0;
   /// Time step of the predictions and the check (s). [Limit: > 0, <= 1]
   double dt_s = 0.1;
