@@ -452,13 +452,13 @@ DatasetFiles dataset_files(const fs::path& path, const LoadOptions& options) {
   return files;
 }
 
-Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
-  if (options.ucy_step_frames < 1) throw std::invalid_argument("LoadOptions::ucy_step_frames must be >= 1");
-  if (options.fps) check_option_fps(*options.fps);
-  const DatasetFiles files = dataset_files(path, options);
+namespace {
+
+/// Refuses options that do not apply to the format, a file that is not regular or too large to
+/// read whole, and a UCY set without its homography, each naming the file.
+void check_load(const DatasetFiles& files, const LoadOptions& options) {
   const DatasetFormat format = files.format;
   const fs::path& file = files.data;
-
   if (options.fps && format != DatasetFormat::biwi) {
     throw DatasetError(file.string(), std::nullopt, "a frame rate applies only to ETH data (obsmat.txt), not to this " +
                                                         std::string(format == DatasetFormat::ucy ? "UCY" : "plain text") +
@@ -486,39 +486,57 @@ Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
                                                         std::string(format == DatasetFormat::biwi ? "ETH obsmat" : "plain text") +
                                                         " data");
   }
+}
+
+/// The data set's name: the one given, else the file's stem (plain text) or its folder's name.
+std::string dataset_name(const DatasetFiles& files, const LoadOptions& options) {
+  const fs::path& file = files.data;
   std::string name;
   if (options.name) {
     name = *options.name;
-  } else if (format == DatasetFormat::txt) {
+  } else if (files.format == DatasetFormat::txt) {
     name = file.stem().string();
   } else {
     name = folder_name(file);
     if (name.empty()) name = file.stem().string();
   }
-  name = valid_utf8(name);  // it goes into JSON and SVG, which must be UTF-8, whatever the file system's bytes
+  return valid_utf8(name);  // it goes into JSON and SVG, which must be UTF-8, whatever the file system's bytes
+}
 
-  switch (format) {
-    case DatasetFormat::biwi: {
-      double fps = 0.0;
-      if (options.fps) {
-        fps = *options.fps;
-      } else {
-        // The frame rate is not in the file: the ETH sequences differ (seq_eth 15 fps, seq_hotel 25).
-        const std::string folder = lowercase(folder_name(file));
-        if (folder.find("eth_univ") != std::string::npos || folder.find("seq_eth") != std::string::npos) {
-          fps = 15.0;
-        } else if (folder.find("hotel") != std::string::npos) {
-          fps = 25.0;
-        } else {
-          throw DatasetError(file.string(), std::nullopt,
-                             "cannot infer the video frame rate from the folder name " + in_quotes(folder) +
-                                 " (eth_univ/seq_eth: 15 fps, *hotel*: 25 fps); give the frame rate (--fps)");
-        }
-      }
-      return read_biwi(file, fps, std::move(name));
+/// An ETH set's video frame rate: the one given, else inferred from the folder's name.
+double biwi_fps(const fs::path& file, const LoadOptions& options) {
+  double fps = 0.0;
+  if (options.fps) {
+    fps = *options.fps;
+  } else {
+    // The frame rate is not in the file: the ETH sequences differ (seq_eth 15 fps, seq_hotel 25).
+    const std::string folder = lowercase(folder_name(file));
+    if (folder.find("eth_univ") != std::string::npos || folder.find("seq_eth") != std::string::npos) {
+      fps = 15.0;
+    } else if (folder.find("hotel") != std::string::npos) {
+      fps = 25.0;
+    } else {
+      throw DatasetError(file.string(), std::nullopt,
+                         "cannot infer the video frame rate from the folder name " + in_quotes(folder) +
+                             " (eth_univ/seq_eth: 15 fps, *hotel*: 25 fps); give the frame rate (--fps)");
     }
+  }
+  return fps;
+}
+
+}  // namespace
+
+Dataset load_dataset(const fs::path& path, const LoadOptions& options) {
+  if (options.ucy_step_frames < 1) throw std::invalid_argument("LoadOptions::ucy_step_frames must be >= 1");
+  if (options.fps) check_option_fps(*options.fps);
+  const DatasetFiles files = dataset_files(path, options);
+  check_load(files, options);
+  std::string name = dataset_name(files, options);
+  const fs::path& file = files.data;
+  switch (files.format) {
+    case DatasetFormat::biwi: return read_biwi(file, biwi_fps(file, options), std::move(name));
     case DatasetFormat::ucy: {
-      Dataset set = read_ucy(file, read_homography(h_file), std::move(name));
+      Dataset set = read_ucy(file, read_homography(files.homography.value_or(fs::path())), std::move(name));
       if (options.ucy_sampling == UcySampling::frame_grid) return resample_on_frames(set, ucy_fps, options.ucy_step_frames);
       return set;
     }

@@ -32,6 +32,79 @@ struct Triangulation::Impl {
   Delaunay dt;
   std::vector<std::pair<Point, int>> input;  // the points with their indices, in insertion order
   std::vector<Delaunay::Face_handle> finite;  // the finite faces, in the order they are numbered
+
+  /// The points into `input`, with their indices, in the order they are inserted: the extremes
+  /// first, the rest along a Hilbert curve.
+  void order_input(std::span<const Vec2> points) {
+    // Sort the points along a Hilbert curve, carrying their indices with them (no indirection), then
+    // insert each with the previous vertex as the location hint: CGAL's fast path for range insertion.
+    input.clear();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      input.emplace_back(Point(points[i].x, points[i].y), static_cast<int>(i));
+    }
+    // The points extreme in x and y go first: then the hull is (nearly) final from the start and
+    // the others land inside it, which CGAL inserts faster than points outside the hull. With a
+    // planner's anchors (the workspace corners around the crowd) these are the anchors.
+    std::size_t front = 0;
+    if (input.size() > 8) {
+      const auto extreme = [&](auto better) {
+        std::size_t best = front;
+        for (std::size_t i = front + 1; i < input.size(); ++i) {
+          if (better(input[i].first, input[best].first)) best = i;
+        }
+        std::swap(input[front], input[best]);
+        ++front;
+      };
+      extreme([](const Point& a, const Point& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+      extreme([](const Point& a, const Point& b) { return a.x() > b.x() || (a.x() == b.x() && a.y() > b.y()); });
+      extreme([](const Point& a, const Point& b) { return a.y() < b.y() || (a.y() == b.y() && a.x() > b.x()); });
+      extreme([](const Point& a, const Point& b) { return a.y() > b.y() || (a.y() == b.y() && a.x() < b.x()); });
+    }
+    using PointOf = CGAL::First_of_pair_property_map<std::pair<Point, int>>;
+    CGAL::spatial_sort(input.begin() + static_cast<std::ptrdiff_t>(front), input.end(),
+                       CGAL::Spatial_sort_traits_adapter_2<Kernel, PointOf>());
+  }
+
+  /// Inserts `input` into dt, each point with the previous vertex as the hint; duplicate_of[i]
+  /// gets the index of the vertex at point i (i itself unless an earlier point is there).
+  void insert_input(std::vector<int>& duplicate_of) {
+    Delaunay::Vertex_handle hint;
+    for (const auto& [point, index] : input) {
+      const std::size_t before = dt.number_of_vertices();
+      const Delaunay::Face_handle near = hint == Delaunay::Vertex_handle() ? Delaunay::Face_handle() : hint->face();
+      const Delaunay::Vertex_handle v = dt.insert(point, near);
+      if (dt.number_of_vertices() > before) v->info() = index;  // a new vertex
+      duplicate_of[static_cast<std::size_t>(index)] = v->info();
+      hint = v;
+    }
+  }
+
+  /// The finite faces numbered and copied into the project's arrays, with the edges on the hull.
+  void copy_faces(std::vector<Face>& faces, std::vector<std::array<int, 2>>& hull_edges) {
+    faces.reserve(dt.number_of_faces());
+    // Number the finite faces; infinite ones get kOuterFace, so that a neighbour's number needs no
+    // infiniteness test. The finite ones are kept in that order, so that copying them needs no
+    // second walk through CGAL's face container.
+    finite.clear();
+    for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) {
+      if (dt.is_infinite(f)) {
+        f->info() = kOuterFace;
+      } else {
+        f->info() = static_cast<int>(finite.size());
+        finite.push_back(f);
+      }
+    }
+    for (const Delaunay::Face_handle f : finite) {
+      Face face;
+      for (int i = 0; i < 3; ++i) {
+        face.v[static_cast<std::size_t>(i)] = f->vertex(i)->info();
+        const int n = f->neighbor(i)->info();
+        face.neighbor[static_cast<std::size_t>(i)] = n;
+        if (n == kOuterFace) hull_edges.push_back({f->info(), i});
+      }
+      faces.push_back(face);
+    }
+  }
 };
 
 Triangulation::Triangulation() : impl_(std::make_unique<Impl>()) {}
@@ -45,72 +118,12 @@ void Triangulation::assign(std::span<const Vec2> points) {
   points_.assign(points.begin(), points.end());
   faces_.clear();
   hull_edges_.clear();
-  Delaunay& dt = impl_->dt;
-  dt.clear();
-  // Sort the points along a Hilbert curve, carrying their indices with them (no indirection), then
-  // insert each with the previous vertex as the location hint: CGAL's fast path for range insertion.
-  std::vector<std::pair<Point, int>>& input = impl_->input;
-  input.clear();
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    input.emplace_back(Point(points_[i].x, points_[i].y), static_cast<int>(i));
-  }
-  // The points extreme in x and y go first: then the hull is (nearly) final from the start and
-  // the others land inside it, which CGAL inserts faster than points outside the hull. With a
-  // planner's anchors (the workspace corners around the crowd) these are the anchors.
-  std::size_t front = 0;
-  if (input.size() > 8) {
-    const auto extreme = [&](auto better) {
-      std::size_t best = front;
-      for (std::size_t i = front + 1; i < input.size(); ++i) {
-        if (better(input[i].first, input[best].first)) best = i;
-      }
-      std::swap(input[front], input[best]);
-      ++front;
-    };
-    extreme([](const Point& a, const Point& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-    extreme([](const Point& a, const Point& b) { return a.x() > b.x() || (a.x() == b.x() && a.y() > b.y()); });
-    extreme([](const Point& a, const Point& b) { return a.y() < b.y() || (a.y() == b.y() && a.x() > b.x()); });
-    extreme([](const Point& a, const Point& b) { return a.y() > b.y() || (a.y() == b.y() && a.x() < b.x()); });
-  }
-  using PointOf = CGAL::First_of_pair_property_map<std::pair<Point, int>>;
-  CGAL::spatial_sort(input.begin() + static_cast<std::ptrdiff_t>(front), input.end(),
-                     CGAL::Spatial_sort_traits_adapter_2<Kernel, PointOf>());
+  impl_->dt.clear();
+  impl_->order_input(points_);
   duplicate_of_.assign(points_.size(), -1);
-  Delaunay::Vertex_handle hint;
-  for (const auto& [point, index] : input) {
-    const std::size_t before = dt.number_of_vertices();
-    const Delaunay::Face_handle near = hint == Delaunay::Vertex_handle() ? Delaunay::Face_handle() : hint->face();
-    const Delaunay::Vertex_handle v = dt.insert(point, near);
-    if (dt.number_of_vertices() > before) v->info() = index;  // a new vertex
-    duplicate_of_[static_cast<std::size_t>(index)] = v->info();
-    hint = v;
-  }
-
-  if (dt.dimension() < 2) return;
-  faces_.reserve(dt.number_of_faces());
-  // Number the finite faces; infinite ones get kOuterFace, so that a neighbour's number needs no
-  // infiniteness test. The finite ones are kept in that order, so that copying them needs no
-  // second walk through CGAL's face container.
-  std::vector<Delaunay::Face_handle>& finite = impl_->finite;
-  finite.clear();
-  for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) {
-    if (dt.is_infinite(f)) {
-      f->info() = kOuterFace;
-    } else {
-      f->info() = static_cast<int>(finite.size());
-      finite.push_back(f);
-    }
-  }
-  for (const Delaunay::Face_handle f : finite) {
-    Face face;
-    for (int i = 0; i < 3; ++i) {
-      face.v[static_cast<std::size_t>(i)] = f->vertex(i)->info();
-      const int n = f->neighbor(i)->info();
-      face.neighbor[static_cast<std::size_t>(i)] = n;
-      if (n == kOuterFace) hull_edges_.push_back({f->info(), i});
-    }
-    faces_.push_back(face);
-  }
+  impl_->insert_input(duplicate_of_);
+  if (impl_->dt.dimension() < 2) return;
+  impl_->copy_faces(faces_, hull_edges_);
 }
 
 Triangulation::~Triangulation() = default;
