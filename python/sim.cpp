@@ -22,6 +22,7 @@
 
 #include "bindings.hpp"
 #include "dynchan/bench/cell_files.hpp"
+#include "dynchan/bench/experiment.hpp"
 #include "dynchan/bench/experiments.hpp"
 #include "dynchan/bench/merge.hpp"
 #include "dynchan/io/results.hpp"
@@ -371,9 +372,7 @@ bench::BenchConfig bench_config(const std::string& which, py::handle data_dir, p
   if (which != "paper" && which != "comparison" && which != "observability" && which != "scaling")
     throw py::value_error("the bench runs paper, comparison, observability or scaling, got '" + which + "'");
   bench::BenchConfig c;
-  c.comparison = which == "paper" || which == "comparison";
-  c.observability = which == "paper" || which == "observability";
-  c.scaling = which == "paper" || which == "scaling";
+  bench::select_experiments(c, which);
   c.comparison_config.data_dir = data_dir_or_default(data_dir);
   c.comparison_config.seed = c.observability_config.seed = c.scaling_config.seed = seed;
   if (quick) c = bench::quick_config(c);
@@ -381,12 +380,7 @@ bench::BenchConfig bench_config(const std::string& which, py::handle data_dir, p
   if (!start_stride.is_none()) c.comparison_config.start_stride = start_stride.cast<int>();
   if (!observability_trials.is_none()) c.observability_config.trials = observability_trials.cast<int>();
   if (!datasets.is_none()) c.comparison_config.datasets = datasets.cast<std::vector<std::string>>();
-  if (!planners.is_none()) {
-    const auto names = planners.cast<std::vector<std::string>>();
-    if (c.comparison) c.comparison_config.planners = names;
-    if (which == "observability") c.observability_config.planners = names;
-    if (which == "scaling") c.scaling_config.planners = names;
-  }
+  if (!planners.is_none()) bench::set_planners(c, which, planners.cast<std::vector<std::string>>());
   c.params = named_params(params);
   bench::validate(c);
   if (c.comparison) {
