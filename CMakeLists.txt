@@ -106,7 +106,7 @@ dynchan_add_layer(datasets SOURCES src/datasets/dataset.cpp src/datasets/readers
 # that drive them: the planners steer the simulator's robot, and the trials create them by name.
 dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim/synthetic_crowd.cpp src/sim/prediction.cpp
                       src/sim/trial.cpp src/sim/collision_class.cpp src/sim/oracle.cpp
-                      src/planners/registry.cpp src/planners/dc_planner.cpp src/planners/safe_channel_planner.cpp
+                      src/planners/planner.cpp src/planners/registry.cpp src/planners/dc_planner.cpp src/planners/safe_channel_planner.cpp
                       src/planners/evasion.cpp src/planners/dc_static.cpp src/planners/velocity_tracking.cpp
                       src/planners/gvo.cpp src/planners/wait_and_go.cpp src/planners/orca.cpp src/planners/social_force.cpp
                   DEPS dynchan::core dynchan::datasets Threads::Threads)

@@ -65,7 +65,7 @@ void BM_Plan(benchmark::State& state) {
     tri += r.timing.triangulation_us;
     search += r.timing.search_us;
     funnel += r.timing.funnel_us;
-    ok += r.status == dynchan::PlanStatus::ok ? 1.0 : 0.0;
+    ok += dynchan::has_path(r.status) ? 1.0 : 0.0;
     expansions += static_cast<double>(r.expansions);
     ++i;
   }

@@ -29,7 +29,7 @@ std::vector<SpeedCase> cases_of(int n, const dynchan::SpeedPlanConfig& config) {
   for (const dynchan::Scene& scene : dynchan::bench::benchmark_crowds(n)) {
     SpeedCase c;
     const dynchan::PlanResult r = planner.plan(scene);
-    c.path = r.status == dynchan::PlanStatus::ok ? r.path.points
+    c.path = dynchan::has_path(r.status) ? r.path.points
                                                  : std::vector<dynchan::Vec2>{scene.robot.position, scene.goal};
     // At rest, at half and at full speed, in turn.
     c.v0 = dynchan::SpeedLimits{}.v_max_mps * (index++ % 3) / 2.0;

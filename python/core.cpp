@@ -276,7 +276,7 @@ positions and velocities are N x 2 (m, m/s), ids N integers >= 0 (default 0..N-1
   py::class_<PyPlan>(m, "PlanResult", "What plan() returns: status, path, channel, gates, circles and timing.")
       .def_property_readonly("status", [](const PyPlan& p) { return std::string(to_string(p.result.status)); },
                              "\"ok\" or \"no_path\".")
-      .def_property_readonly("ok", [](const PyPlan& p) { return p.result.status == PlanStatus::ok; })
+      .def_property_readonly("ok", [](const PyPlan& p) { return has_path(p.result.status); })
       .def_property_readonly("reason", [](const PyPlan& p) { return p.result.reason; }, "Why not, when not ok.")
       .def_property_readonly("points", [](const PyPlan& p) { return points_array(p.result.path.points); },
                              "The time-stamped path's points, K x 2 float64 (m).")

@@ -144,8 +144,8 @@ py::dict decision_dict(const sim::Decision& d) {
   } else {
     out["command"] = py::array_t<double>(py::cast(std::vector<double>{d.command.speed_mps, d.command.steering_rad}));
   }
-  out["ok"] = d.ok;
-  out["status"] = d.status;
+  out["ok"] = d.ok();
+  out["status"] = std::string(to_string(d.status));
   return out;
 }
 
@@ -183,8 +183,19 @@ sim::Decision decision_from(py::handle action) {
         if (i > 0 && d.path.times_s[i] < d.path.times_s[i - 1]) throw py::value_error("times_s must be non-decreasing");
       }
     }
-    if (a.contains("ok")) d.ok = a["ok"].cast<bool>();
-    if (a.contains("status")) d.status = a["status"].cast<std::string>();
+    if (a.contains("status")) {
+      const std::string word = py::str(a["status"]).cast<std::string>();
+      const std::optional<sim::DecisionStatus> status = sim::decision_status_from(word);
+      if (!status) throw py::value_error("unknown status '" + word + "' (known: " + sim::decision_status_words() + ")");
+      d.status = *status;
+    }
+    if (a.contains("ok")) {
+      const bool ok = a["ok"].cast<bool>();
+      if (!a.contains("status")) d.status = ok ? sim::DecisionStatus::ok : sim::DecisionStatus::no_solution;
+      if (d.ok() != ok)
+        throw py::value_error("ok = " + std::string(ok ? "True" : "False") + " contradicts status '" +
+                              std::string(to_string(d.status)) + "'");
+    }
   }
   if (d.kind == sim::Decision::Kind::command && !(std::isfinite(d.command.speed_mps) && std::isfinite(d.command.steering_rad)))
     throw py::value_error("the command is not finite");

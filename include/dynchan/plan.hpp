@@ -22,10 +22,17 @@ namespace dynchan {
 enum class PlanStatus {
   ok,       ///< A channel was found and a path computed through it.
   no_path,  ///< No channel whose gates are all feasible at the robot's arrival; see reason.
+  /// A channel was found and a path returned, but the path strays from the channel (it crosses a
+  /// gate out of order or enters a clearance circle) and planning it again through every gate's
+  /// free stretch did not do better; see reason. The path is the funnel's own.
+  stray_path,
 };
 
-/// "ok" or "no_path".
+/// "ok", "no_path" or "stray_path".
 std::string_view to_string(PlanStatus status);
+
+/// Whether plan() returned a path: ok or stray_path.
+[[nodiscard]] constexpr bool has_path(PlanStatus status) { return status != PlanStatus::no_path; }
 
 /// A vertex of the triangulation as reported: a pedestrian, or a static anchor (negative id).
 struct ChannelVertex {
@@ -55,7 +62,7 @@ struct PlanTiming {
 /// Everything plan() returns.
 struct PlanResult {
   PlanStatus status = PlanStatus::no_path;
-  std::string reason;                        ///< Why not, when status != ok.
+  std::string reason;                        ///< Why not, or how the path strays, when status != ok.
   std::vector<ChannelVertex> vertices;       ///< Vertices referred to by `channel`, by index.
   std::vector<std::array<int, 3>> channel;   ///< Faces of the channel, start to goal, as vertex indices.
   std::vector<GateCrossing> gates;           ///< Gates crossed, in order.

@@ -14,8 +14,9 @@ is over at reset: info then holds its "outcome" and step() raises until the next
 
 Actions: a command [speed_mps, steering_rad] (the car's desired speed and steering, clamped to its
 limits), or a path {"points": K x 2, "times_s": K} that the simulator tracks by pure pursuit, as it
-tracks the planners' paths; a dict may add "ok" and "status" (a planner's own report, counted in the
-trial's no_solution_cycles). action="command" (the default) or "path" chooses which action_space
+tracks the planners' paths; a dict may add "status" (one of the planners' status words, e.g. "ok",
+"no_solution") and "ok" (False counts the cycle in the trial's no_solution_cycles; alone it stands for
+status "ok" or "no_solution", and it must agree with a status given). action="command" (the default) or "path" chooses which action_space
 describes; step() accepts both.
 
 Observations: "robot" [x, y, heading_rad, speed_mps, steering_rad], "goal" [x, y], and the sensed

@@ -46,7 +46,7 @@ void record_channel(const sim::DynamicChannelPlanner& dc, EpisodeFrame& f) {
     if (a == by_id.end() || b == by_id.end()) continue;
     f.gates.push_back({a->second, b->second, g.eta_s, !g.checked || g.feasible.contains(g.eta_s)});
   }
-  if (r.status == PlanStatus::ok)
+  if (has_path(r.status))
     for (Vec2 p : r.path.points) f.path.push_back(p);
   // Edges of the triangulation between two pedestrians that are too narrow to pass now.
   std::vector<Vec2> points;
@@ -87,8 +87,8 @@ Episode record_episode(const sim::CrowdSource& crowd, sim::Planner& planner, con
     std::set<std::int64_t> sensed;
     for (const Pedestrian& p : step.sensed) sensed.insert(p.id.value);
     for (const Pedestrian& p : f.pedestrians) f.sensed.push_back(sensed.contains(p.id.value));
-    f.status = step.decision->status;
-    f.ok = step.decision->ok;
+    f.status = to_string(step.decision->status);
+    f.ok = step.decision->ok();
     if (const sim::DynamicChannelPlanner* dc = channel_planner(step.planner)) {
       record_channel(*dc, f);
     } else if (step.decision->kind == sim::Decision::Kind::path) {

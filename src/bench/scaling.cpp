@@ -109,10 +109,10 @@ class Scaling final : public Experiment {
         const sim::Decision d = planner->decide(obs);
         const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
         times.push_back(us);
-        ok += d.ok ? 1 : 0;
+        ok += d.ok() ? 1 : 0;
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.6g", us);
-        csv << n << ',' << k << ',' << r << ',' << scene.pedestrians.size() << ',' << (d.ok ? 1 : 0) << ',' << d.status << ','
+        csv << n << ',' << k << ',' << r << ',' << scene.pedestrians.size() << ',' << (d.ok() ? 1 : 0) << ',' << to_string(d.status) << ','
             << buf << '\n';
       }
     }

@@ -102,8 +102,8 @@ std::string trace_cycle_line(const sim::TrialSpec& spec, const sim::StepRecord& 
   j["crowd_time_s"] = spec.start_time_s + step.time_s;
   j["robot"] = robot_json(*step.robot);
   j["command"] = {{"speed_mps", step.command->speed_mps}, {"steering_rad", step.command->steering_rad}};
-  j["status"] = step.decision->status;
-  j["ok"] = step.decision->ok;
+  j["status"] = std::string(to_string(step.decision->status));
+  j["ok"] = step.decision->ok();
   if (step.decision->kind == sim::Decision::Kind::path) {
     nlohmann::json points = nlohmann::json::array();
     for (const Vec2 p : step.decision->path.points) points.push_back({p.x, p.y});

@@ -23,6 +23,8 @@ std::string_view to_string(PlanStatus status) {
       return "ok";
     case PlanStatus::no_path:
       return "no_path";
+    case PlanStatus::stray_path:
+      return "stray_path";
   }
   return "unknown";
 }
@@ -217,7 +219,7 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   const bool ok = path.sample() && path.pass_beside(found) && path.repair_missed_gates() && path.repair_strays();
   if (ok) path.finish();
   result.timing.funnel_us = micros_since(t_funnel);
-  if (ok) result.status = PlanStatus::ok;
+  if (ok) result.status = path.strays() ? PlanStatus::stray_path : PlanStatus::ok;
   result.timing.total_us = micros_since(t_start);
 }
 

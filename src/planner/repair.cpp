@@ -50,9 +50,11 @@ bool ChannelPath::repair_missed_gates() {
 // Rarer still (a few random crowds in a million), the path crosses every gate but strays from the
 // channel on the way: round a circle that reaches across a later gate, crossing it early, or into a
 // circle the funnel's local tests missed. The path is then planned again through a waypoint in the
-// free stretch of every gate, and kept if it does neither; else the funnel's own path stands.
+// free stretch of every gate, and kept if it does neither; else the funnel's own path stands, and
+// plan() reports it as stray_path.
 bool ChannelPath::repair_strays() {
   if (in_order_ && keeps_circles(result_.path.points, circles_, tol::circle_entry_m)) return true;
+  const bool own_in_order = in_order_;
   free_waypoints(circles_, portals_, through_);
   FunnelPath own = std::move(result_.funnel);
   std::vector<Vec2> own_points = std::move(result_.path.points);
@@ -64,6 +66,9 @@ bool ChannelPath::repair_strays() {
              keeps_circles(result_.path.points, circles_, tol::circle_entry_m);
   }
   if (!better) {
+    strays_ = true;
+    result_.reason = std::string("the path ") + (own_in_order ? "enters a clearance circle" : "crosses a gate out of order") +
+                     "; planned again through every gate's free stretch, it did no better";
     result_.funnel = std::move(own);
     result_.path.points = std::move(own_points);
   }

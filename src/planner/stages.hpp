@@ -140,6 +140,8 @@ class ChannelPath {
   /// Plans the path again through every gate's free stretch where it strays from the channel
   /// (repair.cpp).
   [[nodiscard]] bool repair_strays();
+  /// Whether the path returned strays from the channel (repair_strays() kept the funnel's own).
+  [[nodiscard]] bool strays() const { return strays_; }
   /// Reports the circles and time-stamps the path.
   void finish();
 
@@ -169,6 +171,7 @@ class ChannelPath {
   bool own_portals_ = false;             // The funnel runs through ws_.funnel_portals, not the portals.
   std::vector<PortalWaypoint> through_;  // Waypoints, by gate.
   bool in_order_ = false;                // Whether the path's first crossings of the gates come in order.
+  bool strays_ = false;                  // The path returned strays from the channel.
 };
 
 }  // namespace dynchan::planner_detail

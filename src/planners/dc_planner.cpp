@@ -41,17 +41,17 @@ Decision DynamicChannelPlanner::decide(const Observation& obs) {
   if (scene.robot.position == scene.goal) {  // plan() refuses it
     d.kind = Decision::Kind::command;
     d.command = {0.0, obs.robot.steering_rad};
-    d.status = "at_goal";
+    d.status = DecisionStatus::at_goal;
     return d;
   }
   planner_->plan(scene, last_result_);
-  d.status = std::string(to_string(last_result_.status));
-  if (last_result_.status == PlanStatus::ok) {
+  if (has_path(last_result_.status)) {
+    d.status = last_result_.status == PlanStatus::ok ? DecisionStatus::ok : DecisionStatus::stray_path;
     d.kind = Decision::Kind::path;
     d.path = last_result_.path;
   } else {
+    d.status = DecisionStatus::no_path;
     d.kind = Decision::Kind::command;
-    d.ok = false;
     d.command = {0.0, obs.robot.steering_rad};  // brake and hold inside the local free circle
   }
   return d;

@@ -125,8 +125,7 @@ Decision GvoPlanner::decide(const Observation& obs) {
   Decision d;
   d.kind = Decision::Kind::command;
   d.command = best->control;
-  d.ok = std::isinf(best->first_collision_s);
-  d.status = d.ok ? "ok" : "no_free_control";
+  d.status = std::isinf(best->first_collision_s) ? DecisionStatus::ok : DecisionStatus::no_free_control;
   return d;
 }
 

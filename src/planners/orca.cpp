@@ -240,8 +240,7 @@ Decision OrcaPlanner::decide(const Observation& obs) {
   Decision d;
   d.kind = Decision::Kind::command;
   d.command = track_velocity(obs.robot, s.velocity, obs.limits, config_.tracking());
-  d.ok = s.feasible;
-  d.status = s.feasible ? "ok" : "infeasible";
+  d.status = s.feasible ? DecisionStatus::ok : DecisionStatus::infeasible;
   return d;
 }
 

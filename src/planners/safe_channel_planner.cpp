@@ -198,7 +198,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
                 static_cast<int>(std::ceil(safety_.horizon_s / safety_.dt_s - 1e-9)), predicted_);
   candidates_.clear();
   Candidate kept;
-  kept.status = "kept";
+  kept.status = DecisionStatus::kept;
   // Only hysteresis and a route period longer than one cycle read the previous route.
   const bool keeps_routes = safety_.hysteresis || safety_.route_period > 1;
   // Between route replans the previous route is followed while it stays safe.
@@ -213,7 +213,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
     fresh = route_.decide(obs);
     if (fresh.kind == Decision::Kind::path) candidates_.push_back({{}, std::move(fresh.path), fresh.status});
     Candidate previous;
-    previous.status = "kept";
+    previous.status = DecisionStatus::kept;
     if (safety_.hysteresis && previous_route(obs, previous.path)) candidates_.push_back(std::move(previous));
     for (Candidate& c : candidates_) judge(obs, c);
   }
@@ -247,9 +247,8 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   // No safe continuation: evade, preferring what pure pursuit of the chosen route would do; or
   // brake and hold, as the paper's planner does without a path.
   d.kind = Decision::Kind::command;
-  d.ok = false;
   d.command = {0.0, obs.robot.steering_rad};
-  d.status = chosen == nullptr ? fresh.status : "conflict";
+  d.status = chosen == nullptr ? fresh.status : DecisionStatus::conflict;
   if (chosen != nullptr) {
     if (keeps_routes) previous_ = chosen->route;
     d.path = std::move(chosen->path);
@@ -259,7 +258,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
     if (chosen != nullptr) preferred = pure_pursuit(obs.robot, chosen->route, obs.limits, pursuit_).command;
     const EvasionChoice e = evasion_.choose(obs.robot, obs.limits, predicted_, preferred);
     d.command = e.manoeuvre.command;
-    d.status = std::string("evade_") + std::string(to_string(e.status));
+    d.status = e.status == EvasionStatus::free ? DecisionStatus::evade_free : DecisionStatus::evade_best_effort;
   }
   return d;
 }

@@ -102,7 +102,7 @@ Decision SocialForcePlanner::decide(const Observation& obs) {
   Decision d;
   d.kind = Decision::Kind::command;
   d.command = track_velocity(obs.robot, velocity_, obs.limits, config_.tracking());
-  d.status = "ok";
+  d.status = DecisionStatus::ok;
   return d;
 }
 

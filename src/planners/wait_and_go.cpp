@@ -60,7 +60,7 @@ Decision WaitAndGoPlanner::decide(const Observation& obs) {
   d.command = track_velocity(obs.robot, go_velocity, obs.limits, config_.tracking());
   if (norm(go_velocity) == 0.0) d.command = {0.0, obs.robot.steering_rad};
   if (wait) d.command.speed_mps = 0.0;
-  d.status = wait ? "wait" : "go";
+  d.status = wait ? DecisionStatus::wait : DecisionStatus::go;
   return d;
 }
 

@@ -267,7 +267,7 @@ std::string title_line(const Scene& scene, const PlanResult& result, const SvgOp
     parts.emplace_back(buf);
   }
   std::string status(to_string(result.status));
-  if (result.status == PlanStatus::ok && std::isfinite(result.path.length_m) && std::isfinite(result.path.duration_s)) {
+  if (has_path(result.status) && std::isfinite(result.path.length_m) && std::isfinite(result.path.duration_s)) {
     char buf[96];
     std::snprintf(buf, sizeof buf, ": path %.2f m, %.2f s", result.path.length_m, result.path.duration_s);
     status += buf;

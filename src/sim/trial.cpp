@@ -313,8 +313,8 @@ class TrialRun {
     peds_sum_ += static_cast<double>(sensed_.size());
     r_.peds_per_cycle.push_back(static_cast<int>(sensed_.size()));
     ++r_.cycles;
-    if (!decision.ok) ++r_.no_solution_cycles;
-    r_.planner_status = decision.status;
+    if (!decision.ok()) ++r_.no_solution_cycles;
+    r_.planner_status = to_string(decision.status);
     return true;
   }
 

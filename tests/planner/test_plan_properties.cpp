@@ -56,7 +56,7 @@ void check_plan_properties(std::uint64_t seed, int k, int& planned) {
   const Scene scene = property_crowd(seed, k);
   const PlanResult r = plan(scene);
   SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(k) + ": " + testkit::describe(scene));
-  if (r.status != PlanStatus::ok) {
+  if (!has_path(r.status)) {
     EXPECT_FALSE(r.reason.empty());
     EXPECT_TRUE(r.local_free_circle.has_value());
     // The funnel's work bound is for degenerate channels of thousands of gates, never these.
@@ -75,6 +75,11 @@ void check_plan_properties(std::uint64_t seed, int k, int& planned) {
       ASSERT_GE(r.path.times_s[i], r.path.times_s[i - 1]);
       ASSERT_LE(distance(pts[i], pts[i - 1]), PlannerConfig{}.sample_step_m + 1e-9);
     }
+  }
+  // A path that strays from its channel says so, and how; every other keeps to it.
+  if (r.status == PlanStatus::stray_path) {
+    EXPECT_FALSE(r.reason.empty());
+    return;
   }
   // Every gate is crossed, in order.
   ASSERT_EQ(r.gates.size() + 1, r.channel.size());

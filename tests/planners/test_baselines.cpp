@@ -63,7 +63,7 @@ TEST(WaitAndGo, StopsBeforeACrossingPedestrianAndResumesAfterIt) {
   const TrialSpec spec = task({0.0, 0.0}, {20.0, 0.0}, 60.0);
   struct Sample {
     double t, speed, x;
-    std::string status;
+    DecisionStatus status;
   };
   std::vector<Sample> log;
   WaitAndGoPlanner planner;
@@ -72,18 +72,18 @@ TEST(WaitAndGo, StopsBeforeACrossingPedestrianAndResumesAfterIt) {
   });
   ASSERT_EQ(r.outcome, Outcome::success) << r.reason;
   EXPECT_GE(r.min_distance_m, 1.0);
-  const auto first_wait = std::find_if(log.begin(), log.end(), [](const Sample& s) { return s.status == "wait"; });
+  const auto first_wait = std::find_if(log.begin(), log.end(), [](const Sample& s) { return s.status == DecisionStatus::wait; });
   ASSERT_NE(first_wait, log.end()) << "never waited";
   // Full speed before the wait.
   EXPECT_TRUE(std::any_of(log.begin(), first_wait, [](const Sample& s) { return s.speed > 1.1; }));
   // Then at rest, short of the pedestrian's line by more than the collision distance, before it crosses.
   const auto rest = std::find_if(first_wait, log.end(), [](const Sample& s) { return s.speed < 1e-9; });
   ASSERT_NE(rest, log.end()) << "never came to rest";
-  EXPECT_EQ(rest->status, "wait");
+  EXPECT_EQ(rest->status, DecisionStatus::wait);
   EXPECT_LT(rest->x, 8.0 - 1.0);
   EXPECT_LT(rest->t, 7.0);
   // Then going again, back to full speed, and reaching x = 8 only after the pedestrian (y = t - 7).
-  const auto resume = std::find_if(rest, log.end(), [](const Sample& s) { return s.status == "go"; });
+  const auto resume = std::find_if(rest, log.end(), [](const Sample& s) { return s.status == DecisionStatus::go; });
   ASSERT_NE(resume, log.end()) << "never went again";
   EXPECT_TRUE(std::any_of(resume, log.end(), [](const Sample& s) { return s.speed > 1.1; }));
   const auto at_line = std::find_if(log.begin(), log.end(), [](const Sample& s) { return s.x >= 8.0; });
@@ -102,7 +102,7 @@ TEST(WaitAndGo, DrivesStraightAtTheGoalAtFullSpeedWhenNobodyIsNear) {
   robot.heading_rad = 0.3;
   const std::vector<Pedestrian> far{{PedId{1}, {-30.0, 0.0}, {0.0, 0.0}}};
   const Decision d = planner.decide({0.0, robot, RobotLimits{}, {10.0, 0.0}, far, {{-40, -10}, {20, 10}}});
-  EXPECT_EQ(d.status, "go");
+  EXPECT_EQ(d.status, DecisionStatus::go);
   EXPECT_NEAR(d.command.speed_mps, 1.2 * std::cos(0.3), 1e-12);
   EXPECT_NEAR(d.command.steering_rad, -0.3, 1e-12);  // gain 1 times the heading error
 }
@@ -113,7 +113,7 @@ TEST(WaitAndGo, DoesNotStopForSomeoneWalkingIntoItFromBehind) {
   CarState robot;
   const std::vector<Pedestrian> behind{{PedId{1}, {-3.0, 0.0}, {2.0, 0.0}}};
   const Decision d = planner.decide({0.0, robot, RobotLimits{}, {10.0, 0.0}, behind, {{-10, -10}, {20, 10}}});
-  EXPECT_EQ(d.status, "go");
+  EXPECT_EQ(d.status, DecisionStatus::go);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -302,7 +302,7 @@ TEST(Orca, PlannerSteersTheCarAwayFromAPedestrianAhead) {
   robot.speed_mps = 1.2;
   const std::vector<Pedestrian> ahead{{PedId{1}, {4.0, 0.2}, {-1.0, 0.0}}};
   const Decision d = planner.decide({0.0, robot, RobotLimits{}, {20.0, 0.0}, ahead, {{-5, -5}, {25, 5}}});
-  EXPECT_EQ(d.status, "ok");
+  EXPECT_EQ(d.status, DecisionStatus::ok);
   EXPECT_LT(planner.last_velocity().y, 0.0) << "passes on the side away from the offset";
   EXPECT_LT(d.command.steering_rad, 0.0);
 }
@@ -332,12 +332,12 @@ TEST(Gvo, ChoosesTheFreeControlNearestThePreferredOrElseTheLatestCollision) {
     ASSERT_EQ(cands.size(), 41u);
     const bool any_free = std::any_of(cands.begin(), cands.end(), [](const auto& c) { return std::isinf(c.first_collision_s); });
     (any_free ? some_free : none_free) += 1;
-    EXPECT_EQ(d.ok, any_free);
+    EXPECT_EQ(d.ok(), any_free);
     for (const GvoCandidate& c : cands) {
       ASSERT_GE(c.control.speed_mps, 0.0);
       ASSERT_LE(c.control.speed_mps, limits.max_speed_mps);
       ASSERT_LE(std::abs(c.control.steering_rad), limits.max_steering_rad);
-      const bool chosen_free = d.ok;
+      const bool chosen_free = d.ok();
       if (chosen_free) {
         if (std::isinf(c.first_collision_s)) {
           ASSERT_GE(c.cost, 0.0);
@@ -368,7 +368,7 @@ TEST(Gvo, InAnEmptySceneTakesThePreferredControlFullSpeedAtTheGoal) {
   planner.reset(1);
   CarState robot;
   const Decision d = planner.decide({0.0, robot, RobotLimits{}, {10.0, 0.0}, {}, {{-1, -1}, {11, 1}}});
-  EXPECT_TRUE(d.ok);
+  EXPECT_TRUE(d.ok());
   EXPECT_EQ(d.command.speed_mps, 1.2);
   EXPECT_EQ(d.command.steering_rad, 0.0);
 }

@@ -66,8 +66,7 @@ class EvadingPlanner final : public Planner {
     Decision d;
     d.kind = Decision::Kind::command;
     d.command = choice.manoeuvre.command;
-    d.ok = choice.status == EvasionStatus::free;
-    d.status = std::string(to_string(choice.status));
+    d.status = choice.status == EvasionStatus::free ? DecisionStatus::evade_free : DecisionStatus::evade_best_effort;
     return d;
   }
 

@@ -56,7 +56,7 @@ bool finite_decision(const Decision& d) {
 
 std::string describe(const Decision& d) {
   std::ostringstream out;
-  out << "status " << d.status << ", ";
+  out << "status " << to_string(d.status) << ", ";
   if (d.kind == Decision::Kind::command) {
     out << "command (" << d.command.speed_mps << " m/s, " << d.command.steering_rad << " rad)";
   } else {
@@ -110,7 +110,7 @@ TEST_P(PlannerConformance, DecisionsOnRandomCrowdsAreNeverNaN) {
       ASSERT_TRUE(finite_decision(d)) << describe(d) << "\nseed " << s << " cycle " << cycle
                                       << " steering " << robot.steering_rad << " scene "
                                       << testkit::describe(scene);
-      EXPECT_FALSE(d.status.empty());
+      EXPECT_NE(to_string(d.status), "unknown");
       if (d.kind == Decision::Kind::command) robot = step(robot, d.command, limits, 0.1);
     }
   }
@@ -155,7 +155,7 @@ TEST_P(PlannerConformance, RobotSpeedAndSteeringStayWithinTheLimitsOverATrial) {
 struct Recorded {
   TrialResult result;
   std::vector<CarState> states;
-  std::vector<std::string> statuses;
+  std::vector<DecisionStatus> statuses;
 };
 
 Recorded record(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec) {

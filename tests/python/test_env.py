@@ -114,6 +114,20 @@ def test_standing_clear_of_the_walkers_times_out(corridor):
     assert info["time_s"] == pytest.approx(env.trial_spec(0)["time_limit_s"])
 
 
+def test_a_planners_own_status_words_count_its_cycles_without_a_solution(corridor):
+    env = dynchan.CrowdNavEnv(corridor)
+    actions = [{"command": [0.0, 0.0], "status": "wait"}, {"command": [0.0, 0.0], "ok": False},
+               {"command": [0.0, 0.0], "status": "no_path"}]
+    env.reset(options={"trial": 0})
+    for action in actions:
+        _, _, terminated, truncated, info = env.step(action)
+        assert not (terminated or truncated)
+    while not (terminated or truncated):
+        _, _, terminated, truncated, info = env.step([env.action_space.high[0], 0.0])
+    assert info["outcome"] == "success"
+    assert info["trial"]["no_solution_cycles"] == 2 and info["trial"]["planner_status"] == "ok"
+
+
 def test_a_synthetic_episode_has_the_synthetic_schedule(data_dir):
     env = dynchan.CrowdNavEnv(synthetic=True, sensor_range_m=5.0, trials=4)
     assert env.num_trials == 4 and env.crowd == "synthetic"
@@ -129,7 +143,9 @@ def test_bad_actions_and_options_raise_errors_that_name_them(corridor):
     for bad, message in (([np.nan, 0.0], "not finite"), ([1.0, 2.0, 3.0], "2 numbers"),
                          ({"points": [[0, 0], [1, 0]], "times_s": [1.0, 0.5]}, "non-decreasing"),
                          ({"points": [[0, 0]], "times_s": [0, 1]}, "times_s has 2 entries, points 1"),
-                         ({"speed": 1}, "unknown action key")):
+                         ({"speed": 1}, "unknown action key"),
+                         ({"command": [0, 0], "status": "waiting"}, "unknown status 'waiting' \\(known: ok, "),
+                         ({"command": [0, 0], "status": "no_path", "ok": True}, "ok = True contradicts status 'no_path'")):
         with pytest.raises(ValueError, match=message):
             env.step(bad)
     with pytest.raises(IndexError):

@@ -234,8 +234,8 @@ inline long first_gate_missed(const PlanResult& r) {
   return -1;
 }
 
-/// What is wrong with `r` as an answer to `scene`; empty when nothing is: the status is ok or
-/// no_path, no_path has a reason, every number in the result is finite (a feasible interval may
+/// What is wrong with `r` as an answer to `scene`; empty when nothing is: the status is ok,
+/// no_path or stray_path, each but ok with a reason, every number in the result is finite (a feasible interval may
 /// end at +infinity), and an ok path has matching points and non-decreasing times and crosses
 /// every gate of its channel, in order.
 inline std::string check_result(const PlanResult& r) {
@@ -247,8 +247,9 @@ inline std::string check_result(const PlanResult& r) {
     fin(v.x, what, i);
     fin(v.y, what, i);
   };
-  if (r.status != PlanStatus::ok && r.status != PlanStatus::no_path) bad << "unknown status; ";
-  if (r.status == PlanStatus::no_path && r.reason.empty()) bad << "no_path without a reason; ";
+  if (r.status != PlanStatus::ok && r.status != PlanStatus::no_path && r.status != PlanStatus::stray_path)
+    bad << "unknown status; ";
+  if (r.status != PlanStatus::ok && r.reason.empty()) bad << to_string(r.status) << " without a reason; ";
   for (std::size_t i = 0; i < r.vertices.size(); ++i) fin2(r.vertices[i].position, "vertices", i);
   for (std::size_t i = 0; i < r.gates.size(); ++i) {
     const GateCrossing& g = r.gates[i];

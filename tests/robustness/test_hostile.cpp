@@ -58,7 +58,7 @@ TEST(HostileCrowds, EveryGeneratedSceneGivesOkOrNoPathWithFiniteNumbers) {
     if (us > worst[kind].us) worst[kind] = {us, index};
     if (problem.empty()) {
       problem = testkit::hostile::check_result(r);
-      if (r.status == PlanStatus::ok) {
+      if (has_path(r.status)) {  // ok or stray_path: a path from the robot to the goal
         ++ok[kind];
         if (problem.empty() && (distance(r.path.points.front(), scene.robot.position) > end_tolerance(scene) ||
                                 distance(r.path.points.back(), scene.goal) > end_tolerance(scene))) {

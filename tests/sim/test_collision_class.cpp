@@ -199,7 +199,7 @@ class StandStill final : public Planner {
   void reset(std::uint64_t) override {}
   Decision decide(const Observation&) override {
     Decision d;
-    d.status = "waiting";
+    d.status = DecisionStatus::wait;
     return d;
   }
 };
@@ -214,7 +214,7 @@ TEST(CollisionClass, ATrialRecordsTheClassOfItsCollisionAndTheSummaryCountsThem)
   EXPECT_EQ(hit_late.collision->collision_class, CollisionClass::avoidable);
   EXPECT_TRUE(hit_late.collision->passive);
   EXPECT_EQ(hit_late.collision->pedestrian, PedId{1});
-  EXPECT_EQ(hit_late.planner_status, "waiting");
+  EXPECT_EQ(hit_late.planner_status, "wait");
   // Someone standing 1.2 m from the start: start_blocked.
   const LinearCrowd blocker({{PedId{2}, {11.2, 5.0}, {-0.3, 0.0}}}, {{0, 0}, {20, 10}});
   const TrialResult blocked = run_trial(blocker, planner, testkit::straight_task({10, 5}, {19, 5}, 30.0), SimConfig{});

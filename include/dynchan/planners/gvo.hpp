@@ -64,7 +64,7 @@ struct GvoCandidate {
 /// error to goal)) is taken, by
 ///   cost = speed_weight * ((v - v*) / max_speed)^2 + ((delta - delta*) / max_steering)^2;
 /// when none is free, the one with the latest first collision (ties: lower cost), status
-/// "no_free_control" and ok = false. Decision::Kind::command.
+/// no_free_control (not solved). Decision::Kind::command.
 class GvoPlanner final : public Planner {
  public:
   explicit GvoPlanner(GvoConfig config = {});

@@ -71,7 +71,7 @@ OrcaSolution orca_velocity(Vec2 position, Vec2 velocity, Vec2 preferred, std::sp
                            double max_speed, const OrcaConfig& config);
 
 /// ORCA planner: preferred velocity max_speed towards the goal, ORCA velocity tracked by
-/// track_velocity(). Status "ok", or "infeasible" (ok = false) when the 3-D fallback was used.
+/// track_velocity(). Status ok, or infeasible (not solved) when the 3-D fallback was used.
 class OrcaPlanner final : public Planner {
  public:
   explicit OrcaPlanner(OrcaConfig config = {});

@@ -35,14 +35,45 @@ inline const Predictor& predictor_of(const Observation& observation) {
   return observation.predictor != nullptr ? *observation.predictor : constant_velocity_predictor();
 }
 
+/// What a planner says of its decision, in the words of the results (to_string). The first group
+/// are solutions; from no_path on, the planner found none this cycle and still answers (solved()).
+enum class DecisionStatus {
+  ok,          ///< A solution: a path or command the planner stands by.
+  stray_path,  ///< dc-paper, dc: a path that strays from its channel (PlanStatus::stray_path), followed.
+  kept,        ///< dc: the previous cycle's route, kept.
+  at_goal,     ///< The robot stands on its goal and stops.
+  go,          ///< wait-and-go: driving at the goal.
+  wait,        ///< wait-and-go: waiting for the way to clear.
+  no_path,           ///< dc-paper, dc: no channel; brake and hold.
+  no_free_control,   ///< gvo: every sampled control collides; the latest collision is taken.
+  infeasible,        ///< orca: the half-planes leave no velocity; the least violation is taken.
+  conflict,          ///< dc: every route meets a prediction and evasion is off; brake and hold.
+  evade_free,        ///< dc: no safe route; an evasive manoeuvre free of predicted collisions.
+  evade_best_effort, ///< dc: no safe route; the evasive manoeuvre least likely to collide.
+  no_solution,       ///< Any other planner's report of no solution (e.g. a Python planner's ok = False).
+};
+
+/// The status's word, e.g. "ok", "no_path", "evade_free".
+std::string_view to_string(DecisionStatus status);
+
+/// The status called `word`, or nullopt.
+std::optional<DecisionStatus> decision_status_from(std::string_view word);
+
+/// Every status word, comma-separated, for messages.
+std::string decision_status_words();
+
+/// False when the planner found no solution this cycle (no_path and after).
+[[nodiscard]] constexpr bool solved(DecisionStatus status) { return status < DecisionStatus::no_path; }
+
 /// What a planner answers: a time-stamped path for the pure-pursuit controller, or a command.
 struct Decision {
   enum class Kind { path, command };
   Kind kind = Kind::command;
   TimedPath path;          ///< Kind::path: tracked by pure pursuit.
   Command command;         ///< Kind::command: applied directly (desired speed and steering).
-  bool ok = true;          ///< False when the planner found no solution this cycle (it still answers).
-  std::string status;      ///< Planner-specific status word, e.g. "ok", "no_path", "wait".
+  DecisionStatus status = DecisionStatus::ok;  ///< What the planner says of it.
+  /// False when the planner found no solution this cycle (it still answers).
+  [[nodiscard]] bool ok() const { return solved(status); }
 };
 
 /// A named numeric parameter, for reports.
@@ -58,7 +89,7 @@ class Planner {
   [[nodiscard]] virtual std::vector<NamedParam> params() const = 0;
   /// Starts a new trial; randomised planners seed themselves from `seed`.
   virtual void reset(std::uint64_t seed) = 0;
-  /// One control cycle. Throws only on misuse; "no solution" is a Decision with ok = false.
+  /// One control cycle. Throws only on misuse; "no solution" is a Decision whose ok() is false.
   virtual Decision decide(const Observation& observation) = 0;
 };
 

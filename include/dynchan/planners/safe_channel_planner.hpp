@@ -83,7 +83,7 @@ class SafeChannelPlanner final : public Planner {
   struct Candidate {
     TimedPath route;                ///< The route with its own timing.
     TimedPath path;                 ///< The route as it will be driven (speed planning's timing).
-    std::string status;             ///< Decision::status when it is followed.
+    DecisionStatus status = DecisionStatus::ok;  ///< Decision::status when it is followed.
     bool safe = false;              ///< Conflict-free to the horizon.
     double arrival_s = 0.0;         ///< When it promises to reach the goal (s).
     double conflict_s = 0.0;        ///< Unsafe: its first predicted conflict (s).

@@ -63,7 +63,7 @@ Vec2 social_force(Vec2 position, Vec2 velocity, double heading_rad, Vec2 goal, s
 
 /// Social force planner: integrates the force into the model's velocity (explicit Euler over the
 /// time since the last decision, speed capped at max_speed; after reset() it starts from the
-/// car's velocity) and tracks it with track_velocity(). Status "ok".
+/// car's velocity) and tracks it with track_velocity(). Status ok.
 class SocialForcePlanner final : public Planner {
  public:
   explicit SocialForcePlanner(SocialForceConfig config = {});

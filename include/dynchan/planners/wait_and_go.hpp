@@ -40,7 +40,7 @@ void validate(const WaitAndGoConfig& config);
 ///   - the go velocity lies in a pedestrian's velocity obstacle of radius radius_m + margin_m with
 ///     a collision within horizon_s, and standing still would not collide sooner (waiting cannot
 ///     help against someone walking into a standing robot);
-/// and goes again on the first cycle neither holds. Status "go" or "wait" (ok either way). The
+/// and goes again on the first cycle neither holds. Status go or wait (solved either way). The
 /// pedestrians' velocities are the observation's predictor's effective velocities over horizon_s.
 class WaitAndGoPlanner final : public Planner {
  public:
