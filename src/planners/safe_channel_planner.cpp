@@ -15,7 +15,7 @@ namespace dynchan::sim {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
-  static const std::array<ConfigField<C>, 11> f{{
+  static const std::array<ConfigField<C>, 12> f{{
       {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
       {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
       {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
@@ -23,6 +23,8 @@ std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
       {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
       {"passive_safety", &C::passive_safety, "1", 0, false, 1,
        "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
+      {"switch_s", &C::switch_s, "s", 0, false, 60,
+       "evasion without a free constant manoeuvre: also switch to another command at this time (0: never)"},
       {"safety_horizon_s", &C::horizon_s, "s", 0, true, 60, "look-ahead of the check against the predictions"},
       {"safety_dt_s", &C::dt_s, "s", 0, true, 1, "time step of the predictions and the check"},
       {"clearance_m", &C::clearance_m, "m", 0, false, 100, "centre distance kept from where a pedestrian is now"},
@@ -50,6 +52,7 @@ SpeedPlanConfig speed_plan_config(const SafeChannelConfig& c) {
 EvasionConfig evasion_config(const SafeChannelConfig& c) {
   EvasionConfig out;
   out.passive_safety = c.passive_safety;
+  out.switch_s = c.switch_s;
   out.horizon_s = c.horizon_s;
   return out;
 }

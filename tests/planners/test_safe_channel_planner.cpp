@@ -85,7 +85,8 @@ TEST(SafeChannel, NamesEveryParameterOfTheRouteAndOfItsAdditions) {
   std::vector<std::string> names;
   for (const NamedParam& q : p->params()) names.push_back(q.first);
   for (const char* n : {"r_obs", "horizon_s", "channel_candidates", "clearance_m", "clearance_growth_mps",
-                        "safety_horizon_s", "speed_planning", "evasion", "hysteresis"}) {
+                        "safety_horizon_s", "speed_planning", "evasion", "passive_safety", "switch_s",
+                        "hysteresis"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
 }
@@ -103,6 +104,8 @@ TEST(SafeChannel, RefusesAnUnknownParameterListingEveryValidNameAndAValueOutOfRa
   EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"clearance_m", -1.0}}), std::invalid_argument);
   EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"evasion", 0.5}}), std::invalid_argument);
   EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"safety_horizon_s", 0.0}}), std::invalid_argument);
+  EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"passive_safety", 2.0}}), std::invalid_argument);
+  EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"switch_s", -1.0}}), std::invalid_argument);
   EXPECT_THROW(make_planner("dc", std::vector<NamedParam>{{"r_obs", -1.0}}), std::invalid_argument);
 }
 

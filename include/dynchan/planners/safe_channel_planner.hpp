@@ -48,6 +48,9 @@ struct SafeChannelConfig {
   /// Evasion without a free manoeuvre: the least likely to collide (0), or stand whenever standing
   /// is no sooner to collide (1, passive safety); EvasionConfig::passive_safety. [Limit: 0 or 1]
   int passive_safety = 0;
+  /// Evasion without a free constant manoeuvre: also try switching to another command at this
+  /// time (s); 0: never; EvasionConfig::switch_s. [Limit: >= 0, <= 60]
+  double switch_s = 1.0;
   /// Look-ahead of the check, the speed planner and the evasion (s). [Limit: > 0, <= 60]
   double horizon_s = 4.0;
   /// Time step of the predictions and the check (s). [Limit: > 0, <= 1]
