@@ -103,6 +103,13 @@ class Comparison final : public Experiment {
     j["sim"] = io::sim_config_json(b.sim);
   }
 
+  /// Its table's figure, and every trial by outcome class.
+  [[nodiscard]] std::vector<std::string> figures() const override { return {"comparison", "outcomes"}; }
+  /// Its planners against the oracle, trial by trial (oracle_joins).
+  void add_report_input(const json& aggregate, const fs::path& out, ReportInput& input) const override {
+    input.oracle = oracle_joins(aggregate, out);
+  }
+
   [[nodiscard]] CellOutput run_cell(const BenchConfig& b, const Cell& cell, int jobs, const CellProgress& progress) const override {
     const auto crowd = load_crowd(b.comparison_config.data_dir, cell.group);
     TrialCell t;

@@ -143,18 +143,18 @@ void write_report(const BenchOptions& o, const json& manifest, const fs::path& o
   input.aggregates = aggregates;
   input.figures_dir = report.stem().string();
   for (const json& a : aggregates) {
-    if (a.value("experiment", "") != "comparison") continue;
     try {
-      input.oracle = reading_back(out, [&] { return bench::oracle_joins(a, out); });
+      reading_back(out, [&] { bench::experiment(a.value("experiment", "")).add_report_input(a, out, input); });
     } catch (const UsageError&) {
       throw;
     } catch (const std::runtime_error& e) {
       throw UsageError(std::string("the bench output's trial CSVs do not join the oracle's: ") + e.what());
     }
   }
-  // One figure per experiment, and the comparison's outcome classes.
-  std::vector<std::string> names = reading_back(out, [&] { return bench::manifest_experiments(manifest); });
-  if (std::find(names.begin(), names.end(), "comparison") != names.end()) names.emplace_back("outcomes");
+  // The figures of every experiment the run holds.
+  std::vector<std::string> names;
+  for (const std::string& e : reading_back(out, [&] { return bench::manifest_experiments(manifest); }))
+    for (std::string& f : bench::experiment(e).figures()) names.push_back(std::move(f));
   std::error_code ec;
   fs::create_directories(figures, ec);
   if (ec) throw UsageError("cannot make the figures folder '" + figures.string() + "': " + ec.message());

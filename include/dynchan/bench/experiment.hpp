@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // One experiment of the benchmark as a type: its parameters' checks and JSON, its cells (groups x
-// planners), what a cell's results rest on, and how one cell runs. The comparison, the
+// planners), what a cell's results rest on, how one cell runs, and what its report needs. The comparison, the
 // observability and the scaling experiments implement it (src/bench/comparison.cpp,
 // observability.cpp, scaling.cpp); experiments.hpp runs any of them through it.
 #pragma once
@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dynchan/bench/experiments.hpp"
+#include "dynchan/bench/report.hpp"
 
 namespace dynchan::bench {
 
@@ -49,6 +50,15 @@ class Experiment {
   /// Runs one cell: trial cells over `jobs` threads with results identical to one.
   [[nodiscard]] virtual CellOutput run_cell(const BenchConfig& config, const Cell& cell, int jobs,
                                             const CellProgress& progress) const = 0;
+
+  /// The figures scripts/plot_results.py draws for it (names without extension): its name.
+  [[nodiscard]] virtual std::vector<std::string> figures() const { return {std::string(name())}; }
+  /// Adds to the report's input what the report needs beyond the experiment's aggregate, read from
+  /// the output folder `out`; nothing by default. Throws std::runtime_error naming a file that
+  /// cannot be read or joined.
+  virtual void add_report_input(const nlohmann::json& aggregate, const fs::path& out, ReportInput& input) const {
+    (void)aggregate, (void)out, (void)input;
+  }
 
   /// Every cell: each group with each planner, in that order.
   [[nodiscard]] std::vector<Cell> cells(const BenchConfig& config) const;
