@@ -68,6 +68,8 @@ endfunction()
 
 dynchan_add_layer(triangulation SOURCES src/triangulation/triangulation.cpp PRIVATE_DEPS CGAL::CGAL)
 dynchan_add_layer(gates SOURCES src/gates/gates.cpp)
+# The range check behind every config's field table (config_fields.hpp), below every layer that has a config.
+dynchan_add_layer(config SOURCES src/config/config_fields.cpp)
 # The funnel by stage: tangents.hpp (tangents of unequal circles), funnel_chain (the funnel proper),
 # circle_grid and tightener, consistency (make_circles_consistent), path_assembly (funnel_path),
 # path_checks, sampling.
@@ -79,7 +81,7 @@ dynchan_add_layer(funnel SOURCES src/funnel/funnel_chain.cpp src/funnel/circle_g
 dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_astar.cpp src/search/speed_plan.cpp
                                  src/search/speed_plan_problem.cpp src/search/speed_plan_sweep.cpp
                                  src/search/speed_plan_profile.cpp
-                  DEPS dynchan::triangulation dynchan::gates)
+                  DEPS dynchan::triangulation dynchan::gates dynchan::config)
 # plan() and its stages: vertices, channel_circles, channel_path (the candidate choice and the
 # funnel stage), beside (pedestrians beside the channel), repair.
 dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/path_timing.cpp src/planner/plan.cpp
@@ -175,7 +177,7 @@ endforeach()
 install(DIRECTORY include/dynchan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${dynchan_internal_excludes})
 install(FILES ${PROJECT_BINARY_DIR}/include/dynchan/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dynchan)
 # Every layer, so that an installed copy links as the build tree does (README, "Library").
-install(TARGETS dynchan_triangulation dynchan_gates dynchan_funnel dynchan_search dynchan_planner dynchan_scenes
+install(TARGETS dynchan_triangulation dynchan_gates dynchan_config dynchan_funnel dynchan_search dynchan_planner dynchan_scenes
                 dynchan_core dynchan_io dynchan_render dynchan_datasets dynchan_sim dynchan_results dynchan_bench
         EXPORT dynchanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set(DYNCHAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dynchan)

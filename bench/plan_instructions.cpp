@@ -79,18 +79,19 @@ int main(int argc, char** argv) {
   for (int a = 3; a < argc && !bare && !triangulation; ++a) {
     const std::string arg = argv[a];
     const auto eq = arg.find('=');
-    const auto params = dynchan::planner_params();
-    const auto info = std::find_if(params.begin(), params.end(), [&](const dynchan::ParamInfo& p) {
-      return eq != std::string::npos && p.name == arg.substr(0, eq);
-    });
+    const auto* field = eq == std::string::npos ? nullptr : dynchan::find_field<dynchan::PlannerConfig>(arg.substr(0, eq));
     char* end = nullptr;
-    const double value = info == params.end() ? 0.0 : std::strtod(arg.c_str() + eq + 1, &end);
-    if (info == params.end() || end == arg.c_str() + eq + 1 || *end != '\0') {
+    const double value = field == nullptr ? 0.0 : std::strtod(arg.c_str() + eq + 1, &end);
+    if (field == nullptr || end == arg.c_str() + eq + 1 || *end != '\0') {
       std::fprintf(stderr, "plan_instructions: '%s' is not bare, triangulation or NAME=VALUE with a planner parameter's name\n",
                    arg.c_str());
       return 2;
     }
-    config.*(info->member) = value;
+    if (const std::string problem = field->problem(value); !problem.empty()) {
+      std::fprintf(stderr, "plan_instructions: parameter %s: %s\n", std::string(field->name).c_str(), problem.c_str());
+      return 2;
+    }
+    field->set(config, value);
   }
   try {
     dynchan::validate(config);

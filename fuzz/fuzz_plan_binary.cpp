@@ -89,9 +89,9 @@ std::string describe(const dynchan::Scene& scene, const dynchan::PlannerConfig& 
   text.pop_back();  // the closing brace
   text += ", \"params\": {";
   char buf[96];
-  for (const dynchan::ParamInfo& p : dynchan::planner_params()) {
-    std::snprintf(buf, sizeof buf, "%s\"%s\": %.17g", p.name == "r_obs" ? "" : ", ", std::string(p.name).c_str(),
-                  config.*(p.member));
+  for (const auto& f : dynchan::PlannerConfig::fields()) {
+    std::snprintf(buf, sizeof buf, "%s\"%s\": %.17g", f.name == "r_obs" ? "" : ", ", std::string(f.name).c_str(),
+                  f.get(config));
     text += buf;
   }
   return text + "}}";
@@ -115,8 +115,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   dynchan::PlannerConfig config;
   if (in.flag()) {
-    for (const dynchan::ParamInfo& p : dynchan::planner_params()) {
-      if (in.flag()) config.*(p.member) = in.number();
+    for (const auto& f : dynchan::PlannerConfig::fields()) {
+      if (!in.flag()) continue;
+      // A count holds whole numbers only: a value it cannot hold is not tried.
+      const double x = in.number();
+      if (!f.integer() || (std::isfinite(x) && x == std::floor(x) && std::abs(x) <= 1e9)) f.set(config, x);
     }
   }
   bool config_ok = true;

@@ -23,6 +23,7 @@
 #include "dynchan/io/atomic_file.hpp"
 #include "dynchan/io/scene_json.hpp"
 #include "dynchan/plan.hpp"
+#include "dynchan/planners/registry.hpp"
 #include "dynchan/version.hpp"
 
 using nlohmann::json;
@@ -375,24 +376,37 @@ plan() for a robot that replans at a high rate: ChannelPlanner(**params) keeps i
           py::arg("scene"), "Plans as dynchan.plan(scene) with this planner's parameters.")
       .def_property_readonly("params", [](const ChannelPlanner& p) { return params_dict(p.config()); });
 
-  m.def("planner_params", [] {
+  m.def("planner_params", [](const std::optional<std::string>& planner) {
+    std::vector<FieldInfo> fields = field_infos<PlannerConfig>();
+    if (planner) {
+      const sim::PlannerEntry* entry = sim::find_planner(*planner);
+      if (entry == nullptr) {
+        std::string known;
+        for (std::string_view n : sim::planner_names()) known += (known.empty() ? "" : ", ") + std::string(n);
+        throw py::value_error("unknown planner '" + *planner + "' (known: " + known + ")");
+      }
+      fields = entry->fields();
+    }
     py::list out;
-    const PlannerConfig defaults;
-    for (const ParamInfo& p : planner_params()) {
+    for (const FieldInfo& f : fields) {
       py::dict d;
-      d["name"] = std::string(p.name);
-      d["default"] = defaults.*(p.member);
-      d["unit"] = std::string(p.unit);
-      d["min"] = p.min;
-      d["min_exclusive"] = p.min_exclusive;
-      d["max"] = p.max;
-      d["integer"] = p.integer;
-      d["infinity_allowed"] = p.infinity_allowed;
-      d["doc"] = std::string(p.doc);
+      d["name"] = std::string(f.name);
+      // A count's default is an int, as the parameter takes whole numbers only.
+      d["default"] = f.integer ? py::object(py::int_(static_cast<long long>(f.default_value))) : py::float_(f.default_value);
+      d["unit"] = std::string(f.unit);
+      d["min"] = f.min;
+      d["min_exclusive"] = f.min_exclusive;
+      d["max"] = f.max;
+      d["integer"] = f.integer;
+      d["infinity_allowed"] = f.infinity_allowed;
+      d["doc"] = std::string(f.doc);
       out.append(d);
     }
     return out;
-  }, "The Dynamic Channel planner's parameters: name, default, unit, range and one line of documentation each.");
+  }, py::arg("planner") = py::none(),
+  "A planner's parameters, from its field table: name, default, unit, range, whether a count (integer) and one "
+  "line of documentation each. Without a planner: the Dynamic Channel route's (PlannerConfig), which plan() and "
+  "ChannelPlanner take.");
 }
 
 // --- data sets ---

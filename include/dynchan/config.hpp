@@ -2,9 +2,10 @@
 // Every parameter of the Dynamic Channel planner, with its unit and default.
 #pragma once
 
+#include <cstdint>
 #include <span>
-#include <string>
-#include <string_view>
+
+#include "dynchan/config_fields.hpp"
 
 namespace dynchan {
 
@@ -39,18 +40,18 @@ struct PlannerConfig {
   /// Margin of the rectangular frame of static anchors put around start, goal and crowd so that
   /// the robot can always go around the crowd (m). [Limit: 0 < x <= 1e6]
   double frame_margin_m = 5.0;
-  /// Maximum number of A* expansions before giving up; 0 means unlimited (a count: whole numbers
-  /// only). [Limit: 0 <= x <= 1e12]
-  double max_expansions = 0.0;
-  /// Times the search may expand one state (a face and the edge it was entered through); a count:
-  /// whole numbers only. A state's cost depends on the path that reached it (the crossing
+  /// Maximum number of A* expansions before giving up; 0 means unlimited (a count).
+  /// [Limit: 0 <= x <= 1e12]
+  std::int64_t max_expansions = 0;
+  /// Times the search may expand one state (a face and the edge it was entered through); a count.
+  /// A state's cost depends on the path that reached it (the crossing
   /// point, the direction and the speed), so the first arrival does not always lead on best; 1 is
   /// classic A*. [Limit: 1 <= x <= 16]
-  double state_expansions = 3.0;
-  /// Channels the search hands to the funnel; the one whose path arrives first is kept (a count:
-  /// whole numbers only). The search ranks channels by its crossing points, the funnel by the
+  int state_expansions = 3;
+  /// Channels the search hands to the funnel; the one whose path arrives first is kept (a count).
+  /// The search ranks channels by its crossing points, the funnel by the
   /// path the robot drives, and the two orders can differ. 1: the search's best only. [Limit: 1 <= x <= 16]
-  double channel_candidates = 4.0;
+  int channel_candidates = 4;
   /// A channel is a candidate only if the search's ETA at the goal through it is at most
   /// (1 + candidate_slack) times the best channel's (dimensionless). [Limit: 0 <= x <= 10]
   double candidate_slack = 0.1;
@@ -61,34 +62,10 @@ struct PlannerConfig {
   [[nodiscard]] double d_thresh() const { return 2.0 * (r_obs + s_safe); }
   /// Base clearance radius r_obs + S_safe of a pedestrian's circle (m).
   [[nodiscard]] double r_base() const { return r_obs + s_safe; }
+
+  /// Every field by name, with unit, range and documentation, in declaration order.
+  static std::span<const ConfigField<PlannerConfig>> fields();
 };
-
-/// Describes one parameter of PlannerConfig, for reading overrides by name and reporting.
-struct ParamInfo {
-  std::string_view name;          ///< Name used in JSON and on the command line.
-  double PlannerConfig::*member;  ///< The field.
-  std::string_view unit;          ///< Unit, e.g. "m", "s", "m/s", "1".
-  double min;                     ///< Smallest valid value.
-  bool min_exclusive;             ///< True when the value must be strictly greater than min.
-  double max;                     ///< Largest valid value.
-  bool integer;                   ///< A count: only whole numbers are valid.
-  bool infinity_allowed;          ///< +inf is valid too (beyond max): no limit at all.
-  std::string_view doc;           ///< One line of documentation.
-};
-
-/// All parameters of PlannerConfig, in declaration order.
-std::span<const ParamInfo> planner_params();
-
-/// What is wrong with `value` for a number in [min, max] (or (min, max] when min_exclusive), a
-/// whole number when `integer`, +inf allowed when `infinity_allowed`: e.g. "expected a whole number
-/// in [1, 16], got 2.9" or "expected a number in (0, 1000] (m), got -1" (the unit in brackets
-/// unless it is "1" or empty); empty when it is valid. The one range check of every planner's
-/// parameters, the baselines' too.
-[[nodiscard]] std::string range_problem(double value, double min, bool min_exclusive, double max, bool integer,
-                                        bool infinity_allowed, std::string_view unit);
-
-/// range_problem() for parameter `p`.
-[[nodiscard]] std::string param_problem(const ParamInfo& p, double value);
 
 /// Throws std::invalid_argument naming the first parameter out of its range ("parameter
 /// channel_candidates: expected a whole number in [1, 16], got 2.9").

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "dynchan/config_fields.hpp"
 #include "dynchan/geometry.hpp"
 #include "dynchan/predicted_crowd.hpp"
 #include "dynchan/timed_path.hpp"
@@ -31,6 +32,9 @@ struct SpeedPlanConfig {
   /// Time step of the grid (s). Speed levels are min(accel, brake) * resolution_s apart.
   /// [Limit: 1e-3 <= x <= 10]
   double resolution_s = 0.1;
+
+  /// The fields by name, with unit, range and documentation.
+  static std::span<const ConfigField<SpeedPlanConfig>> fields();
 };
 
 /// The robot's longitudinal limits along the path.
@@ -38,21 +42,10 @@ struct SpeedLimits {
   double v_max_mps = 1.2;   ///< Speed limit (m/s). [Limit: 0 < x <= 1e3]
   double accel_mps2 = 1.0;  ///< Largest acceleration (m/s^2). [Limit: 0 < x <= 1e3]
   double brake_mps2 = 2.0;  ///< Largest deceleration (m/s^2). [Limit: 0 < x <= 1e3]
-};
 
-/// One parameter of SpeedPlanConfig, for reading overrides by name and reporting.
-struct SpeedPlanParam {
-  std::string_view name;            ///< The field's name.
-  double SpeedPlanConfig::*member;  ///< The field.
-  std::string_view unit;            ///< Unit, e.g. "m", "s", "m/s".
-  double min;                       ///< Smallest valid value.
-  bool min_exclusive;               ///< True when the value must be strictly greater than min.
-  double max;                       ///< Largest valid value.
-  std::string_view doc;             ///< One line of documentation.
+  /// The fields by name, with unit and range.
+  static std::span<const ConfigField<SpeedLimits>> fields();
 };
-
-/// Every parameter of SpeedPlanConfig, in declaration order.
-std::span<const SpeedPlanParam> speed_plan_params();
 
 /// Throws std::invalid_argument naming the first field out of its range.
 void validate(const SpeedPlanConfig& config);

@@ -271,23 +271,18 @@ json parse_json_text(std::string_view text) {
 void apply_params(const json& params, std::string_view path_view, PlannerConfig& config) {
   const std::string path(path_view);
   require_object(params, path);
-  const auto infos = planner_params();
   for (const auto& [key, value] : params.items()) {
     const std::string key_path = member_path(path, key);
-    const ParamInfo* info = nullptr;
-    for (const ParamInfo& p : infos)
-      if (p.name == key) info = &p;
-    if (info == nullptr) {
+    const ConfigField<PlannerConfig>* field = find_field<PlannerConfig>(key);
+    if (field == nullptr) {
       if (key == "d_thresh")
         fail(key_path, "is derived as 2 (r_obs + s_safe); set r_obs and s_safe instead");
-      std::string names;
-      for (const ParamInfo& p : infos) names += (names.empty() ? "" : ", ") + std::string(p.name);
-      fail(key_path, "unknown parameter (known: " + names + ")");
+      fail(key_path, "unknown parameter (known: " + field_names<PlannerConfig>() + ")");
     }
     // JSON has no infinity: a parameter that may be +inf (horizon_s) is written as null, and read so.
-    const double x = value.is_null() && info->infinity_allowed ? HUGE_VAL : finite_number(value, key_path);
-    if (const std::string problem = param_problem(*info, x); !problem.empty()) fail(key_path, problem);
-    config.*(info->member) = x;
+    const double x = value.is_null() && field->infinity_allowed() ? HUGE_VAL : finite_number(value, key_path);
+    if (const std::string problem = field->problem(x); !problem.empty()) fail(key_path, problem);
+    field->set(config, x);
   }
   try {
     validate(config);
@@ -368,7 +363,7 @@ PlanRequest parse_plan_request(std::string_view text) {
 
 ordered_json params_to_json(const PlannerConfig& config) {
   ordered_json out = ordered_json::object();
-  for (const ParamInfo& p : planner_params()) out[std::string(p.name)] = config.*(p.member);
+  for (const auto& f : PlannerConfig::fields()) out[std::string(f.name)] = f.get(config);
   out["d_thresh"] = config.d_thresh();
   return out;
 }
@@ -389,7 +384,7 @@ ordered_json to_json(const PlanRequest& request) {
     doc["workspace"] = {{"min", vec2_json(scene.workspace->min)},
                         {"max", vec2_json(scene.workspace->max)}};
   ordered_json params = ordered_json::object();
-  for (const ParamInfo& p : planner_params()) params[std::string(p.name)] = request.config.*(p.member);
+  for (const auto& f : PlannerConfig::fields()) params[std::string(f.name)] = f.get(request.config);
   doc["params"] = std::move(params);
   return doc;
 }

@@ -10,8 +10,7 @@ namespace dynchan::sim {
 DynamicChannelPlanner::DynamicChannelPlanner(PlannerConfig config) : config_(config) { validate(config_); }
 
 std::vector<NamedParam> planner_config_params(const PlannerConfig& config) {
-  std::vector<NamedParam> out;
-  for (const ParamInfo& p : planner_params()) out.emplace_back(std::string(p.name), config.*(p.member));
+  std::vector<NamedParam> out = config_params(config);
   out.emplace_back("d_thresh", config.d_thresh());
   return out;
 }

@@ -17,44 +17,16 @@
 
 namespace dynchan::sim {
 PlannerConfig dc_config(std::string_view planner, std::span<const NamedParam> overrides) {
-  PlannerConfig config;
-  for (const auto& [key, value] : overrides) {
-    if (key == "d_thresh") {
+  for (const NamedParam& p : overrides) {
+    if (p.first == "d_thresh") {
       throw std::invalid_argument("planner " + std::string(planner) +
                                   ": d_thresh is derived (2 (r_obs + s_safe)); set r_obs and s_safe instead");
     }
-    const ParamInfo* info = nullptr;
-    std::string known;
-    for (const ParamInfo& p : planner_params()) {
-      if (p.name == key) info = &p;
-      known += (known.empty() ? "" : ", ") + std::string(p.name);
-    }
-    if (info == nullptr) {
-      throw std::invalid_argument("planner " + std::string(planner) + " has no parameter '" + key + "' (known: " + known +
-                                  ")");
-    }
-    if (const std::string problem = param_problem(*info, value); !problem.empty())
-      throw std::invalid_argument("planner " + std::string(planner) + ": parameter " + key + ": " + problem);
-    config.*(info->member) = value;
   }
-  return config;
+  return config_with<PlannerConfig>(planner, overrides);
 }
 
 namespace {
-
-template <class Config>
-Config baseline_config(std::string_view planner, std::span<const NamedParam> overrides) {
-  Config config;
-  for (const auto& [key, value] : overrides) {
-    if (!set_config_param(config, key, value)) {
-      std::string known;
-      for (const auto& f : Config::fields()) known += (known.empty() ? "" : ", ") + std::string(f.name);
-      throw std::invalid_argument("planner " + std::string(planner) + " has no parameter '" + key +
-                                  "' (known: " + known + ")");
-    }
-  }
-  return config;
-}
 
 /// A planner's name as a template argument, so that one factory template serves every entry.
 template <std::size_t N>
@@ -66,7 +38,7 @@ struct FixedName {
 
 template <FixedName name, class P, class Config>
 std::unique_ptr<Planner> make_baseline(std::span<const NamedParam> overrides) {
-  return std::make_unique<P>(baseline_config<Config>(name.view(), overrides));
+  return std::make_unique<P>(config_with<Config>(name.view(), overrides));
 }
 
 template <FixedName name, class P>
@@ -74,27 +46,20 @@ std::unique_ptr<Planner> make_route_planner(std::span<const NamedParam> override
   return std::make_unique<P>(dc_config(name.view(), overrides));
 }
 
-template <class Config>
-std::vector<NamedParam> defaults() {
-  return config_params(Config{});
-}
-
-std::vector<NamedParam> route_defaults() { return planner_config_params(PlannerConfig{}); }
-
-std::vector<NamedParam> dc_defaults() {
-  std::vector<NamedParam> out = route_defaults();
-  for (const NamedParam& p : config_params(SafeChannelConfig{})) out.push_back(p);
+std::vector<FieldInfo> dc_fields() {
+  std::vector<FieldInfo> out = field_infos<PlannerConfig>();
+  for (const FieldInfo& f : field_infos<SafeChannelConfig>()) out.push_back(f);
   return out;
 }
 
 const std::array<PlannerEntry, 7> kPlanners{{
-    {"dc", make_safe_channel_planner, dc_defaults},
-    {"dc-paper", make_route_planner<"dc-paper", DynamicChannelPlanner>, route_defaults},
-    {"dc-static", make_route_planner<"dc-static", StaticChannelPlanner>, route_defaults},
-    {"gvo", make_baseline<"gvo", GvoPlanner, GvoConfig>, defaults<GvoConfig>},
-    {"wait-and-go", make_baseline<"wait-and-go", WaitAndGoPlanner, WaitAndGoConfig>, defaults<WaitAndGoConfig>},
-    {"orca", make_baseline<"orca", OrcaPlanner, OrcaConfig>, defaults<OrcaConfig>},
-    {"social-force", make_baseline<"social-force", SocialForcePlanner, SocialForceConfig>, defaults<SocialForceConfig>},
+    {"dc", make_safe_channel_planner, dc_fields},
+    {"dc-paper", make_route_planner<"dc-paper", DynamicChannelPlanner>, field_infos<PlannerConfig>},
+    {"dc-static", make_route_planner<"dc-static", StaticChannelPlanner>, field_infos<PlannerConfig>},
+    {"gvo", make_baseline<"gvo", GvoPlanner, GvoConfig>, field_infos<GvoConfig>},
+    {"wait-and-go", make_baseline<"wait-and-go", WaitAndGoPlanner, WaitAndGoConfig>, field_infos<WaitAndGoConfig>},
+    {"orca", make_baseline<"orca", OrcaPlanner, OrcaConfig>, field_infos<OrcaConfig>},
+    {"social-force", make_baseline<"social-force", SocialForcePlanner, SocialForceConfig>, field_infos<SocialForceConfig>},
 }};
 
 }  // namespace

@@ -271,13 +271,9 @@ std::unique_ptr<Planner> make_safe_channel_planner(std::span<const NamedParam> o
   std::vector<NamedParam> route;
   for (const NamedParam& p : overrides) {
     if (set_config_param(safety, p.first, p.second)) continue;
-    const bool is_route = p.first == "d_thresh" || std::any_of(planner_params().begin(), planner_params().end(),
-                                                               [&](const ParamInfo& r) { return r.name == p.first; });
-    if (!is_route) {
-      std::string known;
-      for (const ParamInfo& r : planner_params()) known += (known.empty() ? "" : ", ") + std::string(r.name);
-      for (const auto& f : SafeChannelConfig::fields()) known += ", " + std::string(f.name);
-      throw std::invalid_argument("planner dc has no parameter '" + p.first + "' (known: " + known + ")");
+    if (p.first != "d_thresh" && find_field<PlannerConfig>(p.first) == nullptr) {
+      throw std::invalid_argument("planner dc has no parameter '" + p.first + "' (known: " + field_names<PlannerConfig>() +
+                                  ", " + field_names<SafeChannelConfig>() + ")");
     }
     route.push_back(p);
   }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Following a desired velocity with the car, and the velocity-obstacle time to collision.
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -9,14 +11,18 @@
 
 namespace dynchan::sim {
 
-void validate(const VelocityTrackingConfig& c) {
-  if (!(std::isfinite(c.steering_gain) && c.steering_gain > 0.0)) {
-    throw std::invalid_argument("VelocityTrackingConfig.steering_gain must be finite and > 0");
-  }
-  if (!(std::isfinite(c.creep_speed_mps) && c.creep_speed_mps >= 0.0)) {
-    throw std::invalid_argument("VelocityTrackingConfig.creep_speed_mps must be finite and >= 0");
-  }
+std::span<const ConfigField<VelocityTrackingConfig>> VelocityTrackingConfig::fields() {
+  using C = VelocityTrackingConfig;
+  constexpr double kAnyFinite = std::numeric_limits<double>::max();
+  static const std::array<ConfigField<C>, 2> f{{
+      {"steering_gain", &C::steering_gain, "rad/rad", 0.0, true, kAnyFinite, "proportional steering gain"},
+      {"creep_speed_mps", &C::creep_speed_mps, "m/s", 0.0, false, kAnyFinite,
+       "speed while the desired velocity points behind the car"},
+  }};
+  return f;
 }
+
+void validate(const VelocityTrackingConfig& c) { validate_fields(c, "VelocityTrackingConfig"); }
 
 Command track_velocity(const CarState& state, Vec2 desired, const RobotLimits& limits,
                        const VelocityTrackingConfig& config) {

@@ -4,6 +4,7 @@
 // with the cells that step leaves free (docs/design.md, "Speed planning").
 #include "dynchan/speed_plan.hpp"
 
+#include <array>
 #include <stdexcept>
 
 #include "dynchan/tolerances.hpp"
@@ -14,17 +15,6 @@ namespace dynchan {
 using namespace speed_plan_detail;
 
 namespace {
-
-/// Throws std::invalid_argument naming owner.name when v is not finite or outside the range.
-void check_field(std::string_view owner, std::string_view name, double v, double min, bool min_exclusive,
-                 double max) {
-  const bool too_low = min_exclusive ? !(v > min) : !(v >= min);
-  if (!std::isfinite(v) || too_low || v > max) {
-    throw std::invalid_argument(std::string(owner) + "." + std::string(name) + " = " + number(v) +
-                                " is out of range (" + (min_exclusive ? "> " : ">= ") + number(min) +
-                                ", <= " + number(max) + ")");
-  }
-}
 
 /// Largest value of each speed limit (m/s, m/s^2).
 constexpr double kMaxLimit = 1e3;
@@ -57,33 +47,38 @@ void validate_input(std::span<const Vec2> path, double v0, const SpeedLimits& li
 
 }  // namespace
 
-std::span<const SpeedPlanParam> speed_plan_params() {
-  static const std::array<SpeedPlanParam, 4> params{{
-      {"clearance_m", &SpeedPlanConfig::clearance_m, "m", 0.0, true, 1e3,
+std::span<const ConfigField<SpeedPlanConfig>> SpeedPlanConfig::fields() {
+  using C = SpeedPlanConfig;
+  static const std::array<ConfigField<C>, 4> fields{{
+      {"clearance_m", &C::clearance_m, "m", 0.0, true, 1e3,
        "centre-to-centre distance kept from every predicted pedestrian at look-ahead 0"},
-      {"clearance_growth_mps", &SpeedPlanConfig::clearance_growth_mps, "m/s", 0.0, false, 1e3,
+      {"clearance_growth_mps", &C::clearance_growth_mps, "m/s", 0.0, false, 1e3,
        "added to the clearance per second of look-ahead"},
-      {"horizon_s", &SpeedPlanConfig::horizon_s, "s", 0.0, true, 600.0, "how far ahead the profile is planned"},
-      {"resolution_s", &SpeedPlanConfig::resolution_s, "s", 1e-3, false, 10.0, "time step of the grid"},
+      {"horizon_s", &C::horizon_s, "s", 0.0, true, 600.0, "how far ahead the profile is planned"},
+      {"resolution_s", &C::resolution_s, "s", 1e-3, false, 10.0, "time step of the grid"},
   }};
-  return params;
+  return fields;
+}
+
+std::span<const ConfigField<SpeedLimits>> SpeedLimits::fields() {
+  using L = SpeedLimits;
+  static const std::array<ConfigField<L>, 3> fields{{
+      {"v_max_mps", &L::v_max_mps, "m/s", 0.0, true, kMaxLimit, "speed limit"},
+      {"accel_mps2", &L::accel_mps2, "m/s^2", 0.0, true, kMaxLimit, "largest acceleration"},
+      {"brake_mps2", &L::brake_mps2, "m/s^2", 0.0, true, kMaxLimit, "largest deceleration"},
+  }};
+  return fields;
 }
 
 void validate(const SpeedPlanConfig& config) {
-  for (const SpeedPlanParam& p : speed_plan_params()) {
-    check_field("SpeedPlanConfig", p.name, config.*(p.member), p.min, p.min_exclusive, p.max);
-  }
+  validate_fields(config, "SpeedPlanConfig");
   if (config.horizon_s < config.resolution_s) {
     throw std::invalid_argument("SpeedPlanConfig.horizon_s = " + number(config.horizon_s) +
                                 " is shorter than one step (resolution_s = " + number(config.resolution_s) + ")");
   }
 }
 
-void validate(const SpeedLimits& limits) {
-  check_field("SpeedLimits", "v_max_mps", limits.v_max_mps, 0.0, true, kMaxLimit);
-  check_field("SpeedLimits", "accel_mps2", limits.accel_mps2, 0.0, true, kMaxLimit);
-  check_field("SpeedLimits", "brake_mps2", limits.brake_mps2, 0.0, true, kMaxLimit);
-}
+void validate(const SpeedLimits& limits) { validate_fields(limits, "SpeedLimits"); }
 
 SpeedGrid speed_grid(const SpeedLimits& limits, const SpeedPlanConfig& config) {
   validate(config);

@@ -6,6 +6,7 @@
 #include "dynchan/sim/oracle.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -18,22 +19,19 @@
 
 namespace dynchan::sim {
 
-void validate(const OracleConfig& config) {
-  if (!(config.cell_m >= 0.001 && config.cell_m <= 1.0)) {
-    throw std::invalid_argument("oracle parameter cell_m must be in [0.001, 1] m");
-  }
+std::span<const ConfigField<OracleConfig>> OracleConfig::fields() {
+  static const std::array<ConfigField<OracleConfig>, 1> f{{
+      {"cell_m", &OracleConfig::cell_m, "m", 0.001, false, 1.0, "grid cell size; one witness per cell"},
+  }};
+  return f;
 }
 
-std::vector<NamedParam> oracle_params(const OracleConfig& config) { return {{"cell_m", config.cell_m}}; }
+void validate(const OracleConfig& config) { validate_fields(config, "oracle"); }
+
+std::vector<NamedParam> oracle_params(const OracleConfig& config) { return config_params(config); }
 
 OracleConfig oracle_config(std::span<const NamedParam> overrides) {
-  OracleConfig config;
-  for (const auto& [key, value] : overrides) {
-    if (key != "cell_m") throw std::invalid_argument("planner oracle has no parameter '" + key + "' (known: cell_m)");
-    config.cell_m = value;
-  }
-  validate(config);
-  return config;
+  return config_with<OracleConfig>(kOracleName, overrides);
 }
 
 OracleGrid oracle_grid(const Workspace& w, const TrialSpec& spec, const SimConfig& sim, const OracleConfig& config) {

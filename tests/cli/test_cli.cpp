@@ -62,14 +62,14 @@ void check_plan_output(const json& scene, const json& doc, const std::string& wh
   // Params: every PlannerConfig value by name, with the scene's overrides applied, and d_thresh.
   const json& params = doc.at("params");
   PlannerConfig defaults;
-  for (const ParamInfo& p : planner_params()) {
-    const std::string name(p.name);
+  for (const auto& f : PlannerConfig::fields()) {
+    const std::string name(f.name);
     ASSERT_TRUE(params.contains(name)) << name;
-    double expected = defaults.*(p.member);
+    double expected = f.get(defaults);
     if (scene.contains("params") && scene["params"].contains(name)) expected = as_number(scene["params"][name]);
     EXPECT_EQ(as_number(params[name]), expected) << name;
   }
-  EXPECT_EQ(params.size(), planner_params().size() + 1);
+  EXPECT_EQ(params.size(), PlannerConfig::fields().size() + 1);
   EXPECT_NEAR(as_number(params.at("d_thresh")),
               2.0 * (as_number(params.at("r_obs")) + as_number(params.at("s_safe"))), 1e-12);
 

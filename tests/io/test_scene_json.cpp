@@ -62,8 +62,8 @@ bool same_scene(const Scene& a, const Scene& b) {
 }
 
 bool same_config(const PlannerConfig& a, const PlannerConfig& b) {
-  for (const ParamInfo& p : planner_params())
-    if (a.*(p.member) != b.*(p.member)) return false;
+  for (const auto& f : PlannerConfig::fields())
+    if (f.get(a) != f.get(b)) return false;
   return true;
 }
 
@@ -164,12 +164,12 @@ TEST(SceneJson, ParamsOutputListsEveryParameterAndDThresh) {
   config.r_obs = 0.7;
   config.s_safe = 0.2;
   const auto doc = io::params_to_json(config);
-  for (const ParamInfo& p : planner_params()) {
-    ASSERT_TRUE(doc.contains(std::string(p.name))) << p.name;
-    EXPECT_EQ(doc[std::string(p.name)].get<double>(), config.*(p.member)) << p.name;
+  for (const auto& f : PlannerConfig::fields()) {
+    ASSERT_TRUE(doc.contains(std::string(f.name))) << f.name;
+    EXPECT_EQ(doc[std::string(f.name)].get<double>(), f.get(config)) << f.name;
   }
   EXPECT_DOUBLE_EQ(doc["d_thresh"].get<double>(), 1.8);
-  EXPECT_EQ(doc.size(), planner_params().size() + 1);
+  EXPECT_EQ(doc.size(), PlannerConfig::fields().size() + 1);
 }
 
 TEST(SceneJson, PlanResultDocumentFollowsTheContract) {
@@ -412,9 +412,9 @@ TEST(SceneJsonErrors, ParamsAreCheckedByNameTypeAndRange) {
   EXPECT_EQ(with_params(json::array()), "params: expected an object, got an array of 0 elements");
   // Every parameter rejects a negative value, with its range and unit in the message; a count says
   // it takes whole numbers.
-  for (const ParamInfo& p : planner_params()) {
+  for (const ConfigField<PlannerConfig>& p : PlannerConfig::fields()) {
     const std::string message = with_params(json{{std::string(p.name), -1.0}});
-    const std::string kind = p.integer ? "a whole number " : "a number ";
+    const std::string kind = p.integer() ? "a whole number " : "a number ";
     EXPECT_EQ(message.rfind("params." + std::string(p.name) + ": expected " + kind, 0), 0u) << message;
     std::string unit_and_value = p.unit == "1" ? "" : " (";  // appended, not " (" + ...: GCC 12 warns falsely (-Wrestrict)
     unit_and_value.append(p.unit == "1" ? "" : p.unit).append(p.unit == "1" ? ", got -1" : "), got -1");
@@ -428,9 +428,9 @@ TEST(SceneJsonErrors, ParamsAreCheckedByNameTypeAndRange) {
             "params.max_expansions: expected a whole number in [0, 1000000000000], got 10.25");
   EXPECT_EQ(with_params(json{{"horizon_s", 1e7}}), "params.horizon_s: expected a number in [0, 1000000] or inf (s), got 10000000");
   EXPECT_EQ(with_params(json{{"horizon_s", nullptr}}), "(no error)");
-  for (const ParamInfo& p : planner_params()) EXPECT_TRUE(std::isfinite(p.max)) << p.name;
+  for (const ConfigField<PlannerConfig>& p : PlannerConfig::fields()) EXPECT_TRUE(std::isfinite(p.max)) << p.name;
   // A value at an exclusive lower limit is rejected, at an inclusive one accepted.
-  for (const ParamInfo& p : planner_params()) {
+  for (const ConfigField<PlannerConfig>& p : PlannerConfig::fields()) {
     if (!std::isfinite(p.min)) continue;
     const std::string message = with_params(json{{std::string(p.name), p.min}});
     if (p.min_exclusive) {

@@ -77,7 +77,36 @@ TEST_P(PlannerConformance, TheRegistrysParameterTableIsWhatAFreshPlannerReports)
   const PlannerEntry* entry = find_planner(GetParam());
   ASSERT_NE(entry, nullptr);
   EXPECT_EQ(entry->name, GetParam());
-  EXPECT_EQ(entry->defaults(), make_planner(GetParam())->params());
+  // params() reports every field at its default, in the table's order; besides, only derived values.
+  std::vector<NamedParam> reported = make_planner(GetParam())->params();
+  std::erase_if(reported, [](const NamedParam& p) { return p.first == "d_thresh"; });
+  const std::vector<FieldInfo> fields = entry->fields();
+  ASSERT_EQ(fields.size(), reported.size());
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    EXPECT_EQ(reported[i].first, fields[i].name);
+    EXPECT_EQ(reported[i].second, fields[i].default_value) << fields[i].name;
+    EXPECT_FALSE(fields[i].doc.empty()) << fields[i].name;
+    EXPECT_TRUE(fields[i].min < fields[i].max) << fields[i].name;
+  }
+}
+
+TEST_P(PlannerConformance, EveryCountRefusesAFractionAndEveryFieldItsBoundsNamingTheParameter) {
+  for (const FieldInfo& f : find_planner(GetParam())->fields()) {
+    std::vector<NamedParam> bad{{std::string(f.name), f.max + 1.0}};
+    if (f.integer) bad.emplace_back(std::string(f.name), f.default_value + 0.5);
+    if (!f.infinity_allowed) bad.emplace_back(std::string(f.name), std::numeric_limits<double>::infinity());
+    bad.emplace_back(std::string(f.name), std::nan(""));
+    for (const NamedParam& p : bad) {
+      try {
+        (void)make_planner(GetParam(), std::span<const NamedParam>(&p, 1));
+        ADD_FAILURE() << GetParam() << " accepted " << p.first << " = " << p.second;
+      } catch (const std::invalid_argument& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("parameter " + p.first + ": expected "), std::string::npos) << m;
+        EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+      }
+    }
+  }
 }
 
 TEST_P(PlannerConformance, DecisionsOnRandomCrowdsAreNeverNaN) {

@@ -127,6 +127,20 @@ def test_planner_params_lists_every_parameter_the_plan_reports():
     assert set(names) | {"d_thresh"} == set(reported)
     horizon = next(p for p in dynchan.planner_params() if p["name"] == "horizon_s")
     assert horizon["unit"] == "s" and horizon["infinity_allowed"] and horizon["default"] == reported["horizon_s"]
+    counts = {p["name"]: p["default"] for p in dynchan.planner_params() if p["integer"]}
+    assert counts == {"max_expansions": 0, "state_expansions": 3, "channel_candidates": 4}
+    assert all(type(v) is int for v in counts.values())
+
+
+def test_planner_params_of_any_planner_come_from_its_field_table():
+    for planner in dynchan.planner_names():
+        names = {p["name"] for p in dynchan.planner_params(planner)}
+        assert names, planner
+    gvo = {p["name"]: p for p in dynchan.planner_params("gvo")}
+    assert gvo["samples"]["integer"] and gvo["samples"]["default"] == 40 and gvo["samples"]["max"] == 10000
+    assert {p["name"] for p in dynchan.planner_params("dc")} >= {"r_obs", "clearance_m", "route_period"}
+    with pytest.raises(ValueError, match="unknown planner 'teleport' \\(known: dc, "):
+        dynchan.planner_params("teleport")
 
 
 def test_a_data_set_by_name_has_the_tracks_of_stats_json(data_dir):

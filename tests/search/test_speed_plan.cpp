@@ -252,7 +252,7 @@ TEST(SpeedPlan, BadConfigsAreRejectedNamingTheField) {
   EXPECT_NE(limits({1.0, -1.0, 1.0}).find("accel_mps2"), std::string::npos);
   EXPECT_NE(limits({1.0, 1.0, INFINITY}).find("brake_mps2"), std::string::npos);
   EXPECT_NE(limits({1e3, 1e-3, 1.0}).find("speed levels"), std::string::npos);
-  EXPECT_EQ(speed_plan_params().size(), 4u);
+  EXPECT_EQ(SpeedPlanConfig::fields().size(), 4u);
 }
 
 TEST(SpeedPlan, BadInputIsRejectedWithAOneLineMessage) {

@@ -354,7 +354,7 @@ TEST(MakePlanner, CountParametersTakeWholeNumbersOnlyAndEveryParameterHasALimit)
     (void)make_planner("gvo", fractional_samples);
     ADD_FAILURE() << "gvo took samples = 2.5";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "parameter samples: expected a whole number in [1, 10000], got 2.5");
+    EXPECT_STREQ(e.what(), "planner gvo: parameter samples: expected a whole number in [1, 10000], got 2.5");
   }
   // The library may still ask for a horizon that never releases the check.
   PlannerConfig never;

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/planners/config_fields.hpp"
+#include "dynchan/config_fields.hpp"
 #include "dynchan/planners/velocity_tracking.hpp"
 #include "dynchan/predicted_crowd.hpp"
 #include "dynchan/sim/robot.hpp"

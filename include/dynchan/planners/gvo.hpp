@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/planners/config_fields.hpp"
+#include "dynchan/config_fields.hpp"
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/predicted_crowd.hpp"
 #include "dynchan/random_scene.hpp"

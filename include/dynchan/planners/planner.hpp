@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "dynchan/config_fields.hpp"
 #include "dynchan/plan.hpp"
 #include "dynchan/scene.hpp"
 #include "dynchan/sim/prediction.hpp"
@@ -76,8 +77,8 @@ struct Decision {
   [[nodiscard]] bool ok() const { return solved(status); }
 };
 
-/// A named numeric parameter, for reports.
-using NamedParam = std::pair<std::string, double>;
+/// A named numeric parameter: an override, or a value in use as reports list them.
+using NamedParam = dynchan::NamedParam;
 
 /// A crowd-navigation planner. One instance serves one trial at a time; reset() starts a trial.
 class Planner {

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "dynchan/config_fields.hpp"
 #include "dynchan/planners/planner.hpp"
 
 namespace dynchan::sim {
@@ -17,8 +18,9 @@ struct PlannerEntry {
   /// A fresh planner with its defaults overridden by name; throws std::invalid_argument for an
   /// unknown parameter (listing the planner's) or a value out of range.
   std::unique_ptr<Planner> (*make)(std::span<const NamedParam> overrides);
-  /// Every parameter with its default, in the order the planner's params() reports them.
-  std::vector<NamedParam> (*defaults)();
+  /// The planner's parameter table: every field it reads by name, with unit, range and default, in
+  /// the order its params() reports them (which may add derived values such as d_thresh).
+  std::vector<FieldInfo> (*fields)();
 };
 
 /// Every planner, in the order the CLI and the benchmark list them.

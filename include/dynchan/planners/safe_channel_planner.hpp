@@ -15,8 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "dynchan/config_fields.hpp"
 #include "dynchan/plan.hpp"
-#include "dynchan/planners/config_fields.hpp"
 #include "dynchan/planners/dc_planner.hpp"
 #include "dynchan/planners/evasion.hpp"
 #include "dynchan/planners/planner.hpp"

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <optional>
+#include <span>
 
+#include "dynchan/config_fields.hpp"
 #include "dynchan/geometry.hpp"
 #include "dynchan/sim/robot.hpp"
 
@@ -17,6 +19,9 @@ struct VelocityTrackingConfig {
   /// Speed while the desired velocity points behind the car (|heading error| > pi/2): a car cannot
   /// turn in place, so it steers fully towards it and creeps forward (m/s). [Limit: >= 0]
   double creep_speed_mps = 0.2;
+
+  /// The fields by name, with unit and range.
+  static std::span<const ConfigField<VelocityTrackingConfig>> fields();
 };
 
 /// Throws std::invalid_argument naming the first field out of range.

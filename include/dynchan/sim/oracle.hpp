@@ -47,6 +47,9 @@ inline constexpr double kOracleMaxCells = 5e7;
 /// The oracle's resolution.
 struct OracleConfig {
   double cell_m = 0.05;  ///< Grid cell size (m); one witness per cell. [Limit: 0.001 <= x <= 1]
+
+  /// The fields by name, with unit and range.
+  static std::span<const ConfigField<OracleConfig>> fields();
 };
 
 /// Throws std::invalid_argument naming the field out of range.
