@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The evasive manoeuvre (sim::Evasion::choose) with its default config (3 s horizon on a 0.1 s
 // prediction grid) among the benchmark crowds of 10, 50 and 200 pedestrians, the robot at the
-// crowd's centre; with nobody around, which is the crowd-independent part (the rollouts); with
-// fewer and more sampled levels; and on coarser prediction grids. Run:
+// crowd's centre; with nobody around, which is the crowd-independent part (the rollouts); without
+// the switching manoeuvres; with dc's 4 s horizon; with fewer and more sampled levels; and on
+// coarser prediction grids. Run:
 //   build/bench/bench_evasion --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -29,7 +30,8 @@ struct Input {
   sim::Command preferred;
 };
 
-std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits, double grid_step_s = kGridStepS) {
+std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits, double grid_step_s = kGridStepS,
+                             double horizon_s = kHorizonS) {
   std::vector<Input> inputs;
   Random rng(77);
   for (const Scene& scene : bench::benchmark_crowds(n)) {
@@ -43,7 +45,7 @@ std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits, double grid_
     const double error = std::remainder(std::atan2(to_goal.y, to_goal.x) - in.robot.heading_rad, 2 * std::numbers::pi);
     in.preferred = {limits.max_speed_mps, error};  // clamped to the steering limit by choose()
     sim::predict_crowd(sim::constant_velocity_predictor(), n == 0 ? std::span<const Pedestrian>{} : scene.pedestrians,
-                       grid_step_s, static_cast<int>(std::ceil(kHorizonS / grid_step_s - 1e-9)), in.crowd);
+                       grid_step_s, static_cast<int>(std::ceil(horizon_s / grid_step_s - 1e-9)), in.crowd);
     inputs.push_back(std::move(in));
   }
   return inputs;
@@ -53,7 +55,7 @@ std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits, double grid_
 /// reused from call to call as a planner holds it.
 void run(benchmark::State& state, sim::Evasion& evasion, int n, double grid_step_s = kGridStepS) {
   const sim::RobotLimits limits;
-  const auto inputs = inputs_of(n, limits, grid_step_s);
+  const auto inputs = inputs_of(n, limits, grid_step_s, evasion.config().horizon_s);
   std::size_t i = 0;
   int free = 0;
   for (auto _ : state) {
@@ -89,8 +91,26 @@ void BM_EvasionGrid(benchmark::State& state) {
   run(state, evasion, 50, static_cast<double>(state.range(0)) * 1e-3);
 }
 
+// Among range(0) pedestrians with constant commands only (no switching manoeuvres).
+void BM_EvasionConstant(benchmark::State& state) {
+  sim::EvasionConfig config;
+  config.switch_s = 0.0;
+  sim::Evasion evasion(config);
+  run(state, evasion, static_cast<int>(state.range(0)));
+}
+
+// As dc calls it, looking as far ahead as its speed planner (safety_horizon_s, 4 s).
+void BM_EvasionAsDc(benchmark::State& state) {
+  sim::EvasionConfig config;
+  config.horizon_s = 4.0;
+  sim::Evasion evasion(config);
+  run(state, evasion, static_cast<int>(state.range(0)));
+}
+
 }  // namespace
 
+BENCHMARK(BM_EvasionConstant)->Arg(0)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvasionAsDc)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Evasion)->Arg(0)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvasionLevels)->Args({3, 1})->Args({5, 1})->Args({7, 3})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvasionGrid)->Arg(200)->Arg(300)->Unit(benchmark::kMicrosecond);
