@@ -15,11 +15,13 @@ namespace dynchan::sim {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
-  static const std::array<ConfigField<C>, 12> f{{
+  static const std::array<ConfigField<C>, 13> f{{
       {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
       {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
       {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
       {"hysteresis", &C::hysteresis, "1", 0, false, 1, "keep the previous route unless the new one is clearly better"},
+      {"route_range", &C::route_range, "1", 0, false, 1,
+       "plan the route among the pedestrians within v_max * horizon_s of the robot (1), or among all (0)"},
       {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
       {"passive_safety", &C::passive_safety, "1", 0, false, 1,
        "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
@@ -188,6 +190,23 @@ void SafeChannelPlanner::judge(const Observation& obs, Candidate& c) {
   }
 }
 
+double SafeChannelPlanner::route_range_m() const {
+  const PlannerConfig& c = route_.config();
+  return c.v_max * c.horizon_s;
+}
+
+const Observation& SafeChannelPlanner::route_observation(const Observation& obs) {
+  if (!safety_.route_range) return obs;
+  const double range = route_range_m();
+  near_.clear();
+  for (const Pedestrian& p : obs.pedestrians) {
+    if (distance(p.position, obs.robot.position) <= range) near_.push_back(p);
+  }
+  route_obs_ = obs;
+  route_obs_.pedestrians = near_;
+  return route_obs_;
+}
+
 int SafeChannelPlanner::check_rows() const {
   return std::min(predicted_.steps, static_cast<int>(std::ceil(safety_.horizon_s / safety_.dt_s - 1e-9))) + 1;
 }
@@ -213,7 +232,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   // The fresh route, and the previous cycle's from where the robot is now.
   Decision fresh;
   if (candidates_.empty()) {
-    fresh = route_.decide(obs);
+    fresh = route_.decide(route_observation(obs));
     if (fresh.kind == Decision::Kind::path) candidates_.push_back({{}, std::move(fresh.path), fresh.status});
     Candidate previous;
     previous.status = DecisionStatus::kept;

@@ -80,13 +80,38 @@ TEST(SafeChannel, EveryAdditionSwitchedOnAloneStillReachesAnEmptyGoal) {
   }
 }
 
+TEST(SafeChannel, PlansItsRouteAmongThePedestriansWithinReachOfTheRoutesHorizon) {
+  // Pedestrians at 3, 9 and 12 m from the robot, the route's reach being 1.2 m/s x 8 s = 9.6 m:
+  // the route sees the first two; every one of them is still predicted for the timing and evasion.
+  const std::vector<Pedestrian> peds{{PedId{1}, {3.0, 2.0}, {0.0, 0.0}},
+                                     {PedId{2}, {9.0, -2.0}, {0.0, 0.0}},
+                                     {PedId{3}, {12.0, 2.0}, {0.0, 0.0}}};
+  Observation obs;
+  obs.robot.position = {0.0, 0.0};
+  obs.goal = {20.0, 0.0};
+  obs.workspace = {{-5.0, -10.0}, {25.0, 10.0}};
+  obs.pedestrians = peds;
+  for (const int range : {1, 0}) {
+    SafeChannelConfig safety;
+    safety.route_range = range;
+    SafeChannelPlanner dc(PlannerConfig{}, safety);
+    EXPECT_DOUBLE_EQ(dc.route_range_m(), 9.6);
+    dc.reset(1);
+    dc.decide(obs);
+    std::vector<std::int64_t> seen;
+    for (const Pedestrian& p : dc.route().last_scene().pedestrians) seen.push_back(p.id.value);
+    const std::vector<std::int64_t> expected = range ? std::vector<std::int64_t>{1, 2} : std::vector<std::int64_t>{1, 2, 3};
+    EXPECT_EQ(seen, expected) << "route_range " << range;
+  }
+}
+
 TEST(SafeChannel, NamesEveryParameterOfTheRouteAndOfItsAdditions) {
   const auto p = make_planner("dc");
   std::vector<std::string> names;
   for (const NamedParam& q : p->params()) names.push_back(q.first);
   for (const char* n : {"r_obs", "horizon_s", "channel_candidates", "clearance_m", "clearance_growth_mps",
                         "safety_horizon_s", "speed_planning", "evasion", "passive_safety", "switch_s",
-                        "hysteresis"}) {
+                        "route_range", "hysteresis"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
 }

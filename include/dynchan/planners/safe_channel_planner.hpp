@@ -41,6 +41,11 @@ struct SafeChannelConfig {
   /// hysteresis_s earlier or the previous one is no longer safe (1), or always take the new (0).
   /// Off by default: on the five shared data sets it lowered success (docs/ablation.md). [Limit: 0 or 1]
   int hysteresis = 0;
+  /// Plan the route among the pedestrians within route_range_m() of the robot (1), or among every
+  /// sensed one (0). Where a pedestrian farther than the robot drives in the route's horizon will be
+  /// when the robot gets there is not known, and a circle at its present position only lengthens the
+  /// route; the speed planner and the evasion still see every sensed pedestrian. [Limit: 0 or 1]
+  int route_range = 1;
   /// Control cycles between two plans of the route; in between, the previous route is followed
   /// while it stays safe (its speed planned afresh every cycle). 1 (every cycle) by default: a
   /// longer period lowered success (docs/ablation.md). [Limit: 1..100]
@@ -80,6 +85,9 @@ class SafeChannelPlanner final : public Planner {
   /// The route planner (the paper's pipeline), with its last scene and result (for replays).
   [[nodiscard]] const DynamicChannelPlanner& route() const { return route_; }
   [[nodiscard]] const SafeChannelConfig& safety() const { return safety_; }
+  /// How far from the robot a pedestrian still shapes the route (m): as far as the route's speed
+  /// limit drives in its horizon, PlannerConfig::v_max * PlannerConfig::horizon_s (9.6 m).
+  [[nodiscard]] double route_range_m() const;
 
  private:
   /// A route the car could follow this cycle, and how it fares against the predictions.
@@ -96,6 +104,9 @@ class SafeChannelPlanner final : public Planner {
   void plan_speed_along(const Observation& obs, Candidate& c);
   void check_own_timing(Candidate& c);
   [[nodiscard]] int check_rows() const;
+  /// The observation the route is planned on: with route_range, only the pedestrians within
+  /// route_range_m() of the robot.
+  const Observation& route_observation(const Observation& obs);
   [[nodiscard]] bool previous_route(const Observation& obs, TimedPath& out) const;
 
   DynamicChannelPlanner route_;
@@ -103,6 +114,8 @@ class SafeChannelPlanner final : public Planner {
   PurePursuitConfig pursuit_;
   PredictedCrowd predicted_;
   std::vector<Vec2> positions_;
+  std::vector<Pedestrian> near_;  // the pedestrians the route is planned among
+  Observation route_obs_;
   std::optional<TimedPath> previous_;  // the route followed last cycle
   Evasion evasion_;
   long cycle_ = 0;
