@@ -21,13 +21,16 @@ SETS = ["eth_hotel", "eth_univ", "ucy_univ", "ucy_zara01", "ucy_zara02"]
 VARIANTS = [
     ("dc-paper", "dc-paper", []),
     ("+ prediction check (brake on conflict)", "dc",
-     ["speed_planning=0", "evasion=0", "hysteresis=0", "predict_check=1"]),
+     ["speed_planning=0", "evasion=0", "hysteresis=0", "predict_check=1", "route_range=0"]),
     ("+ evasion by constant manoeuvres, passive safety (stand when no sooner hit)", "dc",
-     ["speed_planning=0", "evasion=1", "passive_safety=1", "switch_s=0", "hysteresis=0", "predict_check=1"]),
+     ["speed_planning=0", "evasion=1", "passive_safety=1", "switch_s=0", "hysteresis=0", "predict_check=1",
+      "route_range=0"]),
     ("+ the manoeuvre least likely to collide instead", "dc",
-     ["speed_planning=0", "evasion=1", "switch_s=0", "hysteresis=0", "predict_check=1"]),
-    ("+ switching manoeuvres", "dc", ["speed_planning=0", "evasion=1", "hysteresis=0", "predict_check=1"]),
-    ("+ speed planning (dc)", "dc", []),
+     ["speed_planning=0", "evasion=1", "switch_s=0", "hysteresis=0", "predict_check=1", "route_range=0"]),
+    ("+ switching manoeuvres", "dc",
+     ["speed_planning=0", "evasion=1", "hysteresis=0", "predict_check=1", "route_range=0"]),
+    ("+ speed planning", "dc", ["route_range=0"]),
+    ("+ route among the pedestrians within its reach (dc)", "dc", []),
     ("+ hysteresis", "dc", ["hysteresis=1"]),
 ]
 SYNTHETIC_RANGE_M = 10
