@@ -207,7 +207,12 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
 
 void Evasion::score(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd, int rows,
                     int switch_row) {
-  const double dt = crowd.dt_s;
+  const double preferred_end_heading = roll_out(robot, limits, crowd.dt_s, rows, switch_row);
+  measure_deviations(robot, rows, preferred_end_heading);
+  check_crowd(crowd, rows);
+}
+
+double Evasion::roll_out(const CarState& robot, const RobotLimits& limits, double dt, int rows, int switch_row) {
   const double cap = config_.comfort_clearance_m;
   const std::size_t n = candidates_.size();
 
@@ -239,7 +244,11 @@ void Evasion::score(const CarState& robot, const RobotLimits& limits, const Pred
     m.min_clearance_m = cap;
     m.normalized_clearance = 1.0;
   }
+  return preferred_end_heading;
+}
 
+void Evasion::measure_deviations(const CarState& robot, int rows, double preferred_end_heading) {
+  const std::size_t n = candidates_.size();
   // The preferred command's route (candidate 0), and how far each manoeuvre strays from it: off its
   // route, and behind or ahead of it in time.
   route_.resize(static_cast<std::size_t>(rows) + 1);
@@ -260,7 +269,11 @@ void Evasion::score(const CarState& robot, const RobotLimits& limits, const Pred
       deviation_[c] += distance(positions_[at + c], positions_[at]) / rows;
     }
   }
+}
 
+void Evasion::check_crowd(const PredictedCrowd& crowd, int rows) {
+  const double cap = config_.comfort_clearance_m;
+  const std::size_t n = candidates_.size();
   // Each row's pedestrians near any candidate, against every candidate.
   collision_row_.assign(n, rows + 1);
   for (int k = 1; k <= rows; ++k) {

@@ -164,8 +164,17 @@ class Evasion {
 
  private:
   /// Rolls out every candidate and scores it against the prediction's rows 1..rows.
-  /// A switching candidate's rows up to switch_row are its trunk's.
+  /// A switching candidate's rows up to switch_row are its trunk's: roll_out, measure_deviations,
+  /// check_crowd.
   void score(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd, int rows, int switch_row);
+  /// Every candidate's positions over rows 1..rows (independent of the crowd); returns the preferred
+  /// command's heading at the end.
+  double roll_out(const CarState& robot, const RobotLimits& limits, double dt, int rows, int switch_row);
+  /// How far each candidate strays from the preferred command's route, and from its positions.
+  void measure_deviations(const CarState& robot, int rows, double preferred_end_heading);
+  /// Each row's pedestrians near any candidate against every candidate: the time to collision and
+  /// the clearances.
+  void check_crowd(const PredictedCrowd& crowd, int rows);
   /// The lexicographic choice among the scored candidates.
   [[nodiscard]] EvasionChoice pick(const Command& preferred, const RobotLimits& limits, int rows) const;
 
