@@ -68,7 +68,7 @@ endfunction()
 
 dynchan_add_layer(triangulation SOURCES src/triangulation/triangulation.cpp PRIVATE_DEPS CGAL::CGAL)
 dynchan_add_layer(gates SOURCES src/gates/gates.cpp)
-# The range check behind every config's field table (config_fields.hpp), below every layer that has a config.
+# The range check behind every config's field table (config/config_fields.hpp), below every layer that has a config.
 dynchan_add_layer(config SOURCES src/config/config_fields.cpp)
 # The funnel by stage: tangents.hpp (tangents of unequal circles), funnel_chain (the funnel proper),
 # circle_grid and tightener, consistency (make_circles_consistent), path_assembly (funnel_path),
@@ -169,10 +169,13 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 # Internal headers are not installed: the search's internals, plan()'s path timing, the tolerances
 # and the text and statistics helpers. No installed header includes one (tests/install/check_install.cmake checks).
-set(DYNCHAN_INTERNAL_HEADERS timed_astar.hpp speed_profile.hpp path_timing.hpp tolerances.hpp text.hpp stats.hpp)
+# Paths under include/dynchan/.
+set(DYNCHAN_INTERNAL_HEADERS search/timed_astar.hpp search/speed_profile.hpp planner/path_timing.hpp
+                             tolerances.hpp text.hpp stats.hpp)
 set(dynchan_internal_excludes)
 foreach(header IN LISTS DYNCHAN_INTERNAL_HEADERS)
-  list(APPEND dynchan_internal_excludes PATTERN ${header} EXCLUDE)
+  string(REPLACE "." "\\." header_regex "/dynchan/${header}$")
+  list(APPEND dynchan_internal_excludes REGEX ${header_regex} EXCLUDE)
 endforeach()
 install(DIRECTORY include/dynchan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${dynchan_internal_excludes})
 install(FILES ${PROJECT_BINARY_DIR}/include/dynchan/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dynchan)

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "benchmark_crowds.hpp"
-#include "dynchan/plan.hpp"
-#include "dynchan/speed_plan.hpp"
+#include "dynchan/planner/plan.hpp"
+#include "dynchan/search/speed_plan.hpp"
 
 namespace {
 

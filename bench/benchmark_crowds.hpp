@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "dynchan/random_scene.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 
 namespace dynchan::bench {
 

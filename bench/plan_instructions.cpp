@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "benchmark_crowds.hpp"
-#include "dynchan/plan.hpp"
-#include "dynchan/triangulation.hpp"
+#include "dynchan/planner/plan.hpp"
+#include "dynchan/triangulation/triangulation.hpp"
 
 namespace {
 

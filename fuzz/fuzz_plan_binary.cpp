@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/config.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/config.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "fuzz_support.hpp"
 #include "testkit/testkit.hpp"
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dynchan/io/scene_json.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

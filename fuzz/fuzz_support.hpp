@@ -14,8 +14,8 @@
 #include <string>
 #include <string_view>
 
-#include "dynchan/datasets.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/datasets/datasets.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "robustness/hostile_scenes.hpp"
 
 namespace dynchan::fuzz {

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "dynchan/datasets.hpp"
+#include "dynchan/datasets/datasets.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

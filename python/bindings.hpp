@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dynchan/datasets.hpp"
+#include "dynchan/datasets/datasets.hpp"
 #include "dynchan/geometry.hpp"
 #include "dynchan/scene.hpp"
 

@@ -18,11 +18,11 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "dynchan/config.hpp"
-#include "dynchan/datasets.hpp"
+#include "dynchan/planner/config.hpp"
+#include "dynchan/datasets/datasets.hpp"
 #include "dynchan/io/atomic_file.hpp"
 #include "dynchan/io/scene_json.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "dynchan/planners/registry.hpp"
 #include "dynchan/version.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "dynchan/planners/dc_planner.hpp"
 #include "dynchan/planners/dc_static.hpp"
-#include "dynchan/triangulation.hpp"
+#include "dynchan/triangulation/triangulation.hpp"
 
 namespace dynchan::bench {
 

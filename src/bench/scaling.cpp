@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "dynchan/io/results.hpp"
-#include "dynchan/random_scene.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 #include "dynchan/sim/oracle.hpp"
 #include "dynchan/stats.hpp"
 #include "stages.hpp"

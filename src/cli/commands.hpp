@@ -14,7 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "dynchan/datasets.hpp"
+#include "dynchan/datasets/datasets.hpp"
 #include "dynchan/sim/trial.hpp"
 #include "dynchan/io/atomic_file.hpp"
 

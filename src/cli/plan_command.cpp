@@ -8,7 +8,7 @@
 
 #include "commands.hpp"
 #include "dynchan/io/scene_json.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 
 namespace dynchan::cli {
 namespace {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The range check of every config field (config_fields.hpp).
-#include "dynchan/config_fields.hpp"
+#include "dynchan/config/config_fields.hpp"
 
 #include <cmath>
 #include <string>

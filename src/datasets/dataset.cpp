@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dynchan/datasets.hpp"
+#include "dynchan/datasets/datasets.hpp"
 
 namespace dynchan {
 

@@ -13,7 +13,7 @@
 #include <system_error>
 #include <utility>
 
-#include "dynchan/datasets.hpp"
+#include "dynchan/datasets/datasets.hpp"
 #include "dynchan/text.hpp"
 
 namespace dynchan {

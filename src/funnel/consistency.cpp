@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 #include "stages.hpp"
 
 namespace dynchan {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 #include "stages.hpp"
 
 namespace dynchan {

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 
 namespace dynchan {
 

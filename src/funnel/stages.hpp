@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 #include "dynchan/geometry.hpp"
 #include "tangents.hpp"
 

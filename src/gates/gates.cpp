@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dynchan/gates.hpp"
+#include "dynchan/gates/gates.hpp"
 
 #include <algorithm>
 #include <cmath>

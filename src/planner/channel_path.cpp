@@ -5,8 +5,8 @@
 #include <string>
 #include <utility>
 
-#include "dynchan/path_timing.hpp"
-#include "dynchan/speed_profile.hpp"
+#include "dynchan/planner/path_timing.hpp"
+#include "dynchan/search/speed_profile.hpp"
 #include "dynchan/text.hpp"
 #include "stages.hpp"
 

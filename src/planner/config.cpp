@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dynchan/config.hpp"
+#include "dynchan/planner/config.hpp"
 
 
 #include <array>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dynchan/path_timing.hpp"
+#include "dynchan/planner/path_timing.hpp"
 
 #include <algorithm>
 #include <cmath>

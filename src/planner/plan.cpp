@@ -2,7 +2,7 @@
 // plan(): triangulate the crowd, search the dual graph with Timed A*, pull the path taut through
 // the channel with the circle funnel, and time-stamp it. The stages are in this folder's other
 // files (stages.hpp).
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -10,9 +10,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "dynchan/speed_profile.hpp"
-#include "dynchan/timed_astar.hpp"
-#include "dynchan/triangulation.hpp"
+#include "dynchan/search/speed_profile.hpp"
+#include "dynchan/search/timed_astar.hpp"
+#include "dynchan/triangulation/triangulation.hpp"
 #include "stages.hpp"
 
 namespace dynchan {

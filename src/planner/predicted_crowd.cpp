@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dynchan/predicted_crowd.hpp"
+#include "dynchan/planner/predicted_crowd.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -13,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/config.hpp"
-#include "dynchan/funnel.hpp"
+#include "dynchan/planner/config.hpp"
+#include "dynchan/funnel/funnel.hpp"
 #include "dynchan/geometry.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "dynchan/scene.hpp"
-#include "dynchan/timed_astar.hpp"
+#include "dynchan/search/timed_astar.hpp"
 #include "dynchan/tolerances.hpp"
-#include "dynchan/triangulation.hpp"
+#include "dynchan/triangulation/triangulation.hpp"
 
 namespace dynchan::planner_detail {
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "dynchan/speed_profile.hpp"
+#include "dynchan/search/speed_profile.hpp"
 #include "dynchan/tolerances.hpp"
 
 namespace dynchan::sim {

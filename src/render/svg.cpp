@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dynchan/triangulation.hpp"
+#include "dynchan/triangulation/triangulation.hpp"
 
 namespace dynchan::render {
 

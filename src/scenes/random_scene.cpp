@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dynchan/random_scene.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // The speed planner: a breadth-first sweep of the path's distance-time plane in which the distances
 // reachable at one time and one speed level are a bitset, and a step is shifts, ORs and one AND
 // with the cells that step leaves free (docs/design.md, "Speed planning").
-#include "dynchan/speed_plan.hpp"
+#include "dynchan/search/speed_plan.hpp"
 
 #include <array>
 #include <stdexcept>

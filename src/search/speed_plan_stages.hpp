@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "dynchan/speed_plan.hpp"
+#include "dynchan/search/speed_plan.hpp"
 
 namespace dynchan {
 

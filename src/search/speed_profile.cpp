@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dynchan/speed_profile.hpp"
+#include "dynchan/search/speed_profile.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "dynchan/timed_astar.hpp"
+#include "dynchan/search/timed_astar.hpp"
 
 #include <algorithm>
 #include <array>

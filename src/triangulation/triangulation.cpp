@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The only translation unit that sees CGAL: Delaunay triangulation with exact predicates,
 // copied into the project's own face arrays.
-#include "dynchan/triangulation.hpp"
+#include "dynchan/triangulation/triangulation.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_fixture.hpp"
-#include "dynchan/config.hpp"
+#include "dynchan/planner/config.hpp"
 #include "dynchan/version.hpp"
 
 namespace dynchan {

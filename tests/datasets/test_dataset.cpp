@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/datasets.hpp"
+#include "dynchan/datasets/datasets.hpp"
 
 namespace dynchan {
 namespace {

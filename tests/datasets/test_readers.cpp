@@ -19,7 +19,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "dynchan/datasets.hpp"
+#include "dynchan/datasets/datasets.hpp"
 
 namespace dynchan {
 namespace {

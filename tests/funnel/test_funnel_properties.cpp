@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 #include "testkit/funnel_channels.hpp"
 #include "testkit/reference_path.hpp"
 #include "testkit/testkit.hpp"

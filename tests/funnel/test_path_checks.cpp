@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 #include "testkit/funnel_channels.hpp"
 #include "testkit/testkit.hpp"
 

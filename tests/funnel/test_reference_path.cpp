@@ -9,7 +9,7 @@
 #include <numbers>
 #include <vector>
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 #include "testkit/reference_path.hpp"
 #include "testkit/testkit.hpp"
 

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <vector>
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 #include "testkit/funnel_channels.hpp"
 #include "testkit/testkit.hpp"
 

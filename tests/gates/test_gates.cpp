@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "dynchan/gates.hpp"
+#include "dynchan/gates/gates.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan {

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dynchan/io/scene_json.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan {

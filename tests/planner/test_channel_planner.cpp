@@ -5,8 +5,8 @@
 
 #include <stdexcept>
 
-#include "dynchan/plan.hpp"
-#include "dynchan/random_scene.hpp"
+#include "dynchan/planner/plan.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan {

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/path_timing.hpp"
-#include "dynchan/plan.hpp"
-#include "dynchan/random_scene.hpp"
+#include "dynchan/planner/path_timing.hpp"
+#include "dynchan/planner/plan.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan {

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "testkit/reference_path.hpp"
 #include "testkit/testkit.hpp"
 

@@ -9,7 +9,7 @@
 
 #include "dynchan/planners/registry.hpp"
 #include "dynchan/planners/safe_channel_planner.hpp"
-#include "dynchan/random_scene.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 #include "dynchan/sim/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"

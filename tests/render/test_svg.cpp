@@ -21,7 +21,7 @@
 
 #include "dynchan/io/atomic_file.hpp"
 #include "dynchan/io/scene_json.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan::render {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/plan.hpp"
-#include "dynchan/random_scene.hpp"
+#include "dynchan/planner/plan.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 #include "dynchan/scene.hpp"
 
 namespace dynchan::testkit::hostile {

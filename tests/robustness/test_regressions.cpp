@@ -11,12 +11,12 @@
 #include <utility>
 #include <vector>
 
-#include "dynchan/config.hpp"
+#include "dynchan/planner/config.hpp"
 #include "dynchan/io/scene_json.hpp"
-#include "dynchan/plan.hpp"
-#include "dynchan/speed_profile.hpp"
-#include "dynchan/timed_astar.hpp"
-#include "dynchan/triangulation.hpp"
+#include "dynchan/planner/plan.hpp"
+#include "dynchan/search/speed_profile.hpp"
+#include "dynchan/search/timed_astar.hpp"
+#include "dynchan/triangulation/triangulation.hpp"
 #include "robustness/hostile_scenes.hpp"
 
 namespace dynchan {

@@ -16,7 +16,7 @@
 #include "dynchan/planners/dc_planner.hpp"
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/planners/registry.hpp"
-#include "dynchan/random_scene.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 #include "dynchan/sim/trial.hpp"
 #include "testkit/testkit.hpp"
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/speed_plan.hpp"
+#include "dynchan/search/speed_plan.hpp"
 #include "testkit/speed_plan_cases.hpp"
 #include "testkit/testkit.hpp"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "dynchan/speed_profile.hpp"
+#include "dynchan/search/speed_profile.hpp"
 
 namespace dynchan {
 namespace {

@@ -8,8 +8,8 @@
 #include <set>
 #include <vector>
 
-#include "dynchan/config.hpp"
-#include "dynchan/timed_astar.hpp"
+#include "dynchan/planner/config.hpp"
+#include "dynchan/search/timed_astar.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/random_scene.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 #include "dynchan/sim/oracle.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <string>
 
-#include "dynchan/gates.hpp"
+#include "dynchan/gates/gates.hpp"
 
 int main() {
   const dynchan::FeasibleSet open = dynchan::gate_feasible_set({4.0, 0.0}, {-1.0, 0.0}, 3.0);

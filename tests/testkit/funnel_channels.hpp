@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 
 namespace dynchan::testkit {
 

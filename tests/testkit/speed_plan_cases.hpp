@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/speed_plan.hpp"
+#include "dynchan/search/speed_plan.hpp"
 
 namespace dynchan::testkit {
 

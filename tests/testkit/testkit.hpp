@@ -10,7 +10,7 @@
 
 #include <stdlib.h>
 
-#include "dynchan/random_scene.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 #include "dynchan/scene.hpp"
 
 namespace dynchan::testkit {

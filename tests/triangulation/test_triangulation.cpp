@@ -6,7 +6,7 @@
 #include <set>
 #include <vector>
 
-#include "dynchan/triangulation.hpp"
+#include "dynchan/triangulation/triangulation.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan {

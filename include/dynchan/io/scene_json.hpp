@@ -18,8 +18,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "dynchan/config.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/config.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "dynchan/scene.hpp"
 
 namespace dynchan::io {

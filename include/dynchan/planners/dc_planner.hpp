@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/config.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/config.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/scene.hpp"
 

@@ -13,9 +13,9 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/config_fields.hpp"
+#include "dynchan/config/config_fields.hpp"
 #include "dynchan/planners/velocity_tracking.hpp"
-#include "dynchan/predicted_crowd.hpp"
+#include "dynchan/planner/predicted_crowd.hpp"
 #include "dynchan/sim/robot.hpp"
 
 namespace dynchan::sim {

@@ -8,10 +8,10 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/config_fields.hpp"
+#include "dynchan/config/config_fields.hpp"
 #include "dynchan/planners/planner.hpp"
-#include "dynchan/predicted_crowd.hpp"
-#include "dynchan/random_scene.hpp"
+#include "dynchan/planner/predicted_crowd.hpp"
+#include "dynchan/scenes/random_scene.hpp"
 
 namespace dynchan::sim {
 

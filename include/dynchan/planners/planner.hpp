@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "dynchan/config_fields.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/config/config_fields.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "dynchan/scene.hpp"
 #include "dynchan/sim/prediction.hpp"
 #include "dynchan/sim/robot.hpp"

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/config_fields.hpp"
+#include "dynchan/config/config_fields.hpp"
 #include "dynchan/planners/planner.hpp"
 
 namespace dynchan::sim {

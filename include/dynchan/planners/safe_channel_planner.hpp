@@ -15,14 +15,14 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/config_fields.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/config/config_fields.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "dynchan/planners/dc_planner.hpp"
 #include "dynchan/planners/evasion.hpp"
 #include "dynchan/planners/planner.hpp"
-#include "dynchan/predicted_crowd.hpp"
+#include "dynchan/planner/predicted_crowd.hpp"
 #include "dynchan/sim/pure_pursuit.hpp"
-#include "dynchan/speed_plan.hpp"
+#include "dynchan/search/speed_plan.hpp"
 
 namespace dynchan::sim {
 

@@ -6,7 +6,7 @@
 #include <optional>
 #include <span>
 
-#include "dynchan/config_fields.hpp"
+#include "dynchan/config/config_fields.hpp"
 #include "dynchan/geometry.hpp"
 #include "dynchan/sim/robot.hpp"
 

@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/config.hpp"
+#include "dynchan/planner/config.hpp"
 #include "dynchan/geometry.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "dynchan/scene.hpp"
 
 namespace dynchan::render {

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/predicted_crowd.hpp"
+#include "dynchan/planner/predicted_crowd.hpp"
 #include "dynchan/scene.hpp"
 
 namespace dynchan::sim {

@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "dynchan/geometry.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "dynchan/sim/robot.hpp"
 
 namespace dynchan::sim {

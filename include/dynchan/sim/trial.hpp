@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/datasets.hpp"
+#include "dynchan/datasets/datasets.hpp"
 #include "dynchan/sim/collision_class.hpp"
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/sim/pure_pursuit.hpp"

@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "dynchan/io/scene_json.hpp"
-#include "dynchan/plan.hpp"
+#include "dynchan/planner/plan.hpp"
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/planners/registry.hpp"
 

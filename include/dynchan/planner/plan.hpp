@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/config.hpp"
-#include "dynchan/funnel.hpp"
-#include "dynchan/gates.hpp"
+#include "dynchan/planner/config.hpp"
+#include "dynchan/funnel/funnel.hpp"
+#include "dynchan/gates/gates.hpp"
 #include "dynchan/geometry.hpp"
 #include "dynchan/scene.hpp"
 #include "dynchan/timed_path.hpp"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <span>
 
-#include "dynchan/config_fields.hpp"
+#include "dynchan/config/config_fields.hpp"
 
 namespace dynchan {
 

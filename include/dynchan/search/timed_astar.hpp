@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/gates.hpp"
+#include "dynchan/gates/gates.hpp"
 #include "dynchan/geometry.hpp"
-#include "dynchan/speed_profile.hpp"
-#include "dynchan/triangulation.hpp"
+#include "dynchan/search/speed_profile.hpp"
+#include "dynchan/triangulation/triangulation.hpp"
 
 namespace dynchan {
 

@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
-#include "dynchan/config_fields.hpp"
+#include "dynchan/config/config_fields.hpp"
 #include "dynchan/geometry.hpp"
-#include "dynchan/predicted_crowd.hpp"
+#include "dynchan/planner/predicted_crowd.hpp"
 #include "dynchan/timed_path.hpp"
 
 namespace dynchan {

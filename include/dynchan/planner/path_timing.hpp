@@ -3,9 +3,9 @@
 // without sampling it: what plan() ranks its candidate channels by.
 #pragma once
 
-#include "dynchan/funnel.hpp"
+#include "dynchan/funnel/funnel.hpp"
 #include "dynchan/geometry.hpp"
-#include "dynchan/speed_profile.hpp"
+#include "dynchan/search/speed_profile.hpp"
 
 namespace dynchan {
 
