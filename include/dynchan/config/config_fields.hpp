@@ -85,7 +85,8 @@ struct FieldInfo {
 /// Every field of `Config` described, with its default.
 template <class Config>
 std::vector<FieldInfo> field_infos() {
-  const Config defaults{};
+  // Static: GCC 12 warns that a local one "may be used uninitialized" when read through std::visit.
+  static const Config defaults{};
   std::vector<FieldInfo> out;
   for (const auto& f : Config::fields()) {
     out.push_back({f.name, f.unit, f.min, f.min_exclusive, f.max, f.integer(), f.infinity_allowed(), f.doc,
