@@ -155,18 +155,18 @@ void add_switching(double switch_s, const RobotLimits& limits, std::vector<Manoe
   }
 }
 
-/// Largest distance, over the rows, between candidate c's position and the point of `route` at the
+/// Largest distance, over the rows, between a candidate's `positions` (rows 1..) and the point of `route` at the
 /// same distance travelled (along the chords between rows); beyond the route's end, the route goes
 /// on straight along `end_direction`.
-double route_deviation(const std::vector<Vec2>& positions, std::size_t n, std::size_t c, const std::vector<Vec2>& route,
-                       const std::vector<double>& route_length, Vec2 end_direction) {
+double route_deviation(const Vec2* positions, const std::vector<Vec2>& route, const std::vector<double>& route_length,
+                       Vec2 end_direction) {
   const std::size_t rows = route.size() - 1;
   double worst = 0.0;
   double travelled = 0.0;
   Vec2 previous = route[0];
   std::size_t j = 0;  // the route segment [j, j + 1] holding `travelled`, or rows beyond the end
   for (std::size_t k = 1; k <= rows; ++k) {
-    const Vec2 p = positions[(k - 1) * n + c];
+    const Vec2 p = positions[k - 1];
     travelled += distance(p, previous);
     previous = p;
     while (j < rows && route_length[j + 1] < travelled) ++j;
@@ -196,96 +196,104 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
   trunk_.assign(candidates_.size(), kNoTrunk);
   const int switch_row = static_cast<int>(std::lround(config_.switch_s / crowd.dt_s));
   const bool switching = config_.switch_s > 0.0 && switch_row >= 1 && switch_row < rows;
-  score(robot, limits, crowd, rows, switching ? switch_row : 0);
+  score(robot, limits, crowd, rows, switching ? switch_row : 0, 0);
   const bool none_free = std::none_of(collision_row_.begin(), collision_row_.end(), [&](int r) { return r > rows; });
   if (switching && none_free) {
+    // The constant candidates keep their scores; only the switching ones are added and scored.
+    const std::size_t constant = candidates_.size();
     add_switching(switch_row * crowd.dt_s, limits, candidates_, trunk_);
-    score(robot, limits, crowd, rows, switch_row);
+    score(robot, limits, crowd, rows, switch_row, constant);
   }
   return pick(preferred, limits, rows);
 }
 
 void Evasion::score(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd, int rows,
-                    int switch_row) {
-  const double preferred_end_heading = roll_out(robot, limits, crowd.dt_s, rows, switch_row);
-  measure_deviations(robot, rows, preferred_end_heading);
-  check_crowd(crowd, rows);
+                    int switch_row, std::size_t first) {
+  roll_out(robot, limits, crowd.dt_s, rows, switch_row, first);
+  measure_deviations(robot, rows, first);
+  check_crowd(crowd, rows, first);
 }
 
-double Evasion::roll_out(const CarState& robot, const RobotLimits& limits, double dt, int rows, int switch_row) {
+void Evasion::roll_out(const CarState& robot, const RobotLimits& limits, double dt, int rows, int switch_row,
+                       std::size_t first) {
   const double cap = config_.comfort_clearance_m;
   const std::size_t n = candidates_.size();
+  const auto r = static_cast<std::size_t>(rows);
 
   // One rollout per candidate, independent of the crowd; a switching one continues its trunk's
   // state at the switch.
-  positions_.resize(static_cast<std::size_t>(rows) * n);
+  positions_.resize(r * n);
   at_switch_.resize(n);
-  double preferred_end_heading = robot.heading_rad;
-  for (std::size_t c = 0; c < n; ++c) {
+  for (std::size_t c = first; c < n; ++c) {
     Manoeuvre& m = candidates_[c];
     const std::size_t trunk = trunk_[c];
     // Braking at rest: sim::step would move the car by exactly zero, whatever the steering does.
     const bool stays_put = robot.speed_mps <= 0.0 && m.command.speed_mps == 0.0 &&
                            (trunk == kNoTrunk || m.then.speed_mps == 0.0);
     CarState s = trunk == kNoTrunk ? robot : at_switch_[trunk];
+    Vec2* out = positions_.data() + c * r;
     for (int k = 1; k <= rows; ++k) {
-      const std::size_t at = static_cast<std::size_t>(k - 1) * n;
+      const auto row = static_cast<std::size_t>(k - 1);
       if (trunk != kNoTrunk && k <= switch_row) {
-        positions_[at + c] = positions_[at + trunk];
+        out[row] = positions_[trunk * r + row];
         continue;
       }
       if (!stays_put) s = step(s, trunk == kNoTrunk ? m.command : m.then, limits, dt);
-      positions_[at + c] = s.position;
+      out[row] = s.position;
       // Standing still, the wheels still turn towards the command's steering angle.
       if (k == switch_row) at_switch_[c] = stays_put ? step(robot, m.command, limits, k * dt) : s;
     }
-    if (c == 0) preferred_end_heading = s.heading_rad;
+    if (c == 0) preferred_end_heading_ = s.heading_rad;
     m.ends_at_rest = stays_put || s.speed_mps == 0.0;
     m.min_clearance_m = cap;
     m.normalized_clearance = 1.0;
   }
-  return preferred_end_heading;
 }
 
-void Evasion::measure_deviations(const CarState& robot, int rows, double preferred_end_heading) {
+void Evasion::measure_deviations(const CarState& robot, int rows, std::size_t first) {
   const std::size_t n = candidates_.size();
+  const auto r = static_cast<std::size_t>(rows);
   // The preferred command's route (candidate 0), and how far each manoeuvre strays from it: off its
   // route, and behind or ahead of it in time.
-  route_.resize(static_cast<std::size_t>(rows) + 1);
-  route_length_.resize(route_.size());
-  route_[0] = robot.position;
-  route_length_[0] = 0.0;
-  for (int k = 1; k <= rows; ++k) {
-    route_[k] = positions_[static_cast<std::size_t>(k - 1) * n];
-    route_length_[k] = route_length_[k - 1] + distance(route_[k], route_[k - 1]);
-  }
-  const Vec2 route_end_direction{std::cos(preferred_end_heading), std::sin(preferred_end_heading)};
-  route_deviation_.assign(n, 0.0);
-  deviation_.assign(n, 0.0);
-  for (std::size_t c = 1; c < n; ++c) {
-    route_deviation_[c] = route_deviation(positions_, n, c, route_, route_length_, route_end_direction);
-    for (int k = 1; k <= rows; ++k) {
-      const std::size_t at = static_cast<std::size_t>(k - 1) * n;
-      deviation_[c] += distance(positions_[at + c], positions_[at]) / rows;
+  if (first == 0) {
+    route_.resize(r + 1);
+    route_length_.resize(route_.size());
+    route_[0] = robot.position;
+    route_length_[0] = 0.0;
+    for (std::size_t k = 1; k <= r; ++k) {
+      route_[k] = positions_[k - 1];
+      route_length_[k] = route_length_[k - 1] + distance(route_[k], route_[k - 1]);
     }
+  }
+  const Vec2 route_end_direction{std::cos(preferred_end_heading_), std::sin(preferred_end_heading_)};
+  route_deviation_.resize(n, 0.0);
+  deviation_.resize(n, 0.0);
+  for (std::size_t c = std::max<std::size_t>(first, 1); c < n; ++c) {
+    const Vec2* p = positions_.data() + c * r;
+    route_deviation_[c] = route_deviation(p, route_, route_length_, route_end_direction);
+    deviation_[c] = 0.0;
+    for (std::size_t row = 0; row < r; ++row) deviation_[c] += distance(p[row], positions_[row]) / rows;
   }
 }
 
-void Evasion::check_crowd(const PredictedCrowd& crowd, int rows) {
+void Evasion::check_crowd(const PredictedCrowd& crowd, int rows, std::size_t first) {
   const double cap = config_.comfort_clearance_m;
   const std::size_t n = candidates_.size();
-  // Each row's pedestrians near any candidate, against every candidate.
-  collision_row_.assign(n, rows + 1);
+  const auto r = static_cast<std::size_t>(rows);
+  // Each row's pedestrians near any of the candidates from `first` on, against each of them.
+  collision_row_.resize(first);
+  collision_row_.resize(n, rows + 1);
   for (int k = 1; k <= rows; ++k) {
     const double required = required_distance_m(config_, crowd.time_s(k));
     const double reach = required + cap;
     const double margin = margin_at_m(config_, crowd.time_s(k));
-    const Vec2* p = positions_.data() + static_cast<std::size_t>(k - 1) * n;
-    Vec2 lo = p[0];
-    Vec2 hi = p[0];
-    for (std::size_t c = 1; c < n; ++c) {
-      lo = {std::min(lo.x, p[c].x), std::min(lo.y, p[c].y)};
-      hi = {std::max(hi.x, p[c].x), std::max(hi.y, p[c].y)};
+    const auto row = static_cast<std::size_t>(k - 1);
+    Vec2 lo = positions_[first * r + row];
+    Vec2 hi = lo;
+    for (std::size_t c = first + 1; c < n; ++c) {
+      const Vec2 p = positions_[c * r + row];
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
     }
     lo -= Vec2{reach, reach};
     hi += Vec2{reach, reach};
@@ -294,8 +302,8 @@ void Evasion::check_crowd(const PredictedCrowd& crowd, int rows) {
         if (!is_finite(q)) fail("the prediction holds a non-finite position at row " + std::to_string(k));
         continue;
       }
-      for (std::size_t c = 0; c < n; ++c) {
-        const Vec2 offset = p[c] - q;
+      for (std::size_t c = first; c < n; ++c) {
+        const Vec2 offset = positions_[c * r + row] - q;
         const double d2 = dot(offset, offset);
         if (d2 >= reach * reach) continue;
         const double d = std::sqrt(d2);
@@ -307,7 +315,7 @@ void Evasion::check_crowd(const PredictedCrowd& crowd, int rows) {
       }
     }
   }
-  for (std::size_t c = 0; c < n; ++c) {
+  for (std::size_t c = first; c < n; ++c) {
     candidates_[c].time_to_collision_s =
         collision_row_[c] > rows ? std::numeric_limits<double>::infinity() : crowd.time_s(collision_row_[c]);
   }

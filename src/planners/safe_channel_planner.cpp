@@ -27,7 +27,7 @@ std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
        "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
       {"switch_s", &C::switch_s, "s", 0, false, 60,
        "evasion without a free constant manoeuvre: also switch to another command at this time (0: never)"},
-      {"safety_horizon_s", &C::horizon_s, "s", 0, true, 60, "look-ahead of the check against the predictions"},
+      {"safety_horizon_s", &C::horizon_s, "s", 0, true, 60, "look-ahead of the check, the speed planner and the evasion"},
       {"safety_dt_s", &C::dt_s, "s", 0, true, 1, "time step of the predictions and the check"},
       {"clearance_m", &C::clearance_m, "m", 0, false, 100, "centre distance kept from where a pedestrian is now"},
       {"clearance_growth_mps", &C::clearance_growth_mps, "m/s", 0, false, 10,

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Evasion and passive safety: when no safe continuation of the planned path exists, an evasive
-// manoeuvre for the car-like robot, chosen by its predicted time to collision and clearance over
+// manoeuvre for the car-like robot, chosen by its predicted clearance and time to collision over
 // the next seconds.
 //
 // The car model (sim::step) has no reverse and cannot turn in place, so every manoeuvre is a
 // forward arc at a constant desired speed and steering angle, or braking to rest at a steering
-// angle; reverse and sideways motion are not among them.
+// angle, or one of those switching once to another (EvasionConfig::switch_s); reverse and sideways
+// motion are not among them.
 #pragma once
 
 #include <limits>
@@ -163,18 +164,20 @@ class Evasion {
   [[nodiscard]] const EvasionConfig& config() const { return config_; }
 
  private:
-  /// Rolls out every candidate and scores it against the prediction's rows 1..rows.
-  /// A switching candidate's rows up to switch_row are its trunk's: roll_out, measure_deviations,
-  /// check_crowd.
-  void score(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd, int rows, int switch_row);
-  /// Every candidate's positions over rows 1..rows (independent of the crowd); returns the preferred
-  /// command's heading at the end.
-  double roll_out(const CarState& robot, const RobotLimits& limits, double dt, int rows, int switch_row);
-  /// How far each candidate strays from the preferred command's route, and from its positions.
-  void measure_deviations(const CarState& robot, int rows, double preferred_end_heading);
-  /// Each row's pedestrians near any candidate against every candidate: the time to collision and
-  /// the clearances.
-  void check_crowd(const PredictedCrowd& crowd, int rows);
+  /// Rolls out the candidates from `first` on and scores them against the prediction's rows
+  /// 1..rows (roll_out, measure_deviations, check_crowd); the earlier ones keep their scores. A
+  /// switching candidate's rows up to switch_row are its trunk's.
+  void score(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd, int rows, int switch_row,
+             std::size_t first);
+  /// The positions over rows 1..rows of the candidates from `first` on (independent of the crowd).
+  void roll_out(const CarState& robot, const RobotLimits& limits, double dt, int rows, int switch_row,
+                std::size_t first);
+  /// How far each candidate from `first` on strays from the preferred command's route (candidate
+  /// 0's rollout, taken when `first` is 0), and from its positions.
+  void measure_deviations(const CarState& robot, int rows, std::size_t first);
+  /// Each row's pedestrians near any candidate from `first` on against each of them: the time to
+  /// collision and the clearances.
+  void check_crowd(const PredictedCrowd& crowd, int rows, std::size_t first);
   /// The lexicographic choice among the scored candidates.
   [[nodiscard]] EvasionChoice pick(const Command& preferred, const RobotLimits& limits, int rows) const;
 
@@ -183,7 +186,8 @@ class Evasion {
   std::vector<std::size_t> trunk_;   // per candidate: the candidate it switches from, or none
   std::vector<CarState> at_switch_;  // per candidate: its state at the switch row
   std::vector<int> collision_row_;  // per candidate: first row in collision, or rows + 1
-  std::vector<Vec2> positions_;     // row-major: rows x candidates, rows 1..rows
+  std::vector<Vec2> positions_;     // candidate-major: candidates x rows, rows 1..rows
+  double preferred_end_heading_ = 0.0;  // the preferred command's heading at the horizon
   std::vector<double> deviation_;   // per candidate: mean distance from the preferred command's rollout
   std::vector<double> route_deviation_;  // per candidate: largest distance from its route
   std::vector<Vec2> route_;              // the preferred command's positions, rows 0..rows
