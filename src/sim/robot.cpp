@@ -26,7 +26,19 @@ void require_positive(double value, const char* field) {
   require(std::isfinite(value) && value > 0.0, field, "finite and > 0");
 }
 
-/// Moves along an arc of length ds and curvature kappa, exactly.
+/// std::remainder(angle, 2 pi), without the call for an angle already within [-pi, pi], which it
+/// returns unchanged (the quotient rounds to 0, also at +-pi, half of 2 pi exactly).
+double wrap_angle(double angle) {
+  return std::abs(angle) <= std::numbers::pi ? angle : std::remainder(angle, 2.0 * std::numbers::pi);
+}
+
+/// Whether an arc of length ds == 0 leaves `position` and `heading` (in [-pi, pi]) exactly as they
+/// are: advance_arc adds signed zeros to them, which changes no value but a zero's sign.
+bool standing_still(double ds, Vec2 position, double heading) {
+  return ds == 0.0 && position.x != 0.0 && position.y != 0.0 && heading != 0.0;
+}
+
+/// Moves along an arc of length ds and curvature kappa, exactly; `heading` in [-pi, pi].
 void advance_arc(Vec2& position, double& heading, double ds, double kappa) {
   const double dtheta = kappa * ds;
   const double half = 0.5 * dtheta;
@@ -34,7 +46,7 @@ void advance_arc(Vec2& position, double& heading, double ds, double kappa) {
   const double sinc = std::abs(half) < 1e-4 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
   const double chord = ds * sinc;
   position += Vec2{std::cos(heading + half), std::sin(heading + half)} * chord;
-  heading = std::remainder(heading + dtheta, 2.0 * std::numbers::pi);
+  heading = wrap_angle(heading + dtheta);
 }
 
 /// A quantity ramping at `rate` from `from` until it reaches `to`, then holding.
@@ -105,7 +117,7 @@ CarState step(const CarState& state, const Command& command, const RobotLimits& 
   const Ramp steer(d0, d_target, limits.max_steering_rate_radps, limits.max_steering_rate_radps);
 
   Vec2 position = state.position;
-  double heading = std::remainder(state.heading_rad, 2.0 * std::numbers::pi);
+  double heading = wrap_angle(state.heading_rad);
   const double inv_wheelbase = 1.0 / limits.wheelbase_m;
 
   // Phase 1: the steering angle changes; midpoint curvature on short sub-steps, exact distance.
@@ -113,10 +125,14 @@ CarState step(const CarState& state, const Command& command, const RobotLimits& 
   if (t1 > 0.0) {
     const int n = std::clamp(static_cast<int>(std::ceil(t1 / max_substep_s)), 1, max_substeps);
     const double h = t1 / n;
+    double travelled = speed.integral(0.0);  // speed.integral(ta)
     for (int i = 0; i < n; ++i) {
       const double ta = i * h;
       const double tb = (i + 1 == n) ? t1 : (i + 1) * h;
-      const double ds = speed.integral(tb) - speed.integral(ta);
+      const double travelled_b = speed.integral(tb);
+      const double ds = travelled_b - travelled;
+      travelled = travelled_b;
+      if (standing_still(ds, position, heading)) continue;
       const double kappa = std::tan(steer.value(0.5 * (ta + tb))) * inv_wheelbase;
       advance_arc(position, heading, ds, kappa);
     }
@@ -124,7 +140,7 @@ CarState step(const CarState& state, const Command& command, const RobotLimits& 
   // Phase 2: constant steering angle; one exact arc.
   if (dt_s > t1) {
     const double ds = speed.integral(dt_s) - speed.integral(t1);
-    advance_arc(position, heading, ds, std::tan(d_target) * inv_wheelbase);
+    if (!standing_still(ds, position, heading)) advance_arc(position, heading, ds, std::tan(d_target) * inv_wheelbase);
   }
 
   CarState next;

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "dynchan/sim/robot.hpp"
 #include "testkit/testkit.hpp"
@@ -176,6 +177,45 @@ TEST(RobotStep, NanCommandsAndBadInputsAreRejected) {
   bad_limits.max_brake_mps2 = 0.0;
   EXPECT_THROW((void)step(s, {0.0, 0.0}, bad_limits, 0.1), std::invalid_argument);
   EXPECT_EQ(step(s, {1.0, 0.3}, limits, 0.0).position, s.position);
+}
+
+TEST(RobotStep, TheHeadingIsWrappedExactlyAsStdRemainderWrapsIt) {
+  // A step of zero length returns the state's heading wrapped: bit for bit std::remainder's, also
+  // at +-pi, at signed zeros and far outside [-pi, pi].
+  std::mt19937_64 rng(test_seed());
+  const auto u = [&](double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53); };
+  const double pi = std::numbers::pi;
+  std::vector<double> headings{0.0, -0.0, pi, -pi, std::nextafter(pi, 4.0), std::nextafter(-pi, -4.0), 2 * pi, 3 * pi,
+                               -3 * pi, 1e300, -1e-300};
+  for (int i = 0; i < test_count(20000); ++i) headings.push_back(i % 2 == 0 ? u(-4.0, 4.0) : u(-1e4, 1e4));
+  const RobotLimits limits;
+  for (const double h : headings) {
+    CarState s;
+    s.heading_rad = h;
+    const double wrapped = step(s, {1.0, 0.3}, limits, 0.0).heading_rad;
+    const double want = std::remainder(h, 2.0 * pi);
+    EXPECT_EQ(std::signbit(wrapped), std::signbit(want)) << std::hexfloat << h;
+    EXPECT_EQ(wrapped, want) << std::hexfloat << h;
+  }
+}
+
+TEST(RobotStep, ACarAtRestTurningItsWheelsKeepsItsPoseBitForBit) {
+  // Braking at rest while the steering angle ramps: no motion at all.
+  const RobotLimits limits;
+  for (const Vec2 position : {Vec2{3.5, -2.25}, Vec2{0.0, 1.0}, Vec2{-0.0, -0.0}}) {
+    for (const double heading : {0.7, 0.0, -0.0, -std::numbers::pi}) {
+      CarState s;
+      s.position = position;
+      s.heading_rad = heading;
+      s.steering_rad = -0.5;
+      const CarState next = step(s, {0.0, 0.6}, limits, 0.3);
+      SCOPED_TRACE(describe(s) + " -> " + describe(next));
+      EXPECT_EQ(next.speed_mps, 0.0);
+      EXPECT_NEAR(next.steering_rad, -0.5 + limits.max_steering_rate_radps * 0.3, 1e-12);
+      EXPECT_EQ(next.position, position);
+      EXPECT_EQ(next.heading_rad, heading);
+    }
+  }
 }
 
 TEST(RobotStep, RandomCommandsKeepTheStateFiniteAndWithinEveryLimit) {
