@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The evasive manoeuvre (sim::Evasion::choose) with its default config (3 s horizon on a 0.1 s
+// The evasive manoeuvre (planners::Evasion::choose) with its default config (3 s horizon on a 0.1 s
 // prediction grid) among the benchmark crowds of 10, 50 and 200 pedestrians, the robot at the
 // crowd's centre; with nobody around, which is the crowd-independent part (the rollouts); without
 // the switching manoeuvres; with dc's 4 s horizon; with fewer and more sampled levels; and on
@@ -53,16 +53,16 @@ std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits, double grid_
 
 /// Calls `evasion` on the inputs of n pedestrians, cycling through the sixteen crowds, one Evasion
 /// reused from call to call as a planner holds it.
-void run(benchmark::State& state, sim::Evasion& evasion, int n, double grid_step_s = kGridStepS) {
+void run(benchmark::State& state, planners::Evasion& evasion, int n, double grid_step_s = kGridStepS) {
   const sim::RobotLimits limits;
   const auto inputs = inputs_of(n, limits, grid_step_s, evasion.config().horizon_s);
   std::size_t i = 0;
   int free = 0;
   for (auto _ : state) {
     const Input& in = inputs[i % inputs.size()];
-    const sim::EvasionChoice c = evasion.choose(in.robot, limits, in.crowd, in.preferred);
+    const planners::EvasionChoice c = evasion.choose(in.robot, limits, in.crowd, in.preferred);
     benchmark::DoNotOptimize(c);
-    free += c.status == sim::EvasionStatus::free ? 1 : 0;
+    free += c.status == planners::EvasionStatus::free ? 1 : 0;
     ++i;
   }
   state.counters["candidates"] = static_cast<double>(evasion.candidates().size());
@@ -72,38 +72,38 @@ void run(benchmark::State& state, sim::Evasion& evasion, int n, double grid_step
 
 // The default config among range(0) pedestrians.
 void BM_Evasion(benchmark::State& state) {
-  sim::Evasion evasion;
+  planners::Evasion evasion;
   run(state, evasion, static_cast<int>(state.range(0)));
 }
 
 // Among 50 pedestrians with range(0) steering and range(1) speed levels: what the sampling costs.
 void BM_EvasionLevels(benchmark::State& state) {
-  sim::EvasionConfig config;
+  planners::EvasionConfig config;
   config.steering_levels = static_cast<int>(state.range(0));
   config.speed_levels = static_cast<int>(state.range(1));
-  sim::Evasion evasion(config);
+  planners::Evasion evasion(config);
   run(state, evasion, 50);
 }
 
 // Among 50 pedestrians on a prediction grid of range(0) ms: the rows checked, and simulated.
 void BM_EvasionGrid(benchmark::State& state) {
-  sim::Evasion evasion;
+  planners::Evasion evasion;
   run(state, evasion, 50, static_cast<double>(state.range(0)) * 1e-3);
 }
 
 // Among range(0) pedestrians with constant commands only (no switching manoeuvres).
 void BM_EvasionConstant(benchmark::State& state) {
-  sim::EvasionConfig config;
+  planners::EvasionConfig config;
   config.switch_s = 0.0;
-  sim::Evasion evasion(config);
+  planners::Evasion evasion(config);
   run(state, evasion, static_cast<int>(state.range(0)));
 }
 
 // As dc calls it, looking as far ahead as its speed planner (safety_horizon_s, 4 s).
 void BM_EvasionAsDc(benchmark::State& state) {
-  sim::EvasionConfig config;
+  planners::EvasionConfig config;
   config.horizon_s = 4.0;
-  sim::Evasion evasion(config);
+  planners::Evasion evasion(config);
   run(state, evasion, static_cast<int>(state.range(0)));
 }
 

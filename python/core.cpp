@@ -379,10 +379,10 @@ plan() for a robot that replans at a high rate: ChannelPlanner(**params) keeps i
   m.def("planner_params", [](const std::optional<std::string>& planner) {
     std::vector<FieldInfo> fields = field_infos<PlannerConfig>();
     if (planner) {
-      const sim::PlannerEntry* entry = sim::find_planner(*planner);
+      const planners::PlannerEntry* entry = planners::find_planner(*planner);
       if (entry == nullptr) {
         std::string known;
-        for (std::string_view n : sim::planner_names()) known += (known.empty() ? "" : ", ") + std::string(n);
+        for (std::string_view n : planners::planner_names()) known += (known.empty() ? "" : ", ") + std::string(n);
         throw py::value_error("unknown planner '" + *planner + "' (known: " + known + ")");
       }
       fields = entry->fields();

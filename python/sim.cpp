@@ -106,8 +106,8 @@ std::shared_ptr<TrialSetup> make_setup(py::handle data, py::handle data_dir, con
   return setup;
 }
 
-std::vector<sim::NamedParam> named_params(py::handle params) {
-  std::vector<sim::NamedParam> out;
+std::vector<NamedParam> named_params(py::handle params) {
+  std::vector<NamedParam> out;
   if (params.is_none()) return out;
   for (const auto& [key, value] : params.cast<py::dict>()) {
     const std::string name = key.cast<std::string>();
@@ -120,9 +120,9 @@ std::vector<sim::NamedParam> named_params(py::handle params) {
 
 py::dict run_trials_py(const std::shared_ptr<TrialSetup>& setup, const std::string& planner, py::handle params, int jobs) {
   if (jobs < 1 || jobs > 256) throw py::value_error("jobs must be between 1 and 256");
-  const std::vector<sim::NamedParam> overrides = named_params(params);
+  const std::vector<NamedParam> overrides = named_params(params);
   // As `dynchan sim` runs them: any built-in planner or the oracle, the name and parameters checked first.
-  const std::vector<sim::NamedParam> used = sim::named_planner_params(planner, overrides);
+  const std::vector<NamedParam> used = sim::named_planner_params(planner, overrides);
   std::vector<sim::TrialResult> results;
   {
     py::gil_scoped_release release;
@@ -136,9 +136,9 @@ py::dict run_trials_py(const std::shared_ptr<TrialSetup>& setup, const std::stri
 
 // --- actions and decisions ---
 
-py::dict decision_dict(const sim::Decision& d) {
+py::dict decision_dict(const planners::Decision& d) {
   py::dict out;
-  if (d.kind == sim::Decision::Kind::path) {
+  if (d.kind == planners::Decision::Kind::path) {
     out["points"] = points_array(d.path.points);
     out["times_s"] = py::array_t<double>(py::cast(d.path.times_s));
   } else {
@@ -153,8 +153,8 @@ const char* const kActionForms =
     "an action is a command [speed_mps, steering_rad], a dict {'command': [speed_mps, steering_rad]} or a path "
     "{'points': K x 2, 'times_s': K} (optional 'ok' and 'status' in a dict)";
 
-sim::Decision decision_from(py::handle action) {
-  sim::Decision d;
+planners::Decision decision_from(py::handle action) {
+  planners::Decision d;
   if (!py::isinstance<py::dict>(action)) {
     const Vec2 c = vec2_from(action, "a command [speed_mps, steering_rad]");
     d.command = {c.x, c.y};
@@ -170,7 +170,7 @@ sim::Decision decision_from(py::handle action) {
       const Vec2 c = vec2_from(a["command"], "command");
       d.command = {c.x, c.y};
     } else {
-      d.kind = sim::Decision::Kind::path;
+      d.kind = planners::Decision::Kind::path;
       d.path.points = points_from(a["points"], "points");
       if (!a.contains("times_s")) throw py::value_error("a path needs times_s (one time per point, s from now)");
       d.path.times_s = a["times_s"].cast<std::vector<double>>();
@@ -185,19 +185,19 @@ sim::Decision decision_from(py::handle action) {
     }
     if (a.contains("status")) {
       const std::string word = py::str(a["status"]).cast<std::string>();
-      const std::optional<sim::DecisionStatus> status = sim::decision_status_from(word);
-      if (!status) throw py::value_error("unknown status '" + word + "' (known: " + sim::decision_status_words() + ")");
+      const std::optional<planners::DecisionStatus> status = planners::decision_status_from(word);
+      if (!status) throw py::value_error("unknown status '" + word + "' (known: " + planners::decision_status_words() + ")");
       d.status = *status;
     }
     if (a.contains("ok")) {
       const bool ok = a["ok"].cast<bool>();
-      if (!a.contains("status")) d.status = ok ? sim::DecisionStatus::ok : sim::DecisionStatus::no_solution;
+      if (!a.contains("status")) d.status = ok ? planners::DecisionStatus::ok : planners::DecisionStatus::no_solution;
       if (d.ok() != ok)
         throw py::value_error("ok = " + std::string(ok ? "True" : "False") + " contradicts status '" +
                               std::string(to_string(d.status)) + "'");
     }
   }
-  if (d.kind == sim::Decision::Kind::command && !(std::isfinite(d.command.speed_mps) && std::isfinite(d.command.steering_rad)))
+  if (d.kind == planners::Decision::Kind::command && !(std::isfinite(d.command.speed_mps) && std::isfinite(d.command.steering_rad)))
     throw py::value_error("the command is not finite");
   return d;
 }
@@ -207,7 +207,7 @@ sim::Decision decision_from(py::handle action) {
 /// A built-in planner (make_planner) that decides on a session's current observation.
 struct Expert {
   std::string name;
-  std::unique_ptr<sim::Planner> planner;
+  std::unique_ptr<planners::Planner> planner;
 };
 
 /// One trial at a time, run by sim::run_trial itself on a worker thread whose planner hands each
@@ -236,7 +236,7 @@ class TrialSession {
   }
 
   /// Applies the action and waits for the next observation, or the trial's end.
-  void step(sim::Decision action) {
+  void step(planners::Decision action) {
     py::gil_scoped_release release;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -274,14 +274,14 @@ class TrialSession {
   }
 
   /// What `expert` decides on the current observation.
-  [[nodiscard]] sim::Decision decide(Expert& expert) {
+  [[nodiscard]] planners::Decision decide(Expert& expert) {
     if (phase_ != Phase::deciding) throw std::logic_error("the expert needs a running episode: call reset() first");
     py::gil_scoped_release release;
     return expert.planner->decide(current_);
   }
 
   /// The command pure pursuit gives for `path` from the current state (as the trial would drive it).
-  [[nodiscard]] sim::Command pursue(const sim::Decision& path) const {
+  [[nodiscard]] sim::Command pursue(const planners::Decision& path) const {
     if (phase_ != Phase::deciding) throw std::logic_error("needs a running episode: call reset() first");
     return sim::pure_pursuit(current_.robot, path.path, setup_->config.robot, setup_->config.pursuit).command;
   }
@@ -302,13 +302,13 @@ class TrialSession {
   enum class Phase { idle, thinking, deciding, done };
 
   /// The planner of the worker's trial: each decide() is a hand-over to Python.
-  class Driver final : public sim::Planner {
+  class Driver final : public planners::Planner {
    public:
     explicit Driver(TrialSession& s) : s_(s) {}
     [[nodiscard]] std::string_view name() const override { return "python"; }
-    [[nodiscard]] std::vector<sim::NamedParam> params() const override { return {}; }
+    [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
     void reset(std::uint64_t) override {}
-    sim::Decision decide(const sim::Observation& o) override { return s_.hand_over(o); }
+    planners::Decision decide(const planners::Observation& o) override { return s_.hand_over(o); }
 
    private:
     TrialSession& s_;
@@ -332,7 +332,7 @@ class TrialSession {
     changed_.notify_all();
   }
 
-  sim::Decision hand_over(const sim::Observation& o) {
+  planners::Decision hand_over(const planners::Observation& o) {
     std::unique_lock<std::mutex> lock(mutex_);
     sensed_.assign(o.pedestrians.begin(), o.pedestrians.end());
     current_ = o;  // its predictor lives in run_trial, which waits here while Python looks at it
@@ -367,9 +367,9 @@ class TrialSession {
   std::condition_variable changed_;
   Phase phase_ = Phase::idle;
   bool abandon_ = false;
-  sim::Observation current_;
+  planners::Observation current_;
   std::vector<Pedestrian> sensed_;
-  sim::Decision action_;
+  planners::Decision action_;
   sim::TrialResult result_;
   std::exception_ptr failure_;
 };
@@ -443,7 +443,7 @@ void bind_sim(py::module_& m) {
 
   py::class_<Expert>(m, "Expert", "A built-in planner deciding on an environment's current observation.")
       .def(py::init([](const std::string& name, py::handle params) {
-             return Expert{name, sim::make_planner(name, named_params(params))};
+             return Expert{name, planners::make_planner(name, named_params(params))};
            }),
            py::arg("name"), py::arg("params") = py::none())
       .def_property_readonly("name", [](const Expert& e) { return e.name; })
@@ -513,7 +513,7 @@ void bind_sim(py::module_& m) {
   m.def("csv_without_timing", &bench::csv_without_timing, py::arg("csv"), "A trials CSV without its timing columns.");
   m.def("planner_names", [] {
     std::vector<std::string> out;
-    for (std::string_view n : sim::planner_names()) out.emplace_back(n);
+    for (std::string_view n : planners::planner_names()) out.emplace_back(n);
     return out;
   }, "Every built-in planner's name (make_planner).");
 }

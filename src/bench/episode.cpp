@@ -20,14 +20,14 @@ double r2(double v) { return std::isfinite(v) ? std::round(v * 100.0) / 100.0 : 
 double r3(double v) { return std::isfinite(v) ? std::round(v * 1000.0) / 1000.0 : 0.0; }
 
 // The Dynamic Channel planner inside `planner`, if it is one.
-const sim::DynamicChannelPlanner* channel_planner(const sim::Planner* planner) {
-  if (const auto* dc = dynamic_cast<const sim::DynamicChannelPlanner*>(planner)) return dc;
-  if (const auto* st = dynamic_cast<const sim::StaticChannelPlanner*>(planner)) return &st->inner();
-  if (const auto* safe = dynamic_cast<const sim::SafeChannelPlanner*>(planner)) return &safe->route();
+const planners::DynamicChannelPlanner* channel_planner(const planners::Planner* planner) {
+  if (const auto* dc = dynamic_cast<const planners::DynamicChannelPlanner*>(planner)) return dc;
+  if (const auto* st = dynamic_cast<const planners::StaticChannelPlanner*>(planner)) return &st->inner();
+  if (const auto* safe = dynamic_cast<const planners::SafeChannelPlanner*>(planner)) return &safe->route();
   return nullptr;
 }
 
-void record_channel(const sim::DynamicChannelPlanner& dc, EpisodeFrame& f) {
+void record_channel(const planners::DynamicChannelPlanner& dc, EpisodeFrame& f) {
   const PlanResult& r = dc.last_result();
   const auto& verts = r.vertices;
   const auto pos = [&](int i, Vec2& out) {
@@ -72,7 +72,7 @@ void record_channel(const sim::DynamicChannelPlanner& dc, EpisodeFrame& f) {
 
 }  // namespace
 
-Episode record_episode(const sim::CrowdSource& crowd, sim::Planner& planner, const sim::TrialSpec& spec,
+Episode record_episode(const sim::CrowdSource& crowd, planners::Planner& planner, const sim::TrialSpec& spec,
                        const sim::SimConfig& config) {
   Episode e;
   e.crowd = crowd.name();
@@ -89,9 +89,9 @@ Episode record_episode(const sim::CrowdSource& crowd, sim::Planner& planner, con
     for (const Pedestrian& p : f.pedestrians) f.sensed.push_back(sensed.contains(p.id.value));
     f.status = to_string(step.decision->status);
     f.ok = step.decision->ok();
-    if (const sim::DynamicChannelPlanner* dc = channel_planner(step.planner)) {
+    if (const planners::DynamicChannelPlanner* dc = channel_planner(step.planner)) {
       record_channel(*dc, f);
-    } else if (step.decision->kind == sim::Decision::Kind::path) {
+    } else if (step.decision->kind == planners::Decision::Kind::path) {
       f.path = step.decision->path.points;
     }
     e.frames.push_back(std::move(f));

@@ -53,7 +53,7 @@ void check(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("bench parameter " + what);
 }
 
-void check_planners(const std::vector<std::string>& names, std::span<const sim::NamedParam> params, const std::string& where) {
+void check_planners(const std::vector<std::string>& names, std::span<const NamedParam> params, const std::string& where) {
   check(!names.empty(), where + " needs at least one planner");
   std::set<std::string> seen;
   for (const std::string& n : names) {

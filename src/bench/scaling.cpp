@@ -23,15 +23,15 @@ using nlohmann::json;
 std::vector<std::string> scaling_planners(const ScalingConfig& c) {
   if (!c.planners.empty()) return c.planners;
   std::vector<std::string> out;
-  for (std::string_view n : sim::planner_names()) out.emplace_back(n);
+  for (std::string_view n : planners::planner_names()) out.emplace_back(n);
   return out;
 }
 
 std::string size_group(int n) { return "n_" + std::to_string(n); }
 
 // What the planner sees of a random scene: the robot at rest with the config's limits.
-sim::Observation observation_of(const Scene& scene, const sim::RobotLimits& limits) {
-  sim::Observation obs;
+planners::Observation observation_of(const Scene& scene, const sim::RobotLimits& limits) {
+  planners::Observation obs;
   obs.robot.position = scene.robot.position;
   obs.robot.heading_rad = scene.robot.heading_rad;
   obs.robot.speed_mps = scene.robot.speed_mps;
@@ -101,12 +101,12 @@ class Scaling final : public Experiment {
       spec.pedestrians = n;
       spec.density_per_m2 = c.density_per_m2;
       const Scene scene = random_crowd(spec, c.seed + static_cast<std::uint64_t>(k));
-      const sim::Observation obs = observation_of(scene, b.sim.robot);
-      const auto planner = sim::make_planner(cell.planner, b.params);
+      const planners::Observation obs = observation_of(scene, b.sim.robot);
+      const auto planner = planners::make_planner(cell.planner, b.params);
       planner->reset(c.seed + static_cast<std::uint64_t>(k));
       for (int r = 0; r < c.repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
-        const sim::Decision d = planner->decide(obs);
+        const planners::Decision d = planner->decide(obs);
         const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
         times.push_back(us);
         ok += d.ok() ? 1 : 0;

@@ -28,7 +28,7 @@ void check(bool ok, const std::string& what);
 
 /// At least one planner, each known (with every override of `params`) and listed once; `where`
 /// names the experiment in the message.
-void check_planners(const std::vector<std::string>& names, std::span<const sim::NamedParam> params, const std::string& where);
+void check_planners(const std::vector<std::string>& names, std::span<const NamedParam> params, const std::string& where);
 
 /// A planner's parameters with the config's overrides, as JSON.
 nlohmann::json planner_params_json(const BenchConfig& config, const std::string& planner);

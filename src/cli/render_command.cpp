@@ -45,8 +45,8 @@ int render_trial_moment(const RenderOptions& o) {
   }
   sim::SimConfig config;
   if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
-  const PlannerConfig pc = sim::dc_config("dc", parse_params(o.source.params));
-  sim::DynamicChannelPlanner planner(pc);
+  const PlannerConfig pc = planners::dc_config("dc", parse_params(o.source.params));
+  planners::DynamicChannelPlanner planner(pc);
   sim::TrialSpec spec = specs[static_cast<std::size_t>(o.trial)];
   const double full_limit_s = spec.time_limit_s;
   spec.time_limit_s = std::min(spec.time_limit_s, o.time_s + 1e-9);

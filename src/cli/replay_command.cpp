@@ -37,7 +37,7 @@ int run_replay(const ReplayOptions& o, const CLI::App& sub) {
   if (!o.json_out.empty()) check_output_path(o.json_out, "--json");
   sim::SimConfig config;
   if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
-  const auto planner = sim::make_planner(o.planner, parse_params(o.source.params));
+  const auto planner = planners::make_planner(o.planner, parse_params(o.source.params));
 
   std::shared_ptr<const sim::CrowdSource> crowd;
   sim::TrialSpec spec;

@@ -42,8 +42,8 @@ DatasetFormat parse_format(const std::string& name) {
   throw UsageError("--format must be auto, biwi, ucy or txt, got '" + name + "'");
 }
 
-std::vector<sim::NamedParam> parse_params(const std::vector<std::string>& items) {
-  std::vector<sim::NamedParam> out;
+std::vector<NamedParam> parse_params(const std::vector<std::string>& items) {
+  std::vector<NamedParam> out;
   for (const std::string& item : items) {
     const auto eq = item.find('=');
     if (eq == std::string::npos || eq == 0) throw UsageError("--param expects NAME=VALUE, got '" + item + "'");
@@ -259,13 +259,13 @@ void print_outcome(const std::string& name, const std::string& planner, const st
 
 int run_sim(const SimOptions& o, const CLI::App& sub) {
   check_sim_options(o, sub);
-  const std::vector<sim::NamedParam> params = parse_params(o.source.params);
+  const std::vector<NamedParam> params = parse_params(o.source.params);
   sim::SimConfig config;
   config.control_hz = o.control_hz;
   if (o.sensor_range_m > 0.0) config.sensor_range_m = o.sensor_range_m;
   config.prediction = parse_prediction_option(o.prediction);
   sim::validate(config);
-  const std::vector<sim::NamedParam> planner_params = sim::named_planner_params(o.planner, params);  // validates them
+  const std::vector<NamedParam> planner_params = sim::named_planner_params(o.planner, params);  // validates them
   const SimTrials trials = sim_trials(o);
   const std::vector<sim::TrialSpec>& specs = trials.specs;
   const sim::CrowdFactory& crowds = trials.crowds;

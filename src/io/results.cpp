@@ -104,7 +104,7 @@ std::string trace_cycle_line(const sim::TrialSpec& spec, const sim::StepRecord& 
   j["command"] = {{"speed_mps", step.command->speed_mps}, {"steering_rad", step.command->steering_rad}};
   j["status"] = std::string(to_string(step.decision->status));
   j["ok"] = step.decision->ok();
-  if (step.decision->kind == sim::Decision::Kind::path) {
+  if (step.decision->kind == planners::Decision::Kind::path) {
     nlohmann::json points = nlohmann::json::array();
     for (const Vec2 p : step.decision->path.points) points.push_back({p.x, p.y});
     j["path"] = {{"points", points}, {"times_s", step.decision->path.times_s}};
@@ -168,12 +168,12 @@ nlohmann::json sim_config_json(const sim::SimConfig& c) {
   return j;
 }
 
-nlohmann::json summary_json(const std::string& dataset, const sim::Planner& planner, const sim::SimConfig& config,
+nlohmann::json summary_json(const std::string& dataset, const planners::Planner& planner, const sim::SimConfig& config,
                             const std::vector<sim::TrialResult>& results, std::uint64_t seed) {
   return summary_json(dataset, planner.name(), planner.params(), config, results, seed);
 }
 
-nlohmann::json summary_json(const std::string& dataset, std::string_view planner, const std::vector<sim::NamedParam>& planner_params,
+nlohmann::json summary_json(const std::string& dataset, std::string_view planner, const std::vector<NamedParam>& planner_params,
                             const sim::SimConfig& config, const std::vector<sim::TrialResult>& results, std::uint64_t seed) {
   const sim::Summary s = sim::summarize(results);
   nlohmann::json j;

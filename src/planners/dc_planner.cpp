@@ -5,7 +5,7 @@
 
 #include "dynchan/planners/dc_planner.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 DynamicChannelPlanner::DynamicChannelPlanner(PlannerConfig config) : config_(config) { validate(config_); }
 
@@ -58,4 +58,4 @@ Decision DynamicChannelPlanner::decide(const Observation& obs) {
 
 // make_planner() and planner_names() live in registry.cpp.
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

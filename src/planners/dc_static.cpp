@@ -2,7 +2,7 @@
 // dc-static: the Dynamic Channel planner with pedestrian motion ignored (the ablation).
 #include "dynchan/planners/dc_static.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 StaticChannelPlanner::StaticChannelPlanner(PlannerConfig config) : inner_(config) {}
 
@@ -14,4 +14,4 @@ Decision StaticChannelPlanner::decide(const Observation& observation) {
   return inner_.decide(frozen);
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

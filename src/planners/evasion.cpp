@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 std::span<const ConfigField<EvasionConfig>> EvasionConfig::fields() {
   static const std::array<ConfigField<EvasionConfig>, 10> f{{
@@ -63,7 +63,7 @@ constexpr double kRowRounding = 1e-9;
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("Evasion: " + what); }
 
-void check_state(const CarState& robot, const RobotLimits& limits) {
+void check_state(const sim::CarState& robot, const sim::RobotLimits& limits) {
   validate(limits);
   if (!is_finite(robot.position) || !std::isfinite(robot.heading_rad) || !std::isfinite(robot.speed_mps) ||
       !std::isfinite(robot.steering_rad)) {
@@ -103,20 +103,20 @@ int horizon_rows(const PredictedCrowd& crowd, const EvasionConfig& config) {
   return rows;
 }
 
-Command clamped_preferred(const Command& preferred, const RobotLimits& limits) {
+sim::Command clamped_preferred(const sim::Command& preferred, const sim::RobotLimits& limits) {
   if (std::isnan(preferred.speed_mps) || std::isnan(preferred.steering_rad)) fail("the preferred command is NaN");
   return {std::clamp(preferred.speed_mps, 0.0, limits.max_speed_mps),
           std::clamp(preferred.steering_rad, -limits.max_steering_rad, limits.max_steering_rad)};
 }
 
 /// Distance of `u` from the preferred command, each axis over its full range (the last tie-break).
-double command_distance(const Command& u, const Command& preferred, const RobotLimits& limits) {
+double command_distance(const sim::Command& u, const sim::Command& preferred, const sim::RobotLimits& limits) {
   return std::abs(u.speed_mps - preferred.speed_mps) / limits.max_speed_mps +
          std::abs(u.steering_rad - preferred.steering_rad) / (2.0 * limits.max_steering_rad);
 }
 
 /// The preferred command, then each steering level braking and at each speed level.
-void sample_commands(const Command& preferred, const RobotLimits& limits, const EvasionConfig& config,
+void sample_commands(const sim::Command& preferred, const sim::RobotLimits& limits, const EvasionConfig& config,
                      std::vector<Manoeuvre>& out) {
   out.clear();
   out.push_back({preferred, preferred});
@@ -126,7 +126,7 @@ void sample_commands(const Command& preferred, const RobotLimits& limits, const 
     // Written so that the middle level of an odd count is exactly 0 and the ends exactly +-max.
     const double delta = ns == 1 ? 0.0 : limits.max_steering_rad * (2 * i - (ns - 1)) / (ns - 1);
     for (int j = 0; j <= nv; ++j) {
-      const Command u{limits.max_speed_mps * j / nv, delta};
+      const sim::Command u{limits.max_speed_mps * j / nv, delta};
       if (u.speed_mps == preferred.speed_mps && u.steering_rad == preferred.steering_rad) continue;
       out.push_back({u, u});
     }
@@ -136,7 +136,7 @@ void sample_commands(const Command& preferred, const RobotLimits& limits, const 
 /// Appends, for every candidate held so far (its trunk), a switch at `switch_s` to each of the
 /// commands `then_commands` gives that differs from the trunk's: braking or full speed, at full
 /// lock either way or straight (turn back, straighten, stop). `trunk` gets each one's trunk index.
-void add_switching(double switch_s, const RobotLimits& limits, std::vector<Manoeuvre>& out,
+void add_switching(double switch_s, const sim::RobotLimits& limits, std::vector<Manoeuvre>& out,
                    std::vector<std::size_t>& trunk) {
   const std::size_t held = out.size();
   trunk.assign(held, kNoTrunk);
@@ -187,10 +187,10 @@ double route_deviation(const Vec2* positions, const std::vector<Vec2>& route, co
 
 Evasion::Evasion(EvasionConfig config) : config_(config) { validate(config_); }
 
-EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd,
-                              const Command& preferred_in) {
+EvasionChoice Evasion::choose(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd,
+                              const sim::Command& preferred_in) {
   check_state(robot, limits);
-  const Command preferred = clamped_preferred(preferred_in, limits);
+  const sim::Command preferred = clamped_preferred(preferred_in, limits);
   const int rows = horizon_rows(crowd, config_);
   sample_commands(preferred, limits, config_, candidates_);
   trunk_.assign(candidates_.size(), kNoTrunk);
@@ -207,14 +207,14 @@ EvasionChoice Evasion::choose(const CarState& robot, const RobotLimits& limits, 
   return pick(preferred, limits, rows);
 }
 
-void Evasion::score(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd, int rows,
+void Evasion::score(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd, int rows,
                     int switch_row, std::size_t first) {
   roll_out(robot, limits, crowd.dt_s, rows, switch_row, first);
   measure_deviations(robot, rows, first);
   check_crowd(crowd, rows, first);
 }
 
-void Evasion::roll_out(const CarState& robot, const RobotLimits& limits, double dt, int rows, int switch_row,
+void Evasion::roll_out(const sim::CarState& robot, const sim::RobotLimits& limits, double dt, int rows, int switch_row,
                        std::size_t first) {
   const double cap = config_.comfort_clearance_m;
   const std::size_t n = candidates_.size();
@@ -230,7 +230,7 @@ void Evasion::roll_out(const CarState& robot, const RobotLimits& limits, double 
     // Braking at rest: sim::step would move the car by exactly zero, whatever the steering does.
     const bool stays_put = robot.speed_mps <= 0.0 && m.command.speed_mps == 0.0 &&
                            (trunk == kNoTrunk || m.then.speed_mps == 0.0);
-    CarState s = trunk == kNoTrunk ? robot : at_switch_[trunk];
+    sim::CarState s = trunk == kNoTrunk ? robot : at_switch_[trunk];
     Vec2* out = positions_.data() + c * r;
     for (int k = 1; k <= rows; ++k) {
       const auto row = static_cast<std::size_t>(k - 1);
@@ -250,7 +250,7 @@ void Evasion::roll_out(const CarState& robot, const RobotLimits& limits, double 
   }
 }
 
-void Evasion::measure_deviations(const CarState& robot, int rows, std::size_t first) {
+void Evasion::measure_deviations(const sim::CarState& robot, int rows, std::size_t first) {
   const std::size_t n = candidates_.size();
   const auto r = static_cast<std::size_t>(rows);
   // The preferred command's route (candidate 0), and how far each manoeuvre strays from it: off its
@@ -321,7 +321,7 @@ void Evasion::check_crowd(const PredictedCrowd& crowd, int rows, std::size_t fir
   }
 }
 
-EvasionChoice Evasion::pick(const Command& preferred, const RobotLimits& limits, int rows) const {
+EvasionChoice Evasion::pick(const sim::Command& preferred, const sim::RobotLimits& limits, int rows) const {
   const double cap = config_.comfort_clearance_m;
   const std::size_t n = candidates_.size();
   // The lexicographic choice (see the header).
@@ -370,10 +370,10 @@ EvasionChoice Evasion::pick(const Command& preferred, const RobotLimits& limits,
   return {candidates_[best], EvasionStatus::best_effort};
 }
 
-EvasionChoice choose_evasion(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd,
-                             const Command& preferred, const EvasionConfig& config) {
+EvasionChoice choose_evasion(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd,
+                             const sim::Command& preferred, const EvasionConfig& config) {
   Evasion evasion(config);
   return evasion.choose(robot, limits, crowd, preferred);
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

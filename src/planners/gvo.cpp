@@ -11,7 +11,7 @@
 #include "dynchan/planners/gvo.hpp"
 #include "dynchan/planners/velocity_tracking.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 std::span<const ConfigField<GvoConfig>> GvoConfig::fields() {
   static const std::array<ConfigField<GvoConfig>, 8> f{{
@@ -60,7 +60,7 @@ void GvoPlanner::reset(std::uint64_t seed) {
 }
 
 Decision GvoPlanner::decide(const Observation& obs) {
-  const RobotLimits& lim = obs.limits;
+  const sim::RobotLimits& lim = obs.limits;
   validate(lim);
   const double radius = config_.radius_m + config_.margin_m;
   const double dt = 1.0 / config_.check_hz;
@@ -86,13 +86,13 @@ Decision GvoPlanner::decide(const Observation& obs) {
     if (distance(p.position, obs.robot.position) < reach) relevant_.push_back(i);
   }
 
-  const auto evaluate = [&](Command u) {
+  const auto evaluate = [&](sim::Command u) {
     GvoCandidate c{u, std::numeric_limits<double>::infinity(), 0.0};
     const double dv = (u.speed_mps - preferred_.speed_mps) / lim.max_speed_mps;
     const double ds = (u.steering_rad - preferred_.steering_rad) / lim.max_steering_rad;
     c.cost = config_.speed_weight * dv * dv + ds * ds;
     if (relevant_.empty()) return c;
-    CarState s = obs.robot;
+    sim::CarState s = obs.robot;
     for (int k = 1; k <= checks && std::isinf(c.first_collision_s); ++k) {
       s = step(s, u, lim, dt);
       for (const std::size_t i : relevant_) {
@@ -129,4 +129,4 @@ Decision GvoPlanner::decide(const Observation& obs) {
   return d;
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

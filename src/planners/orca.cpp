@@ -11,7 +11,7 @@
 
 #include "dynchan/planners/orca.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 std::span<const ConfigField<OrcaConfig>> OrcaConfig::fields() {
   static const std::array<ConfigField<OrcaConfig>, 8> f{{
@@ -244,4 +244,4 @@ Decision OrcaPlanner::decide(const Observation& obs) {
   return d;
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 namespace {
 
 struct StatusWord {
@@ -50,4 +50,4 @@ std::string decision_status_words() {
   return out;
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -15,7 +15,7 @@
 #include "dynchan/planners/social_force.hpp"
 #include "dynchan/planners/wait_and_go.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 PlannerConfig dc_config(std::string_view planner, std::span<const NamedParam> overrides) {
   for (const NamedParam& p : overrides) {
     if (p.first == "d_thresh") {
@@ -85,4 +85,4 @@ std::unique_ptr<Planner> make_planner(std::string_view name, std::span<const Nam
   throw std::invalid_argument("unknown planner '" + std::string(name) + "' (known: " + known + ")");
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

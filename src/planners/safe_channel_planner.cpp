@@ -11,7 +11,7 @@
 #include "dynchan/search/speed_profile.hpp"
 #include "dynchan/tolerances.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
@@ -261,7 +261,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
     }
     // Pure pursuit of the route steers; the speed is the planned profile's (pure pursuit's own,
     // slower for a large heading error or the stop at the end, when that is lower).
-    const PursuitResult pr = pure_pursuit(obs.robot, chosen->route, obs.limits, pursuit_);
+    const sim::PursuitResult pr = pure_pursuit(obs.robot, chosen->route, obs.limits, pursuit_);
     d.kind = Decision::Kind::command;
     d.command = {std::min(pr.command.speed_mps, chosen->command_speed_mps), pr.command.steering_rad};
     return d;
@@ -276,7 +276,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
     d.path = std::move(chosen->path);
   }
   if (safety_.evasion) {
-    Command preferred = d.command;
+    sim::Command preferred = d.command;
     if (chosen != nullptr) preferred = pure_pursuit(obs.robot, chosen->route, obs.limits, pursuit_).command;
     const EvasionChoice e = evasion_.choose(obs.robot, obs.limits, predicted_, preferred);
     d.command = e.manoeuvre.command;
@@ -299,4 +299,4 @@ std::unique_ptr<Planner> make_safe_channel_planner(std::span<const NamedParam> o
   return std::make_unique<SafeChannelPlanner>(dc_config("dc", route), safety);
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -8,7 +8,7 @@
 
 #include "dynchan/planners/social_force.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 std::span<const ConfigField<SocialForceConfig>> SocialForceConfig::fields() {
   static const std::array<ConfigField<SocialForceConfig>, 12> f{{
@@ -106,4 +106,4 @@ Decision SocialForcePlanner::decide(const Observation& obs) {
   return d;
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -9,7 +9,7 @@
 
 #include "dynchan/planners/velocity_tracking.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 std::span<const ConfigField<VelocityTrackingConfig>> VelocityTrackingConfig::fields() {
   using C = VelocityTrackingConfig;
@@ -24,7 +24,7 @@ std::span<const ConfigField<VelocityTrackingConfig>> VelocityTrackingConfig::fie
 
 void validate(const VelocityTrackingConfig& c) { validate_fields(c, "VelocityTrackingConfig"); }
 
-Command track_velocity(const CarState& state, Vec2 desired, const RobotLimits& limits,
+sim::Command track_velocity(const sim::CarState& state, Vec2 desired, const sim::RobotLimits& limits,
                        const VelocityTrackingConfig& config) {
   validate(limits);
   validate(config);
@@ -56,4 +56,4 @@ std::optional<double> time_to_collision(Vec2 p, Vec2 v, double radius) {
   return c / (b + std::sqrt(disc));
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

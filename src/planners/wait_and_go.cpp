@@ -5,7 +5,7 @@
 
 #include "dynchan/planners/wait_and_go.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 std::span<const ConfigField<WaitAndGoConfig>> WaitAndGoConfig::fields() {
   static const std::array<ConfigField<WaitAndGoConfig>, 6> f{{
@@ -64,4 +64,4 @@ Decision WaitAndGoPlanner::decide(const Observation& obs) {
   return d;
 }
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

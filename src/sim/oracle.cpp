@@ -585,14 +585,14 @@ TrialResult oracle_trial(const CrowdSource& crowd, const TrialSpec& spec, const 
 }
 
 std::vector<std::string_view> planner_and_oracle_names() {
-  std::vector<std::string_view> names = planner_names();
+  std::vector<std::string_view> names = planners::planner_names();
   names.push_back(kOracleName);
   return names;
 }
 
 std::vector<NamedParam> named_planner_params(std::string_view planner, std::span<const NamedParam> overrides) {
   if (planner == kOracleName) return oracle_params(oracle_config(overrides));
-  if (const PlannerEntry* entry = find_planner(planner)) return entry->make(overrides)->params();
+  if (const planners::PlannerEntry* entry = planners::find_planner(planner)) return entry->make(overrides)->params();
   std::string known;
   for (std::string_view n : planner_and_oracle_names()) known += (known.empty() ? "" : ", ") + std::string(n);
   throw std::invalid_argument("unknown planner '" + std::string(planner) + "' (known: " + known + ")");
@@ -605,7 +605,7 @@ std::vector<TrialResult> run_named_trials(std::string_view planner, std::span<co
   if (planner != kOracleName) {
     const std::string name(planner);
     const std::vector<NamedParam> params(overrides.begin(), overrides.end());
-    return run_trials(specs, crowds, [&] { return make_planner(name, params); }, config, jobs, progress, observers);
+    return run_trials(specs, crowds, [&] { return planners::make_planner(name, params); }, config, jobs, progress, observers);
   }
   validate(config);
   const OracleConfig oracle = oracle_config(overrides);

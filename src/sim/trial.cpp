@@ -225,7 +225,7 @@ namespace {
 /// One trial, cycle by cycle: score the instant, sense, decide, drive.
 class TrialRun {
  public:
-  TrialRun(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
+  TrialRun(const CrowdSource& crowd, planners::Planner& planner, const TrialSpec& spec, const SimConfig& config,
            const StepObserver& observer)
       : crowd_(crowd), planner_(planner), spec_(spec), config_(config), observer_(observer), truth_(crowd),
         dt_(1.0 / config.control_hz) {
@@ -243,7 +243,7 @@ class TrialRun {
       crowd_.observe(spec_.start_time_s + t, present_);
       if (ended(cycle, t)) break;
       sense(t);
-      Decision decision;
+      planners::Decision decision;
       if (!decide(cycle, t, decision)) break;
       if (!drive(cycle, t, decision)) break;
     }
@@ -297,8 +297,8 @@ class TrialRun {
   }
 
   // The planner's decision, timed; false when the planner threw (the trial ends in an error).
-  bool decide(int cycle, double t, Decision& decision) {
-    Observation obs{t, state_, config_.robot, spec_.goal, sensed_, crowd_.workspace(), predictor_};
+  bool decide(int cycle, double t, planners::Decision& decision) {
+    planners::Observation obs{t, state_, config_.robot, spec_.goal, sensed_, crowd_.workspace(), predictor_};
     const auto t0 = std::chrono::steady_clock::now();
     try {
       decision = planner_.decide(obs);
@@ -320,11 +320,11 @@ class TrialRun {
 
   // The decision's command (a path is tracked by pure pursuit), shown to the observer, then one
   // step of the car; false when the trial ends in an error (a non-finite path, command or state).
-  bool drive(int cycle, double t, const Decision& decision) {
+  bool drive(int cycle, double t, const planners::Decision& decision) {
     Command command = decision.command;
     std::optional<std::string> failure;
     try {
-      if (decision.kind == Decision::Kind::path) {
+      if (decision.kind == planners::Decision::Kind::path) {
         if (!finite_path(decision.path)) throw std::runtime_error("planner returned a non-finite path");
         // A new path every cycle: project afresh (the progress hint is only valid on one path).
         const PursuitResult pr = pure_pursuit(state_, decision.path, config_.robot, config_.pursuit);
@@ -368,7 +368,7 @@ class TrialRun {
   }
 
   const CrowdSource& crowd_;
-  Planner& planner_;
+  planners::Planner& planner_;
   const TrialSpec& spec_;
   const SimConfig& config_;
   const StepObserver& observer_;
@@ -386,7 +386,7 @@ class TrialRun {
 
 }  // namespace
 
-TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
+TrialResult run_trial(const CrowdSource& crowd, planners::Planner& planner, const TrialSpec& spec, const SimConfig& config,
                       const StepObserver& observer) {
   validate(config);
   return TrialRun(crowd, planner, spec, config, observer).run();

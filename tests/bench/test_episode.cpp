@@ -25,7 +25,7 @@ Recorded record_synthetic(const std::string& planner, std::uint64_t seed, double
   r.spec = sim::synthetic_schedule(cc, 1, seed, 30.0, 60.0).front();
   r.config.sensor_range_m = sensor_range_m;
   const sim::SyntheticCrowdSource crowd(cc, r.spec.seed);
-  const auto p = sim::make_planner(planner);
+  const auto p = planners::make_planner(planner);
   r.episode = record_episode(crowd, *p, r.spec, r.config);
   return r;
 }

@@ -49,7 +49,7 @@ TEST(BenchCells, EveryExperimentGroupAndPlannerHasExactlyOneCell) {
   ASSERT_EQ(planners, 6u);
   ASSERT_EQ(c.comparison_config.planners.size(), planners + 1);
   EXPECT_EQ(c.comparison_config.planners.back(), "oracle");
-  const std::size_t expected = 5 * (planners + 1) + 15 * planners + 10 * sim::planner_names().size();
+  const std::size_t expected = 5 * (planners + 1) + 15 * planners + 10 * planners::planner_names().size();
   ASSERT_EQ(cells.size(), expected);
   std::set<std::string> ids;
   for (const Cell& cell : cells) EXPECT_TRUE(ids.insert(cell.id()).second) << cell.id();

@@ -49,7 +49,7 @@ TEST_F(BenchCli, QuickRunWritesEveryCellManifestAndAggregate) {
   const json manifest = json::parse(read_file(out / "manifest.json"));
   const std::size_t comparison = bench::ComparisonConfig{}.planners.size();  // with the oracle
   const std::size_t observability = bench::ObservabilityConfig{}.planners.size();
-  ASSERT_EQ(manifest["cells"].size(), 5 * comparison + 4 * observability + 3 * sim::planner_names().size())
+  ASSERT_EQ(manifest["cells"].size(), 5 * comparison + 4 * observability + 3 * planners::planner_names().size())
       << manifest["cells"].dump();
   for (const json& c : manifest["cells"]) {
     const bench::Cell cell{c["experiment"], c["group"], c["planner"]};

@@ -24,13 +24,13 @@
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 
-namespace dynchan::sim::baseline_test {
+namespace dynchan::planners::baseline_test {
 
 using testkit::linear_crowd;
 
 namespace {
 
-TrialSpec task(Vec2 start, Vec2 goal, double limit_s) { return testkit::straight_task(start, goal, limit_s); }
+sim::TrialSpec task(Vec2 start, Vec2 goal, double limit_s) { return testkit::straight_task(start, goal, limit_s); }
 
 // ---------------------------------------------------------------------------------------------
 // Head-on: one pedestrian walking straight at the robot along its line to the goal.
@@ -40,9 +40,9 @@ class HeadOn : public ::testing::TestWithParam<std::string> {};
 TEST_P(HeadOn, APedestrianWalkingStraightAtTheRobotIsAvoided) {
   const auto crowd = linear_crowd({{PedId{1}, {14.0, 0.0}, {-1.0, 0.0}}}, {{-2.0, -8.0}, {26.0, 8.0}});
   const auto planner = make_planner(GetParam());
-  const TrialResult r = run_trial(*crowd, *planner, task({0.0, 0.0}, {24.0, 0.0}, 60.0), SimConfig{});
-  EXPECT_NE(r.outcome, Outcome::collision) << r.reason << " (closest " << r.min_distance_m << " m)";
-  EXPECT_EQ(r.outcome, Outcome::success) << r.reason;
+  const sim::TrialResult r = sim::run_trial(*crowd, *planner, task({0.0, 0.0}, {24.0, 0.0}, 60.0), sim::SimConfig{});
+  EXPECT_NE(r.outcome, sim::Outcome::collision) << r.reason << " (closest " << r.min_distance_m << " m)";
+  EXPECT_EQ(r.outcome, sim::Outcome::success) << r.reason;
   EXPECT_GE(r.min_distance_m, 1.0);
 }
 
@@ -60,17 +60,17 @@ TEST(WaitAndGo, StopsBeforeACrossingPedestrianAndResumesAfterIt) {
   // The pedestrian walks up the line x = 8 and crosses the robot's line y = 0 at t = 7 s, just when
   // the robot, driving on at full speed, would get there (t = 7.27 s).
   const auto crowd = linear_crowd({{PedId{1}, {8.0, -7.0}, {0.0, 1.0}}}, {{-2.0, -8.0}, {22.0, 8.0}});
-  const TrialSpec spec = task({0.0, 0.0}, {20.0, 0.0}, 60.0);
+  const sim::TrialSpec spec = task({0.0, 0.0}, {20.0, 0.0}, 60.0);
   struct Sample {
     double t, speed, x;
     DecisionStatus status;
   };
   std::vector<Sample> log;
   WaitAndGoPlanner planner;
-  const TrialResult r = run_trial(*crowd, planner, spec, SimConfig{}, [&](const StepRecord& rec) {
+  const sim::TrialResult r = sim::run_trial(*crowd, planner, spec, sim::SimConfig{}, [&](const sim::StepRecord& rec) {
     log.push_back({rec.time_s, rec.robot->speed_mps, rec.robot->position.x, rec.decision->status});
   });
-  ASSERT_EQ(r.outcome, Outcome::success) << r.reason;
+  ASSERT_EQ(r.outcome, sim::Outcome::success) << r.reason;
   EXPECT_GE(r.min_distance_m, 1.0);
   const auto first_wait = std::find_if(log.begin(), log.end(), [](const Sample& s) { return s.status == DecisionStatus::wait; });
   ASSERT_NE(first_wait, log.end()) << "never waited";
@@ -93,15 +93,15 @@ TEST(WaitAndGo, StopsBeforeACrossingPedestrianAndResumesAfterIt) {
   // Without waiting (no stop distance, no horizon) the same trial is a collision.
   const NamedParam never[] = {{"stop_distance_m", 1e-6}, {"horizon_s", 0.0}};
   const auto reckless = make_planner("wait-and-go", never);
-  EXPECT_EQ(run_trial(*crowd, *reckless, spec, SimConfig{}).outcome, Outcome::collision);
+  EXPECT_EQ(sim::run_trial(*crowd, *reckless, spec, sim::SimConfig{}).outcome, sim::Outcome::collision);
 }
 
 TEST(WaitAndGo, DrivesStraightAtTheGoalAtFullSpeedWhenNobodyIsNear) {
   WaitAndGoPlanner planner;
-  CarState robot;
+  sim::CarState robot;
   robot.heading_rad = 0.3;
   const std::vector<Pedestrian> far{{PedId{1}, {-30.0, 0.0}, {0.0, 0.0}}};
-  const Decision d = planner.decide({0.0, robot, RobotLimits{}, {10.0, 0.0}, far, {{-40, -10}, {20, 10}}});
+  const Decision d = planner.decide({0.0, robot, sim::RobotLimits{}, {10.0, 0.0}, far, {{-40, -10}, {20, 10}}});
   EXPECT_EQ(d.status, DecisionStatus::go);
   EXPECT_NEAR(d.command.speed_mps, 1.2 * std::cos(0.3), 1e-12);
   EXPECT_NEAR(d.command.steering_rad, -0.3, 1e-12);  // gain 1 times the heading error
@@ -110,9 +110,9 @@ TEST(WaitAndGo, DrivesStraightAtTheGoalAtFullSpeedWhenNobodyIsNear) {
 TEST(WaitAndGo, DoesNotStopForSomeoneWalkingIntoItFromBehind) {
   // Standing still would be hit sooner than going: waiting cannot help.
   WaitAndGoPlanner planner;
-  CarState robot;
+  sim::CarState robot;
   const std::vector<Pedestrian> behind{{PedId{1}, {-3.0, 0.0}, {2.0, 0.0}}};
-  const Decision d = planner.decide({0.0, robot, RobotLimits{}, {10.0, 0.0}, behind, {{-10, -10}, {20, 10}}});
+  const Decision d = planner.decide({0.0, robot, sim::RobotLimits{}, {10.0, 0.0}, behind, {{-10, -10}, {20, 10}}});
   EXPECT_EQ(d.status, DecisionStatus::go);
 }
 
@@ -298,10 +298,10 @@ TEST(Orca, LinearProgramAgreesWithABruteForceGridOnRandomHalfPlanes) {
 
 TEST(Orca, PlannerSteersTheCarAwayFromAPedestrianAhead) {
   OrcaPlanner planner;
-  CarState robot;
+  sim::CarState robot;
   robot.speed_mps = 1.2;
   const std::vector<Pedestrian> ahead{{PedId{1}, {4.0, 0.2}, {-1.0, 0.0}}};
-  const Decision d = planner.decide({0.0, robot, RobotLimits{}, {20.0, 0.0}, ahead, {{-5, -5}, {25, 5}}});
+  const Decision d = planner.decide({0.0, robot, sim::RobotLimits{}, {20.0, 0.0}, ahead, {{-5, -5}, {25, 5}}});
   EXPECT_EQ(d.status, DecisionStatus::ok);
   EXPECT_LT(planner.last_velocity().y, 0.0) << "passes on the side away from the offset";
   EXPECT_LT(d.command.steering_rad, 0.0);
@@ -313,7 +313,7 @@ TEST(Orca, PlannerSteersTheCarAwayFromAPedestrianAhead) {
 TEST(Gvo, ChoosesTheFreeControlNearestThePreferredOrElseTheLatestCollision) {
   const std::uint64_t seed = testkit::test_seed() + 404;
   const int count = testkit::test_count(30);
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   int some_free = 0, none_free = 0;
   for (int k = 0; k < count; ++k) {
     const std::uint64_t s = seed + static_cast<std::uint64_t>(k);
@@ -322,7 +322,7 @@ TEST(Gvo, ChoosesTheFreeControlNearestThePreferredOrElseTheLatestCollision) {
     spec.pedestrians = rng.integer(1, 40);
     spec.density_per_m2 = rng.uniform(0.05, 1.0);
     const Scene scene = testkit::random_crowd(spec, s);
-    CarState robot;
+    sim::CarState robot;
     robot.position = scene.robot.position;
     robot.speed_mps = rng.uniform(0.0, 1.2);
     GvoPlanner planner;
@@ -366,8 +366,8 @@ TEST(Gvo, ChoosesTheFreeControlNearestThePreferredOrElseTheLatestCollision) {
 TEST(Gvo, InAnEmptySceneTakesThePreferredControlFullSpeedAtTheGoal) {
   GvoPlanner planner;
   planner.reset(1);
-  CarState robot;
-  const Decision d = planner.decide({0.0, robot, RobotLimits{}, {10.0, 0.0}, {}, {{-1, -1}, {11, 1}}});
+  sim::CarState robot;
+  const Decision d = planner.decide({0.0, robot, sim::RobotLimits{}, {10.0, 0.0}, {}, {{-1, -1}, {11, 1}}});
   EXPECT_TRUE(d.ok());
   EXPECT_EQ(d.command.speed_mps, 1.2);
   EXPECT_EQ(d.command.steering_rad, 0.0);
@@ -380,9 +380,9 @@ TEST(Gvo, FirstCollisionTimesMatchTheRolloutAtTenHertz) {
   c.samples = 1;
   GvoPlanner planner(c);
   planner.reset(3);
-  CarState robot;
+  sim::CarState robot;
   const std::vector<Pedestrian> ahead{{PedId{1}, {3.0, 0.0}, {0.0, 0.0}}};
-  (void)planner.decide({0.0, robot, RobotLimits{}, {10.0, 0.0}, ahead, {{-1, -1}, {11, 1}}});
+  (void)planner.decide({0.0, robot, sim::RobotLimits{}, {10.0, 0.0}, ahead, {{-1, -1}, {11, 1}}});
   const GvoCandidate& preferred = planner.last_candidates().back();
   // Distance after t (accelerating 1 m/s^2 until 1.2 s, then 1.2 m/s): 0.72 + 1.2 (t - 1.2) >= 1.9
   // gives t >= 2.183 s: the first 10 Hz check past it is 2.2 s.
@@ -443,8 +443,8 @@ TEST(SocialForce, DeadOnCourseTheRobotIsPushedToItsRight) {
 TEST(SocialForce, PlannerIntegratesTheForceOverTheElapsedTime) {
   SocialForcePlanner planner;
   planner.reset(0);
-  CarState robot;
-  const Observation o0{0.0, robot, RobotLimits{}, {10, 0}, {}, {{-1, -1}, {11, 1}}};
+  sim::CarState robot;
+  const Observation o0{0.0, robot, sim::RobotLimits{}, {10, 0}, {}, {{-1, -1}, {11, 1}}};
   (void)planner.decide(o0);  // first step: time_step_s = 0.1 s of (2.4, 0)
   EXPECT_NEAR(planner.last_velocity().x, 0.24, 1e-12);
   Observation o1 = o0;
@@ -457,11 +457,11 @@ TEST(SocialForce, PlannerIntegratesTheForceOverTheElapsedTime) {
 // Velocity tracking and the velocity obstacle
 
 TEST(VelocityTracking, FollowsTheDesiredHeadingProportionallyAndSlowsForTheError) {
-  const RobotLimits lim;
+  const sim::RobotLimits lim;
   const VelocityTrackingConfig c;
-  CarState s;
+  sim::CarState s;
   s.heading_rad = 0.0;
-  Command cmd = track_velocity(s, {1.0, 0.0}, lim, c);
+  sim::Command cmd = track_velocity(s, {1.0, 0.0}, lim, c);
   EXPECT_DOUBLE_EQ(cmd.speed_mps, 1.0);
   EXPECT_DOUBLE_EQ(cmd.steering_rad, 0.0);
   cmd = track_velocity(s, {std::cos(0.4), std::sin(0.4)}, lim, c);  // 0.4 rad to the left
@@ -499,14 +499,14 @@ TEST(DcStatic, DecidesAsTheDynamicChannelPlannerOnTheSameCrowdStandingStill) {
   const int count = testkit::test_count(5);
   for (int k = 0; k < count; ++k) {
     const Scene scene = testkit::random_crowd({}, seed + static_cast<std::uint64_t>(k));
-    CarState robot;
+    sim::CarState robot;
     robot.position = scene.robot.position;
     std::vector<Pedestrian> still = scene.pedestrians;
     for (Pedestrian& p : still) p.velocity = {};
     StaticChannelPlanner frozen;
     DynamicChannelPlanner dc;
-    const Decision a = frozen.decide({0.0, robot, RobotLimits{}, scene.goal, scene.pedestrians, *scene.workspace});
-    const Decision b = dc.decide({0.0, robot, RobotLimits{}, scene.goal, still, *scene.workspace});
+    const Decision a = frozen.decide({0.0, robot, sim::RobotLimits{}, scene.goal, scene.pedestrians, *scene.workspace});
+    const Decision b = dc.decide({0.0, robot, sim::RobotLimits{}, scene.goal, still, *scene.workspace});
     EXPECT_EQ(a.status, b.status) << testkit::describe(scene);
     EXPECT_EQ(a.path.points, b.path.points) << testkit::describe(scene);
     EXPECT_EQ(a.path.times_s, b.path.times_s) << testkit::describe(scene);
@@ -557,4 +557,4 @@ TEST(BaselineConfigs, GvoRefusesFieldsThatTogetherAskForMinutesPerDecision) {
 }
 
 }  // namespace
-}  // namespace dynchan::sim::baseline_test
+}  // namespace dynchan::planners::baseline_test

@@ -19,7 +19,7 @@
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -32,12 +32,12 @@ constexpr double kPathTolerance = 1e-5;
 
 PredictedCrowd predicted(const std::vector<Pedestrian>& peds, double dt_s = kDt, int steps = kSteps) {
   PredictedCrowd grid;
-  predict_crowd(constant_velocity_predictor(), peds, dt_s, steps, grid);
+  sim::predict_crowd(sim::constant_velocity_predictor(), peds, dt_s, steps, grid);
   return grid;
 }
 
-CarState car_at_origin(double speed_mps, double steering_rad = 0.0) {
-  CarState s;
+sim::CarState car_at_origin(double speed_mps, double steering_rad = 0.0) {
+  sim::CarState s;
   s.speed_mps = speed_mps;
   s.steering_rad = steering_rad;
   return s;
@@ -55,13 +55,13 @@ const Manoeuvre& straight_braking(const Evasion& evasion) {
 /// on the test grid and answers the chosen command. `preferred` gives the planner's wish.
 class EvadingPlanner final : public Planner {
  public:
-  using Preference = std::function<Command(const Observation&)>;
+  using Preference = std::function<sim::Command(const Observation&)>;
   explicit EvadingPlanner(Preference preferred) : preferred_(std::move(preferred)) {}
   [[nodiscard]] std::string_view name() const override { return "evasion"; }
   [[nodiscard]] std::vector<NamedParam> params() const override { return config_params(evasion_.config()); }
   void reset(std::uint64_t) override {}
   Decision decide(const Observation& obs) override {
-    predict_crowd(predictor_of(obs), obs.pedestrians, kDt, kSteps, grid_);
+    sim::predict_crowd(predictor_of(obs), obs.pedestrians, kDt, kSteps, grid_);
     const EvasionChoice choice = evasion_.choose(obs.robot, obs.limits, grid_, preferred_(obs));
     Decision d;
     d.kind = Decision::Kind::command;
@@ -76,10 +76,10 @@ class EvadingPlanner final : public Planner {
   PredictedCrowd grid_;
 };
 
-Command stand_still(const Observation&) { return {0.0, 0.0}; }
+sim::Command stand_still(const Observation&) { return {0.0, 0.0}; }
 
 /// Full speed, steering at the goal.
-Command towards_goal(const Observation& obs) {
+sim::Command towards_goal(const Observation& obs) {
   const Vec2 to_goal = obs.goal - obs.robot.position;
   return track_velocity(obs.robot, to_goal * (obs.limits.max_speed_mps / norm(to_goal)), obs.limits, {});
 }
@@ -95,8 +95,8 @@ TEST_P(WalkerFromTheSide, AStoppedRobotOnItsCourseMovesOutOfTheWay) {
   const double side = GetParam();
   const std::vector<Pedestrian> walker{{PedId{1}, {0.0, 3.5 * side}, {0.0, -1.3 * side}}};
   const Workspace workspace{{-10.0, -10.0}, {10.0, 10.0}};
-  const TrialSpec spec = testkit::straight_task({0.0, 0.0}, {9.0, 0.0}, 8.0);
-  const SimConfig sim;
+  const sim::TrialSpec spec = testkit::straight_task({0.0, 0.0}, {9.0, 0.0}, 8.0);
+  const sim::SimConfig sim;
   const auto crowd = testkit::linear_crowd(walker, workspace);
 
   // Standing is hit: the walker passes through the robot's position within the trial.
@@ -111,8 +111,8 @@ TEST_P(WalkerFromTheSide, AStoppedRobotOnItsCourseMovesOutOfTheWay) {
 
   // The chosen manoeuvre's real outcome, replanned every cycle, is no collision.
   EvadingPlanner planner(stand_still);
-  const TrialResult r = run_trial(*crowd, planner, spec, sim);
-  EXPECT_NE(r.outcome, Outcome::collision) << r.reason;
+  const sim::TrialResult r = sim::run_trial(*crowd, planner, spec, sim);
+  EXPECT_NE(r.outcome, sim::Outcome::collision) << r.reason;
   EXPECT_GE(r.min_distance_m, sim.collision_distance_m);
   EXPECT_GT(r.path_length_m, 0.5);
 }
@@ -126,7 +126,7 @@ TEST(Evasion, AMovingRobotBrakesForAWalkerCrossingJustAhead) {
   const std::vector<Pedestrian> walkers{{PedId{1}, {2.5, -3.0}, {0.0, 1.2}},
                                         {PedId{2}, {3.5, -3.0}, {0.0, 1.2}},
                                         {PedId{3}, {4.5, -3.0}, {0.0, 1.2}}};
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   Evasion evasion;
   const EvasionChoice c = evasion.choose(car_at_origin(limits.max_speed_mps), limits, predicted(walkers),
                                          {limits.max_speed_mps, 0.0});
@@ -141,17 +141,17 @@ TEST(Evasion, ADrivingRobotLetsWalkersCrossingAheadPassAndArrives) {
   // cross y = 0 there. Replanned every cycle towards its goal, the robot lets them pass first.
   std::vector<Pedestrian> walkers;
   for (int i = 0; i < 3; ++i) walkers.push_back({PedId{i + 1}, {2.5 + i, -3.72}, {0.0, 1.2}});
-  const SimConfig sim;
+  const sim::SimConfig sim;
   const auto crowd = testkit::linear_crowd(walkers, {{-10.0, -10.0}, {20.0, 10.0}});
   EvadingPlanner planner(towards_goal);
-  const TrialResult r = run_trial(*crowd, planner, testkit::straight_task({0.0, 0.0}, {12.0, 0.0}, 30.0), sim);
-  EXPECT_EQ(r.outcome, Outcome::success) << r.reason;
+  const sim::TrialResult r = sim::run_trial(*crowd, planner, testkit::straight_task({0.0, 0.0}, {12.0, 0.0}, 30.0), sim);
+  EXPECT_EQ(r.outcome, sim::Outcome::success) << r.reason;
   EXPECT_GE(r.min_distance_m, sim.collision_distance_m);
 }
 
 TEST(Evasion, WithNobodyAroundThePreferredCommandIsTaken) {
-  const RobotLimits limits;
-  const Command preferred{0.7, -0.2};
+  const sim::RobotLimits limits;
+  const sim::Command preferred{0.7, -0.2};
   for (const auto& crowd : {predicted({}), predicted({{PedId{1}, {40.0, 40.0}, {0.0, 0.0}}})}) {
     const EvasionChoice c = choose_evasion(car_at_origin(0.5, 0.1), limits, crowd, preferred);
     EXPECT_EQ(c.status, EvasionStatus::free);
@@ -163,7 +163,7 @@ TEST(Evasion, WithNobodyAroundThePreferredCommandIsTaken) {
 }
 
 TEST(Evasion, APreferredCommandBeyondTheLimitsIsClampedToThem) {
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   const EvasionChoice c = choose_evasion(car_at_origin(0.0), limits, predicted({}), {kInf, -kInf});
   EXPECT_EQ(c.manoeuvre.command.speed_mps, limits.max_speed_mps);
   EXPECT_EQ(c.manoeuvre.command.steering_rad, -limits.max_steering_rad);
@@ -174,7 +174,7 @@ TEST(Evasion, AWalkerComingHeadOnAtAStandingRobotIsDodgedNotAwaited) {
   // margin in time, so no manoeuvre is free. Standing is walked into; the least likely to collide
   // turns away, and keeps more distance from the walker than standing does.
   const std::vector<Pedestrian> walker{{PedId{1}, {3.0, 0.0}, {-1.3, 0.0}}};
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   Evasion evasion;
   const EvasionChoice c = evasion.choose(car_at_origin(0.0), limits, predicted(walker), {0.0, 0.0});
   ASSERT_EQ(c.status, EvasionStatus::best_effort);
@@ -190,7 +190,7 @@ TEST(Evasion, WhenNoConstantManoeuvreIsFreeOneThatSwitchesOnceIs) {
   // crossing ahead from the right: every constant arc or braking meets one of them, but veering
   // left and then turning back right at 1 s keeps clear of both.
   const std::vector<Pedestrian> walkers{{PedId{1}, {-2.5, -1.5}, {1.5, 0.9}}, {PedId{2}, {3.5, -2.0}, {-1.1, 0.6}}};
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   Evasion evasion;
   ASSERT_EQ(evasion.config().switch_s, 1.0);
   const EvasionChoice c = evasion.choose(car_at_origin(1.2), limits, predicted(walkers), {1.2, 0.0});
@@ -216,7 +216,7 @@ TEST(Evasion, WithPassiveSafetyAWallOfWalkersComingHeadOnIsMetStanding) {
   // sooner than standing does, so with passive safety it stops rather than creeping forward.
   std::vector<Pedestrian> wall;
   for (int i = -8; i <= 8; ++i) wall.push_back({PedId{i + 9}, {4.5, 1.0 * i}, {-1.0, 0.0}});
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   EvasionConfig passive;
   passive.passive_safety = 1;
   Evasion evasion(passive);
@@ -232,7 +232,7 @@ TEST(Evasion, AmongFreeManoeuvresOneKeepingItsComfortClearanceWins) {
   // Driving on passes a standing person with 1.3 m centre to centre: free (1.1 m required at
   // first, 1.55 m at 3 s: the person is passed at about 1.5 s), but inside the comfort clearance.
   const std::vector<Pedestrian> person{{PedId{1}, {1.8, 1.55}, {0.0, 0.0}}};
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   EvasionConfig config;
   Evasion evasion(config);
   const EvasionChoice c = evasion.choose(car_at_origin(1.2), limits, predicted(person), {1.2, 0.0});
@@ -294,19 +294,19 @@ TEST(Evasion, EveryConfigFieldOutOfRangeIsRefusedByName) {
 }
 
 TEST(Evasion, BadStatesCommandsAndPredictionsAreRefusedWithTheProblemNamed) {
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   const PredictedCrowd ok = predicted({{PedId{1}, {3.0, 0.0}, {0.0, 0.0}}});
   Evasion evasion;
-  const auto choose = [&](const CarState& s, const RobotLimits& l, const PredictedCrowd& g, Command u) {
+  const auto choose = [&](const sim::CarState& s, const sim::RobotLimits& l, const PredictedCrowd& g, sim::Command u) {
     return [&evasion, s, l, g, u] { evasion.choose(s, l, g, u); };
   };
-  CarState nan_state = car_at_origin(0.0);
+  sim::CarState nan_state = car_at_origin(0.0);
   nan_state.heading_rad = std::nan("");
   expect_error(choose(nan_state, limits, ok, {}), "finite");
   expect_error(choose(car_at_origin(2.0), limits, ok, {}), "robot.speed_mps");
   expect_error(choose(car_at_origin(-0.1), limits, ok, {}), "robot.speed_mps");
   expect_error(choose(car_at_origin(0.0, 0.9), limits, ok, {}), "robot.steering_rad");
-  RobotLimits bad_limits;
+  sim::RobotLimits bad_limits;
   bad_limits.wheelbase_m = 0.0;
   expect_error(choose(car_at_origin(0.0), bad_limits, ok, {}), "RobotLimits.wheelbase_m");
   expect_error(choose(car_at_origin(0.0), limits, ok, {std::nan(""), 0.0}), "preferred");
@@ -339,11 +339,11 @@ TEST(Evasion, BadStatesCommandsAndPredictionsAreRefusedWithTheProblemNamed) {
 
 TEST(Evasion, HugeButFiniteCoordinatesGiveFiniteAnswers) {
   // Far from the origin, and a pedestrian at the edge of the double range: no overflow into NaN.
-  CarState robot = car_at_origin(0.8, 0.2);
+  sim::CarState robot = car_at_origin(0.8, 0.2);
   robot.position = {1e9, -1e9};
   const std::vector<Pedestrian> peds{{PedId{1}, {1e9 + 2.0, -1e9}, {-0.5, 0.0}},
                                      {PedId{2}, {1e300, -1e300}, {0.0, 0.0}}};
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   Evasion evasion;
   const EvasionChoice c = evasion.choose(robot, limits, predicted(peds), {1.2, 0.0});
   for (const Manoeuvre& m : evasion.candidates()) {
@@ -358,7 +358,7 @@ TEST(Evasion, APredictionLongerOrCoarserThanTheHorizonIsRead) {
   // Rows beyond the horizon are ignored; a grid step that does not divide the horizon rounds the
   // horizon up to the next row.
   const std::vector<Pedestrian> far_later{{PedId{1}, {0.0, 9.0}, {0.0, -1.0}}};  // near only after 6 s
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   Evasion evasion;
   EXPECT_EQ(evasion.choose(car_at_origin(0.0), limits, predicted(far_later, kDt, 100), {}).status,
             EvasionStatus::free);
@@ -372,13 +372,13 @@ TEST(Evasion, APredictionLongerOrCoarserThanTheHorizonIsRead) {
 // Seeded random crowds: every candidate against the brute-force reference, and the choice's rules.
 
 struct RandomCase {
-  CarState robot;
-  Command preferred;
+  sim::CarState robot;
+  sim::Command preferred;
   std::vector<Pedestrian> peds;
   double dt_s = kDt;
 };
 
-RandomCase random_case(testkit::Random& rng, const RobotLimits& limits) {
+RandomCase random_case(testkit::Random& rng, const sim::RobotLimits& limits) {
   RandomCase c;
   c.robot.position = {rng.uniform(-50.0, 50.0), rng.uniform(-50.0, 50.0)};
   c.robot.heading_rad = rng.uniform(-std::numbers::pi, std::numbers::pi);
@@ -422,7 +422,7 @@ struct Reference {
   bool ends_at_rest = false;
 };
 
-Reference reference(const RandomCase& c, const Manoeuvre& u, const RobotLimits& limits, const EvasionConfig& config,
+Reference reference(const RandomCase& c, const Manoeuvre& u, const sim::RobotLimits& limits, const EvasionConfig& config,
                     int rows) {
   constexpr int kFine = 10;
   const double h = c.dt_s / kFine;
@@ -435,7 +435,7 @@ Reference reference(const RandomCase& c, const Manoeuvre& u, const RobotLimits& 
     Vec2 p;
   };
   std::vector<Sample> samples;
-  CarState s = c.robot;
+  sim::CarState s = c.robot;
   for (int j = 1; j <= rows * kFine; ++j) {
     // The fine step j lies in the grid step ceil(j / kFine); `then` takes over after switch_s.
     const double grid_step_end = std::ceil(static_cast<double>(j) / kFine) * c.dt_s;
@@ -470,7 +470,7 @@ Reference reference(const RandomCase& c, const Manoeuvre& u, const RobotLimits& 
 }
 
 TEST(EvasionProperty, EveryCandidatesTimeToCollisionAndClearanceMatchDenseBruteForce) {
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   const EvasionConfig config;
   testkit::Random rng(testkit::test_seed() + testkit::test_first());
   const int count = testkit::test_count(150);
@@ -512,7 +512,7 @@ TEST(EvasionProperty, EveryCandidatesTimeToCollisionAndClearanceMatchDenseBruteF
 class EvasionChoiceProperty : public ::testing::TestWithParam<int> {};
 
 TEST_P(EvasionChoiceProperty, TheChoiceFollowsItsRulesAndStaysWithinTheCarsLimits) {
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   EvasionConfig config;
   config.passive_safety = GetParam();
   testkit::Random rng(testkit::test_seed() + 1 + testkit::test_first());
@@ -567,4 +567,4 @@ INSTANTIATE_TEST_SUITE_P(BothRules, EvasionChoiceProperty, ::testing::Values(0, 
                          [](const auto& info) { return info.param == 0 ? "least_risk" : "passive_safety"; });
 
 }  // namespace
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -18,7 +18,7 @@
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 
-namespace dynchan::sim::baseline_test {
+namespace dynchan::planners::baseline_test {
 
 using testkit::linear_crowd;
 using testkit::LinearCrowd;
@@ -36,8 +36,8 @@ Scene clear_start_crowd(const testkit::CrowdSpec& spec, std::uint64_t seed) {
   return scene;
 }
 
-TrialSpec crossing_task(const Scene& scene, double limit_s, std::uint64_t seed) {
-  TrialSpec s;
+sim::TrialSpec crossing_task(const Scene& scene, double limit_s, std::uint64_t seed) {
+  sim::TrialSpec s;
   s.start = scene.robot.position;
   s.goal = scene.goal;
   s.heading_rad = std::atan2(s.goal.y - s.start.y, s.goal.x - s.start.x);
@@ -112,7 +112,7 @@ TEST_P(PlannerConformance, EveryCountRefusesAFractionAndEveryFieldItsBoundsNamin
 TEST_P(PlannerConformance, DecisionsOnRandomCrowdsAreNeverNaN) {
   const std::uint64_t seed = testkit::test_seed();
   const int count = testkit::test_count(25);
-  const RobotLimits limits;
+  const sim::RobotLimits limits;
   for (int k = 0; k < count; ++k) {
     const std::uint64_t s = seed + static_cast<std::uint64_t>(k);
     testkit::Random rng(s);
@@ -120,7 +120,7 @@ TEST_P(PlannerConformance, DecisionsOnRandomCrowdsAreNeverNaN) {
     spec.pedestrians = rng.integer(0, 30);
     spec.speed_mps = rng.uniform(0.0, 2.0);
     Scene scene = testkit::random_crowd(spec, s);
-    CarState robot;
+    sim::CarState robot;
     robot.position = scene.robot.position;
     robot.heading_rad = rng.uniform(-std::numbers::pi, std::numbers::pi);
     robot.speed_mps = rng.uniform(0.0, limits.max_speed_mps);
@@ -129,7 +129,7 @@ TEST_P(PlannerConformance, DecisionsOnRandomCrowdsAreNeverNaN) {
     if (k % 7 == 1) scene.goal = robot.position;
     if (k % 7 == 2 && !scene.pedestrians.empty()) scene.pedestrians[0].position = robot.position;
     if (k % 7 == 3 && !scene.pedestrians.empty()) scene.pedestrians[0].velocity = {};
-    scene.robot = to_robot_state(robot);
+    scene.robot = sim::to_robot_state(robot);
     const auto planner = make_planner(GetParam());
     planner->reset(s);
     for (int cycle = 0; cycle < 3; ++cycle) {
@@ -152,17 +152,17 @@ TEST_P(PlannerConformance, RobotSpeedAndSteeringStayWithinTheLimitsOverATrial) {
   spec.density_per_m2 = 0.08;
   const Scene scene = clear_start_crowd(spec, seed);
   const auto crowd = linear_crowd(scene.pedestrians, *scene.workspace);
-  SimConfig config;
+  sim::SimConfig config;
   config.robot.max_speed_mps = 1.0;  // not the defaults, so that a planner ignoring the limits shows
   config.robot.max_steering_rad = 0.5;
   config.collision_distance_m = 1e-3;  // drive on through contacts: this is about the limits
   const auto planner = make_planner(GetParam());
   const double dt = 1.0 / config.control_hz;
   const double tol = 1e-9;
-  std::optional<CarState> previous;
+  std::optional<sim::CarState> previous;
   int steps = 0;
-  const TrialResult r = run_trial(*crowd, *planner, crossing_task(scene, 15.0, seed), config, [&](const StepRecord& rec) {
-    const CarState& s = *rec.robot;
+  const sim::TrialResult r = sim::run_trial(*crowd, *planner, crossing_task(scene, 15.0, seed), config, [&](const sim::StepRecord& rec) {
+    const sim::CarState& s = *rec.robot;
     ++steps;
     ASSERT_TRUE(finite_decision(*rec.decision)) << describe(*rec.decision) << " at t = " << rec.time_s;
     ASSERT_GE(s.speed_mps, -tol) << "t = " << rec.time_s;
@@ -177,21 +177,21 @@ TEST_P(PlannerConformance, RobotSpeedAndSteeringStayWithinTheLimitsOverATrial) {
     }
     previous = s;
   });
-  EXPECT_NE(r.outcome, Outcome::error) << r.reason << "\nscene " << testkit::describe(scene);
+  EXPECT_NE(r.outcome, sim::Outcome::error) << r.reason << "\nscene " << testkit::describe(scene);
   EXPECT_GT(steps, 50) << to_string(r.outcome) << " " << r.reason;
 }
 
 struct Recorded {
-  TrialResult result;
-  std::vector<CarState> states;
+  sim::TrialResult result;
+  std::vector<sim::CarState> states;
   std::vector<DecisionStatus> statuses;
 };
 
-Recorded record(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec) {
+Recorded record(const sim::CrowdSource& crowd, Planner& planner, const sim::TrialSpec& spec) {
   Recorded out;
-  SimConfig config;
+  sim::SimConfig config;
   config.collision_distance_m = 1e-3;  // drive on through contacts, for a longer trial
-  out.result = run_trial(crowd, planner, spec, config, [&](const StepRecord& rec) {
+  out.result = sim::run_trial(crowd, planner, spec, config, [&](const sim::StepRecord& rec) {
     out.states.push_back(*rec.robot);
     out.statuses.push_back(rec.decision->status);
   });
@@ -219,7 +219,7 @@ TEST_P(PlannerConformance, SameSeedGivesTheIdenticalTrialTwice) {
   spec.density_per_m2 = 0.08;
   const Scene scene = clear_start_crowd(spec, seed);
   const auto crowd = linear_crowd(scene.pedestrians, *scene.workspace);
-  const TrialSpec task = crossing_task(scene, 8.0, seed);
+  const sim::TrialSpec task = crossing_task(scene, 8.0, seed);
   const auto first = make_planner(GetParam());
   const Recorded a = record(*crowd, *first, task);
   const Recorded again = record(*crowd, *first, task);  // the same instance, reset by run_trial
@@ -311,4 +311,4 @@ TEST(PlannerRegistry, AnUnknownPlannerNameIsRejectedListingTheKnownOnes) {
 }
 
 }  // namespace
-}  // namespace dynchan::sim::baseline_test
+}  // namespace dynchan::planners::baseline_test

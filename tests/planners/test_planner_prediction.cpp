@@ -11,14 +11,14 @@
 
 #include "dynchan/planners/registry.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 namespace {
 
 // Predicts each pedestrian i along scripted[i] instead of its observed velocity.
-class ScriptedPredictor final : public Predictor {
+class ScriptedPredictor final : public sim::Predictor {
  public:
   explicit ScriptedPredictor(std::vector<Vec2> velocities) : velocities_(std::move(velocities)) {}
-  [[nodiscard]] Prediction kind() const override { return Prediction::truth; }
+  [[nodiscard]] sim::Prediction kind() const override { return sim::Prediction::truth; }
   void predict(std::span<const Pedestrian> pedestrians, double ahead_s, std::vector<Vec2>& out) const override {
     out.resize(pedestrians.size());
     for (std::size_t i = 0; i < pedestrians.size(); ++i) out[i] = pedestrians[i].position + velocities_[i] * ahead_s;
@@ -55,9 +55,9 @@ TEST_P(PlannersThatPredict, DecideOnThePredictorsFutureNotOnTheObservedVelocitie
       as_predicted.push_back({p.id, p.position, w});
     }
     const ScriptedPredictor predictor(scripted);
-    CarState robot;
+    sim::CarState robot;
     robot.speed_mps = 0.8;
-    const RobotLimits limits;
+    const sim::RobotLimits limits;
     const Workspace area{{-10, -10}, {20, 10}};
     const Observation told{1.0, robot, limits, {14.0, 0.0}, observed, area, &predictor};
     const Observation seen{1.0, robot, limits, {14.0, 0.0}, as_predicted, area, nullptr};
@@ -94,12 +94,12 @@ INSTANTIATE_TEST_SUITE_P(VelocityObstaclesAndRollouts, PlannersThatPredict,
 TEST(EffectiveVelocities, OfTheConstantVelocityPredictorAreTheObservedOnesExactly) {
   const std::vector<Pedestrian> peds{{PedId{1}, {0.1, 0.7}, {0.3, -1.1}}, {PedId{2}, {1e6, -3.0}, {1.0 / 3.0, 0.0}}};
   std::vector<Vec2> out;
-  constant_velocity_predictor().effective_velocities(peds, 2.0, out);
+  sim::constant_velocity_predictor().effective_velocities(peds, 2.0, out);
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0], peds[0].velocity);
   EXPECT_EQ(out[1], peds[1].velocity);
   std::vector<Pedestrian> modelled;
-  with_effective_velocities(constant_velocity_predictor(), peds, 5.0, modelled);
+  sim::with_effective_velocities(sim::constant_velocity_predictor(), peds, 5.0, modelled);
   ASSERT_EQ(modelled.size(), 2u);
   EXPECT_EQ(modelled[1].position, peds[1].position);
   EXPECT_EQ(modelled[1].velocity, peds[1].velocity);
@@ -116,8 +116,8 @@ TEST(EffectiveVelocities, AreTheMeanVelocityOfThePredictionOverTheLookAhead) {
   predictor.effective_velocities(peds, 0.0, out);  // no look-ahead: the velocity now
   EXPECT_EQ(out[0], peds[0].velocity);
   EXPECT_THROW(predictor.effective_velocities(peds, -1.0, out), std::invalid_argument);
-  EXPECT_THROW(constant_velocity_predictor().effective_velocities(peds, std::nan(""), out), std::invalid_argument);
+  EXPECT_THROW(sim::constant_velocity_predictor().effective_velocities(peds, std::nan(""), out), std::invalid_argument);
 }
 
 }  // namespace
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

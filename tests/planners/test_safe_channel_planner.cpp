@@ -14,15 +14,15 @@
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 namespace {
 
 using testkit::LinearCrowd;
 
-TrialResult drive(std::string_view planner, const CrowdSource& crowd, Vec2 start, Vec2 goal, double limit_s,
+sim::TrialResult drive(std::string_view planner, const sim::CrowdSource& crowd, Vec2 start, Vec2 goal, double limit_s,
                   std::span<const NamedParam> params = {}) {
   const auto p = make_planner(planner, params);
-  return run_trial(crowd, *p, testkit::straight_task(start, goal, limit_s, 0), SimConfig{});
+  return sim::run_trial(crowd, *p, testkit::straight_task(start, goal, limit_s, 0), sim::SimConfig{});
 }
 
 // A walker crossing the robot's straight route from the side, timed to meet it there: the paper's
@@ -36,11 +36,11 @@ TEST(SafeChannel, LetsAWalkerCrossingItsRouteGoFirstWhereThePapersPipelineIsHit)
   for (const Crossing c : {Crossing{{6.0, 2.0}, 1.2}, Crossing{{8.0, 0.0}, 1.2}, Crossing{{10.0, 2.0}, 0.9},
                            Crossing{{12.0, 0.0}, 0.9}}) {
     const LinearCrowd crowd({{PedId{1}, c.from, {0.0, c.speed_mps}}}, {{0, 0}, {20, 20}});
-    const TrialResult paper = drive("dc-paper", crowd, {0, 10}, {20, 10}, 60);
-    const TrialResult dc = drive("dc", crowd, {0, 10}, {20, 10}, 60);
+    const sim::TrialResult paper = drive("dc-paper", crowd, {0, 10}, {20, 10}, 60);
+    const sim::TrialResult dc = drive("dc", crowd, {0, 10}, {20, 10}, 60);
     const std::string scene = "walker from (" + std::to_string(c.from.x) + ", " + std::to_string(c.from.y) + ")";
-    EXPECT_EQ(paper.outcome, Outcome::collision) << scene << ": no longer shows the paper pipeline's failure";
-    EXPECT_EQ(dc.outcome, Outcome::success) << scene << ": " << dc.reason;
+    EXPECT_EQ(paper.outcome, sim::Outcome::collision) << scene << ": no longer shows the paper pipeline's failure";
+    EXPECT_EQ(dc.outcome, sim::Outcome::success) << scene << ": " << dc.reason;
     EXPECT_GE(dc.min_distance_m, 1.0) << scene;
     EXPECT_LT(dc.travel_time_s, 25.0) << scene;
   }
@@ -49,8 +49,8 @@ TEST(SafeChannel, LetsAWalkerCrossingItsRouteGoFirstWhereThePapersPipelineIsHit)
 TEST(SafeChannel, GetsOutOfTheWayOfAWalkerHeadingStraightForIt) {
   // Head-on along the robot's line, faster than the robot.
   const LinearCrowd crowd({{PedId{1}, {14.0, 10.0}, {-1.3, 0.0}}}, {{0, 0}, {20, 20}});
-  const TrialResult dc = drive("dc", crowd, {0, 10}, {20, 10}, 60);
-  EXPECT_EQ(dc.outcome, Outcome::success) << dc.reason;
+  const sim::TrialResult dc = drive("dc", crowd, {0, 10}, {20, 10}, 60);
+  EXPECT_EQ(dc.outcome, sim::Outcome::success) << dc.reason;
   EXPECT_GE(dc.min_distance_m, 1.0);
 }
 
@@ -61,8 +61,8 @@ TEST(SafeChannel, WithEveryAdditionOffDecidesAsThePapersPipeline) {
     spec.pedestrians = 5 + static_cast<int>(seed) * 4;
     const Scene scene = random_crowd(spec, seed);
     const LinearCrowd crowd(scene.pedestrians, *scene.workspace);
-    const TrialResult a = drive("dc-paper", crowd, scene.robot.position, scene.goal, 30);
-    const TrialResult b = drive("dc", crowd, scene.robot.position, scene.goal, 30, off);
+    const sim::TrialResult a = drive("dc-paper", crowd, scene.robot.position, scene.goal, 30);
+    const sim::TrialResult b = drive("dc", crowd, scene.robot.position, scene.goal, 30, off);
     EXPECT_EQ(a.outcome, b.outcome) << "seed " << seed;
     EXPECT_EQ(a.travel_time_s, b.travel_time_s) << "seed " << seed;
     EXPECT_EQ(a.path_length_m, b.path_length_m) << "seed " << seed;
@@ -74,8 +74,8 @@ TEST(SafeChannel, EveryAdditionSwitchedOnAloneStillReachesAnEmptyGoal) {
   for (const char* name : {"predict_check", "speed_planning", "evasion", "hysteresis"}) {
     std::vector<NamedParam> only{{"predict_check", 0}, {"speed_planning", 0}, {"evasion", 0}, {"hysteresis", 0}};
     for (NamedParam& p : only) p.second = p.first == name ? 1.0 : 0.0;
-    const TrialResult r = drive("dc", crowd, {0, 10}, {20, 10}, 60, only);
-    EXPECT_EQ(r.outcome, Outcome::success) << name << ": " << r.reason;
+    const sim::TrialResult r = drive("dc", crowd, {0, 10}, {20, 10}, 60, only);
+    EXPECT_EQ(r.outcome, sim::Outcome::success) << name << ": " << r.reason;
     EXPECT_LT(r.travel_time_s, 20.0 / 1.2 + 3.0) << name;
   }
 }
@@ -135,4 +135,4 @@ TEST(SafeChannel, RefusesAnUnknownParameterListingEveryValidNameAndAValueOutOfRa
 }
 
 }  // namespace
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

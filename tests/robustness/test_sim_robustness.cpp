@@ -70,7 +70,7 @@ const char* to_string(Misbehaviour m) {
 }
 
 /// Chooses its misbehaviour from the trial's seed (reset): seed % count_.
-class BadPlanner final : public Planner {
+class BadPlanner final : public planners::Planner {
  public:
   [[nodiscard]] std::string_view name() const override { return "bad"; }
   [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
@@ -79,9 +79,9 @@ class BadPlanner final : public Planner {
     cycle_ = 0;
     dc_.reset(seed);
   }
-  Decision decide(const Observation& obs) override {
+  planners::Decision decide(const planners::Observation& obs) override {
     ++cycle_;
-    Decision d = dc_.decide(obs);
+    planners::Decision d = dc_.decide(obs);
     if (cycle_ < 3) return d;  // behave for two cycles, so that the trial is under way
     const Vec2 p = obs.robot.position;
     switch (mode_) {
@@ -91,30 +91,30 @@ class BadPlanner final : public Planner {
       case Misbehaviour::throws:
         throw std::runtime_error("planner exploded on purpose");
       case Misbehaviour::nan_path:
-        d.kind = Decision::Kind::path;
+        d.kind = planners::Decision::Kind::path;
         d.path.points = {p, {kNaN, p.y}, obs.goal};
         d.path.times_s = {0.0, 1.0, 2.0};
         return d;
       case Misbehaviour::nan_times:
-        d.kind = Decision::Kind::path;
+        d.kind = planners::Decision::Kind::path;
         d.path.points = {p, obs.goal};
         d.path.times_s = {0.0, kNaN};
         return d;
       case Misbehaviour::nan_command:
-        d.kind = Decision::Kind::command;
+        d.kind = planners::Decision::Kind::command;
         d.command = {kNaN, 0.0};
         return d;
       case Misbehaviour::nan_steering:
-        d.kind = Decision::Kind::command;
+        d.kind = planners::Decision::Kind::command;
         d.command = {1.0, kNaN};
         return d;
       case Misbehaviour::mismatched_path:
-        d.kind = Decision::Kind::path;
+        d.kind = planners::Decision::Kind::path;
         d.path.points = {p, p + Vec2{1.0, 0.0}, obs.goal};
         d.path.times_s = {0.0, 1.0};
         return d;
       case Misbehaviour::decreasing_times:
-        d.kind = Decision::Kind::path;
+        d.kind = planners::Decision::Kind::path;
         d.path.points = {p, p + Vec2{1.0, 0.0}, obs.goal};
         d.path.times_s = {0.0, 2.0, 1.0};
         return d;
@@ -125,7 +125,7 @@ class BadPlanner final : public Planner {
  private:
   Misbehaviour mode_ = Misbehaviour::none;
   int cycle_ = 0;
-  DynamicChannelPlanner dc_;
+  planners::DynamicChannelPlanner dc_;
 };
 
 std::vector<TrialSpec> specs_for(int count, double time_limit_s) {
@@ -217,7 +217,7 @@ TEST(SimRobustness, AFactoryThatThrowsIsRecordedAndTheOtherTrialsRun) {
         if (s.index == 1) throw std::runtime_error("no crowd for trial 1");
         return crowd;
       },
-      [] { return make_planner("dc"); }, SimConfig{}, 2);
+      [] { return planners::make_planner("dc"); }, SimConfig{}, 2);
   ASSERT_EQ(results.size(), 4u);
   EXPECT_EQ(results[1].outcome, Outcome::error);
   EXPECT_EQ(results[1].reason, "no crowd for trial 1");
@@ -225,12 +225,12 @@ TEST(SimRobustness, AFactoryThatThrowsIsRecordedAndTheOtherTrialsRun) {
 }
 
 /// Commands anything at all, seeded: finite, huge, infinite, alternating.
-class WildCommander final : public Planner {
+class WildCommander final : public planners::Planner {
  public:
   [[nodiscard]] std::string_view name() const override { return "wild"; }
   [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
   void reset(std::uint64_t seed) override { rng_ = std::make_unique<Random>(seed); }
-  Decision decide(const Observation&) override {
+  planners::Decision decide(const planners::Observation&) override {
     const auto pick = [&]() {
       switch (rng_->integer(0, 5)) {
         case 0: return kInf;
@@ -240,8 +240,8 @@ class WildCommander final : public Planner {
         default: return rng_->uniform(-3.0, 3.0);
       }
     };
-    Decision d;
-    d.kind = Decision::Kind::command;
+    planners::Decision d;
+    d.kind = planners::Decision::Kind::command;
     d.command = {pick(), pick()};
     return d;
   }
@@ -291,15 +291,15 @@ TEST(SimRobustness, TheRobotKeepsItsLimitsUnderEveryPlannerAndWildCommands) {
   SimConfig config;
   const double dt = 1.0 / config.control_hz;
   std::vector<std::string> names;
-  for (const std::string_view n : planner_names()) names.emplace_back(n);
+  for (const std::string_view n : planners::planner_names()) names.emplace_back(n);
   names.emplace_back("wild");
   for (int k = 0; k < count; ++k) {
     const SyntheticCrowdSource crowd(cc, seed + static_cast<std::uint64_t>(k));
     const auto specs = synthetic_schedule(cc, 2, seed + static_cast<std::uint64_t>(k), 5.0, 20.0);
     for (const std::string& name : names) {
       for (const TrialSpec& spec : specs) {
-        std::unique_ptr<Planner> planner =
-            name == "wild" ? std::unique_ptr<Planner>(std::make_unique<WildCommander>()) : make_planner(name);
+        std::unique_ptr<planners::Planner> planner =
+            name == "wild" ? std::unique_ptr<planners::Planner>(std::make_unique<WildCommander>()) : planners::make_planner(name);
         LimitChecker check{config.robot, dt,
                            "planner " + name + " seed " + std::to_string(seed) + " case " + std::to_string(k) +
                                " trial " + std::to_string(spec.index),

@@ -192,14 +192,14 @@ TEST(CollisionClass, NamesAndIndicesFollowThePrecedence) {
 }
 
 // Stands still at the start.
-class StandStill final : public Planner {
+class StandStill final : public planners::Planner {
  public:
   [[nodiscard]] std::string_view name() const override { return "stand"; }
   [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
   void reset(std::uint64_t) override {}
-  Decision decide(const Observation&) override {
-    Decision d;
-    d.status = DecisionStatus::wait;
+  planners::Decision decide(const planners::Observation&) override {
+    planners::Decision d;
+    d.status = planners::DecisionStatus::wait;
     return d;
   }
 };

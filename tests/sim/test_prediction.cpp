@@ -83,14 +83,14 @@ TEST(Prediction, NamesParseBackAndAnUnknownNameIsRefusedWithTheChoices) {
 }
 
 // A planner that records the predictor it was handed.
-class RecordingPlanner final : public Planner {
+class RecordingPlanner final : public planners::Planner {
  public:
   [[nodiscard]] std::string_view name() const override { return "recording"; }
   [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
   void reset(std::uint64_t) override {}
-  Decision decide(const Observation& obs) override {
-    kinds.push_back(predictor_of(obs).kind());
-    return Decision{};
+  planners::Decision decide(const planners::Observation& obs) override {
+    kinds.push_back(planners::predictor_of(obs).kind());
+    return planners::Decision{};
   }
   std::vector<Prediction> kinds;
 };

@@ -20,36 +20,36 @@ namespace {
 using testkit::LinearCrowd;
 
 // Always stands still.
-class StopPlanner final : public Planner {
+class StopPlanner final : public planners::Planner {
  public:
   [[nodiscard]] std::string_view name() const override { return "stop"; }
   [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
   void reset(std::uint64_t) override {}
-  Decision decide(const Observation&) override { return Decision{}; }
+  planners::Decision decide(const planners::Observation&) override { return planners::Decision{}; }
 };
 
 // Full speed, steering straight.
-class StraightPlanner final : public Planner {
+class StraightPlanner final : public planners::Planner {
  public:
   [[nodiscard]] std::string_view name() const override { return "straight"; }
   [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
   void reset(std::uint64_t) override {}
-  Decision decide(const Observation& obs) override {
-    Decision d;
+  planners::Decision decide(const planners::Observation& obs) override {
+    planners::Decision d;
     d.command = {obs.limits.max_speed_mps, 0.0};
     return d;
   }
 };
 
 // Throws on the third cycle.
-class ThrowingPlanner final : public Planner {
+class ThrowingPlanner final : public planners::Planner {
  public:
   [[nodiscard]] std::string_view name() const override { return "throws"; }
   [[nodiscard]] std::vector<NamedParam> params() const override { return {}; }
   void reset(std::uint64_t) override { calls_ = 0; }
-  Decision decide(const Observation&) override {
+  planners::Decision decide(const planners::Observation&) override {
     if (++calls_ == 3) throw std::runtime_error("boom");
-    return Decision{};
+    return planners::Decision{};
   }
 
  private:
@@ -66,7 +66,7 @@ TEST(Trial, RobotDrivesThroughAStaticCorridorOfPedestriansToTheGoal) {
     peds.push_back({PedId{id++}, {x, 13.0}, {}});
   }
   const LinearCrowd crowd(peds, {{0, 0}, {20, 20}});
-  DynamicChannelPlanner planner;
+  planners::DynamicChannelPlanner planner;
   const TrialResult r = run_trial(crowd, planner, task({0, 10}, {20, 10}, 60), SimConfig{});
   EXPECT_EQ(r.outcome, Outcome::success) << r.reason;
   EXPECT_GT(r.min_distance_m, 2.0);
@@ -86,7 +86,7 @@ TEST(Trial, RobotFacingAClosedWallOfPedestriansStopsWithoutColliding) {
     peds.push_back({PedId{i}, {15 + 4 * std::cos(a), 10 + 4 * std::sin(a)}, {}});
   }
   const LinearCrowd crowd(peds, {{0, 0}, {20, 20}});
-  DynamicChannelPlanner planner;
+  planners::DynamicChannelPlanner planner;
   const TrialResult r = run_trial(crowd, planner, task({0, 10}, {15, 10}, 40), SimConfig{});
   EXPECT_EQ(r.outcome, Outcome::timeout) << r.reason;
   EXPECT_GE(r.min_distance_m, 1.0);
@@ -223,7 +223,7 @@ TEST(Trials, ParallelRunGivesTheSameResultsAsASerialRun) {
   specs.resize(8);
   for (auto& s : specs) s.time_limit_s = 40.0;
   const CrowdFactory crowds = [&](const TrialSpec&) { return crowd; };
-  const PlannerFactory planners = [] { return make_planner("dc"); };
+  const PlannerFactory planners = [] { return planners::make_planner("dc"); };
   const auto serial = run_trials(specs, crowds, planners, SimConfig{}, 1);
   const auto parallel = run_trials(specs, crowds, planners, SimConfig{}, 2);
   const auto again = run_trials(specs, crowds, planners, SimConfig{}, 1);
@@ -246,7 +246,7 @@ TEST(Trials, SyntheticTrialsAreSeededAndDeterministic) {
   ASSERT_EQ(specs.size(), 4u);
   EXPECT_NE(specs[0].start, specs[1].start) << "the two diagonals alternate";
   const CrowdFactory crowds = [&](const TrialSpec& s) { return std::make_shared<SyntheticCrowdSource>(cc, s.seed); };
-  const PlannerFactory planners = [] { return make_planner("dc"); };
+  const PlannerFactory planners = [] { return planners::make_planner("dc"); };
   const auto a = run_trials(specs, crowds, planners, SimConfig{}, 2);
   const auto b = run_trials(specs, crowds, planners, SimConfig{}, 1);
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -308,22 +308,22 @@ TEST(Summary, RatesAndMeansOverTrials) {
 }
 
 TEST(MakePlanner, RejectsUnknownNamesAndParameters) {
-  EXPECT_THROW(make_planner("nope"), std::invalid_argument);
+  EXPECT_THROW(planners::make_planner("nope"), std::invalid_argument);
   const std::vector<NamedParam> bad{{"no_such_param", 1.0}};
-  EXPECT_THROW(make_planner("dc", bad), std::invalid_argument);
+  EXPECT_THROW(planners::make_planner("dc", bad), std::invalid_argument);
   const std::vector<NamedParam> out_of_range{{"v_max", -1.0}};
-  EXPECT_THROW(make_planner("dc", out_of_range), std::invalid_argument);
+  EXPECT_THROW(planners::make_planner("dc", out_of_range), std::invalid_argument);
   // An unknown name lists the valid ones, for dc as for every baseline.
   for (const char* planner : {"dc", "dc-static", "gvo", "orca"}) {
     try {
-      (void)make_planner(planner, bad);
+      (void)planners::make_planner(planner, bad);
       ADD_FAILURE() << planner << " took no_such_param";
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("(known: "), std::string::npos) << e.what();
     }
   }
   const std::vector<NamedParam> ok{{"horizon_s", 5.0}};
-  const auto p = make_planner("dc", ok);
+  const auto p = planners::make_planner("dc", ok);
   bool found = false;
   for (const auto& [k, v] : p->params()) found = found || (k == "horizon_s" && v == 5.0);
   EXPECT_TRUE(found);
@@ -337,7 +337,7 @@ TEST(MakePlanner, CountParametersTakeWholeNumbersOnlyAndEveryParameterHasALimit)
              {"channel_candidates", 2.9}, {"state_expansions", 1.5}, {"max_expansions", 100.5}}) {
       const std::vector<NamedParam> fraction{{name, value}};
       try {
-        (void)make_planner(planner, fraction);
+        (void)planners::make_planner(planner, fraction);
         ADD_FAILURE() << planner << " took " << name << " = " << value;
       } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("parameter " + name + ": expected a whole number in ["), std::string::npos)
@@ -345,13 +345,13 @@ TEST(MakePlanner, CountParametersTakeWholeNumbersOnlyAndEveryParameterHasALimit)
       }
     }
     const std::vector<NamedParam> whole{{"channel_candidates", 2.0}, {"state_expansions", 1.0}, {"max_expansions", 100.0}};
-    EXPECT_NO_THROW((void)make_planner(planner, whole)) << planner;
+    EXPECT_NO_THROW((void)planners::make_planner(planner, whole)) << planner;
     const std::vector<NamedParam> huge_horizon{{"horizon_s", 1e300}};
-    EXPECT_THROW((void)make_planner(planner, huge_horizon), std::invalid_argument) << planner;
+    EXPECT_THROW((void)planners::make_planner(planner, huge_horizon), std::invalid_argument) << planner;
   }
   const std::vector<NamedParam> fractional_samples{{"samples", 2.5}};
   try {
-    (void)make_planner("gvo", fractional_samples);
+    (void)planners::make_planner("gvo", fractional_samples);
     ADD_FAILURE() << "gvo took samples = 2.5";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "planner gvo: parameter samples: expected a whole number in [1, 10000], got 2.5");

@@ -48,7 +48,7 @@ struct Episode {
 };
 
 /// Runs the trial and records every cycle (for dc and dc-static: their last scene and plan).
-Episode record_episode(const sim::CrowdSource& crowd, sim::Planner& planner, const sim::TrialSpec& spec,
+Episode record_episode(const sim::CrowdSource& crowd, planners::Planner& planner, const sim::TrialSpec& spec,
                        const sim::SimConfig& config);
 
 /// The episode as JSON (coordinates rounded to the centimetre, times to the millisecond).

@@ -47,7 +47,7 @@ struct ObservabilityConfig {
 /// Experiment 3 (beyond the paper): planning time per cycle against crowd size.
 struct ScalingConfig {
   std::vector<int> sizes{10, 20, 30, 50, 100, 200, 500, 1000, 2000, 3000};  ///< Crowd sizes. [Limit: >= 1 each]
-  std::vector<std::string> planners;  ///< Empty: every planner of sim::planner_names() (not the oracle, which has no cycle to time).
+  std::vector<std::string> planners;  ///< Empty: every planner of planners::planner_names() (not the oracle, which has no cycle to time).
   double density_per_m2 = 0.2;     ///< Crowd density of dynchan::random_crowd (1/m^2). [Limit: > 0]
   int scenes = 5;                  ///< Random scenes per size. [Limit: >= 1]
   int repeats = 3;                 ///< Timed decide() calls per scene and planner. [Limit: >= 1]
@@ -65,7 +65,7 @@ struct BenchConfig {
   sim::SimConfig sim;              ///< Shared by every trial (the observability cells override sensor_range_m).
   /// Planner parameter overrides (name, value) for every planner of every experiment, as `dynchan
   /// sim --param` gives them; a planner without one of them is an error. Empty: the defaults.
-  std::vector<sim::NamedParam> params;
+  std::vector<NamedParam> params;
 };
 
 /// The documented quick subset (`dynchan bench paper --quick`): every data set and planner on

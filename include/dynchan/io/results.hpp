@@ -41,11 +41,11 @@ nlohmann::json provenance();
 nlohmann::json sim_config_json(const sim::SimConfig& config);
 
 /// summary.json for one dataset and planner.
-nlohmann::json summary_json(const std::string& dataset, const sim::Planner& planner, const sim::SimConfig& config,
+nlohmann::json summary_json(const std::string& dataset, const planners::Planner& planner, const sim::SimConfig& config,
                             const std::vector<sim::TrialResult>& results, std::uint64_t seed);
 
 /// summary.json for one dataset and a planner (or the oracle) given by name and parameters.
-nlohmann::json summary_json(const std::string& dataset, std::string_view planner, const std::vector<sim::NamedParam>& params,
+nlohmann::json summary_json(const std::string& dataset, std::string_view planner, const std::vector<NamedParam>& params,
                             const sim::SimConfig& config, const std::vector<sim::TrialResult>& results, std::uint64_t seed);
 
 }  // namespace dynchan::io

@@ -14,7 +14,7 @@
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/scene.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// The Dynamic Channel planner behind the Planner interface. When plan() reports no_path the robot
 /// brakes to a stop and holds, steering unchanged: it stands inside its local free circle (the
@@ -46,4 +46,4 @@ std::vector<NamedParam> planner_config_params(const PlannerConfig& config);
 /// unknown name or the derived d_thresh (range checks happen when the planner validates it).
 PlannerConfig dc_config(std::string_view planner, std::span<const NamedParam> overrides);
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

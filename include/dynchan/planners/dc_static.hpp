@@ -9,7 +9,7 @@
 #include "dynchan/planners/dc_planner.hpp"
 #include "dynchan/planners/planner.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// The Dynamic Channel planner shown the crowd with every velocity set to zero: every gate is
 /// checked at the present and every circle keeps its base radius. Same config as "dc".
@@ -28,4 +28,4 @@ class StaticChannelPlanner final : public Planner {
   std::vector<Pedestrian> frozen_;
 };
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -19,7 +19,7 @@
 #include "dynchan/planner/predicted_crowd.hpp"
 #include "dynchan/sim/robot.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// Parameters of the evasive manoeuvre. Validated by validate(); the table fields() lists them.
 struct EvasionConfig {
@@ -91,8 +91,8 @@ std::string_view to_string(EvasionStatus status);
 
 /// One candidate manoeuvre, evaluated against the prediction.
 struct Manoeuvre {
-  Command command;                  ///< Desired speed and steering, applied now (until switch_s).
-  Command then;                     ///< The command held from switch_s to the horizon.
+  sim::Command command;             ///< Desired speed and steering, applied now (until switch_s).
+  sim::Command then;                ///< The command held from switch_s to the horizon.
   /// When `then` takes over (s, a whole number of prediction steps); +infinity: `command` is held
   /// over the whole horizon (and `then` equals it).
   double switch_s = std::numeric_limits<double>::infinity();
@@ -157,8 +157,8 @@ class Evasion {
   /// `preferred`, a prediction whose size does not match its steps and count, whose dt_s is not a
   /// finite positive number, that ends before the horizon, needs more than kMaxEvasionRows rows,
   /// or holds a non-finite position among the rows used.
-  EvasionChoice choose(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd,
-                       const Command& preferred);
+  EvasionChoice choose(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd,
+                       const sim::Command& preferred);
   /// Every candidate of the last choice, in candidate order.
   [[nodiscard]] std::span<const Manoeuvre> candidates() const { return candidates_; }
   [[nodiscard]] const EvasionConfig& config() const { return config_; }
@@ -167,24 +167,24 @@ class Evasion {
   /// Rolls out the candidates from `first` on and scores them against the prediction's rows
   /// 1..rows (roll_out, measure_deviations, check_crowd); the earlier ones keep their scores. A
   /// switching candidate's rows up to switch_row are its trunk's.
-  void score(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd, int rows, int switch_row,
+  void score(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd, int rows, int switch_row,
              std::size_t first);
   /// The positions over rows 1..rows of the candidates from `first` on (independent of the crowd).
-  void roll_out(const CarState& robot, const RobotLimits& limits, double dt, int rows, int switch_row,
+  void roll_out(const sim::CarState& robot, const sim::RobotLimits& limits, double dt, int rows, int switch_row,
                 std::size_t first);
   /// How far each candidate from `first` on strays from the preferred command's route (candidate
   /// 0's rollout, taken when `first` is 0), and from its positions.
-  void measure_deviations(const CarState& robot, int rows, std::size_t first);
+  void measure_deviations(const sim::CarState& robot, int rows, std::size_t first);
   /// Each row's pedestrians near any candidate from `first` on against each of them: the time to
   /// collision and the clearances.
   void check_crowd(const PredictedCrowd& crowd, int rows, std::size_t first);
   /// The lexicographic choice among the scored candidates.
-  [[nodiscard]] EvasionChoice pick(const Command& preferred, const RobotLimits& limits, int rows) const;
+  [[nodiscard]] EvasionChoice pick(const sim::Command& preferred, const sim::RobotLimits& limits, int rows) const;
 
   EvasionConfig config_;
   std::vector<Manoeuvre> candidates_;
   std::vector<std::size_t> trunk_;   // per candidate: the candidate it switches from, or none
-  std::vector<CarState> at_switch_;  // per candidate: its state at the switch row
+  std::vector<sim::CarState> at_switch_; // per candidate: its state at the switch row
   std::vector<int> collision_row_;  // per candidate: first row in collision, or rows + 1
   std::vector<Vec2> positions_;     // candidate-major: candidates x rows, rows 1..rows
   double preferred_end_heading_ = 0.0;  // the preferred command's heading at the horizon
@@ -195,7 +195,7 @@ class Evasion {
 };
 
 /// One-shot Evasion(config).choose(robot, limits, crowd, preferred).
-EvasionChoice choose_evasion(const CarState& robot, const RobotLimits& limits, const PredictedCrowd& crowd,
-                             const Command& preferred, const EvasionConfig& config = {});
+EvasionChoice choose_evasion(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd,
+                             const sim::Command& preferred, const EvasionConfig& config = {});
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

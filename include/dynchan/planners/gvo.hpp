@@ -13,7 +13,7 @@
 #include "dynchan/planner/predicted_crowd.hpp"
 #include "dynchan/scenes/random_scene.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// Parameters of the GVO planner. Defaults are the paper's where it gives them.
 struct GvoConfig {
@@ -48,7 +48,7 @@ void validate(const GvoConfig& config);
 
 /// One evaluated control of the last GVO decision.
 struct GvoCandidate {
-  Command control;          ///< Sampled (speed, steering).
+  sim::Command control;     ///< Sampled (speed, steering).
   double first_collision_s; ///< Time of the first predicted collision, +infinity when none (s).
   double cost;              ///< Distance to the preferred control (see GvoPlanner).
 };
@@ -82,7 +82,7 @@ class GvoPlanner final : public Planner {
   std::vector<GvoCandidate> candidates_;
   PredictedCrowd predicted_;          // every observed pedestrian at each check time
   std::vector<std::size_t> relevant_;  // those that can come within the radius (indices into predicted_)
-  Command preferred_;
+  sim::Command preferred_;
 };
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

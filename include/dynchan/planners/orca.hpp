@@ -12,7 +12,7 @@
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/planners/velocity_tracking.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// Parameters of the ORCA planner.
 struct OrcaConfig {
@@ -89,4 +89,4 @@ class OrcaPlanner final : public Planner {
   std::vector<Pedestrian> modelled_;  // the observed pedestrians with their effective velocities (scratch)
 };
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -18,22 +18,22 @@
 #include "dynchan/sim/prediction.hpp"
 #include "dynchan/sim/robot.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// What a planner sees each control cycle.
 struct Observation {
   double time_s = 0.0;                      ///< Time since the trial started (s).
-  CarState robot;                           ///< The robot's full state.
-  RobotLimits limits;                       ///< The robot's limits.
+  sim::CarState robot;                      ///< The robot's full state.
+  sim::RobotLimits limits;                  ///< The robot's limits.
   Vec2 goal;                                ///< Goal position (m).
   std::span<const Pedestrian> pedestrians;  ///< Pedestrians within sensor range.
   Workspace workspace;                      ///< The trial's workspace.
-  const Predictor* predictor = nullptr;     ///< Where the pedestrians will be; nullptr: constant velocity.
+  const sim::Predictor* predictor = nullptr; ///< Where the pedestrians will be; nullptr: constant velocity.
 };
 
 /// The observation's predictor, or the constant-velocity one when it names none.
-inline const Predictor& predictor_of(const Observation& observation) {
-  return observation.predictor != nullptr ? *observation.predictor : constant_velocity_predictor();
+inline const sim::Predictor& predictor_of(const Observation& observation) {
+  return observation.predictor != nullptr ? *observation.predictor : sim::constant_velocity_predictor();
 }
 
 /// What a planner says of its decision, in the words of the results (to_string). The first group
@@ -71,14 +71,11 @@ struct Decision {
   enum class Kind { path, command };
   Kind kind = Kind::command;
   TimedPath path;          ///< Kind::path: tracked by pure pursuit.
-  Command command;         ///< Kind::command: applied directly (desired speed and steering).
+  sim::Command command;    ///< Kind::command: applied directly (desired speed and steering).
   DecisionStatus status = DecisionStatus::ok;  ///< What the planner says of it.
   /// False when the planner found no solution this cycle (it still answers).
   [[nodiscard]] bool ok() const { return solved(status); }
 };
-
-/// A named numeric parameter: an override, or a value in use as reports list them.
-using NamedParam = dynchan::NamedParam;
 
 /// A crowd-navigation planner. One instance serves one trial at a time; reset() starts a trial.
 class Planner {
@@ -94,4 +91,4 @@ class Planner {
   virtual Decision decide(const Observation& observation) = 0;
 };
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

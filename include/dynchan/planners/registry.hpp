@@ -10,7 +10,7 @@
 #include "dynchan/config/config_fields.hpp"
 #include "dynchan/planners/planner.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// One registered planner.
 struct PlannerEntry {
@@ -36,4 +36,4 @@ std::vector<std::string_view> planner_names();
 /// Throws std::invalid_argument for an unknown planner or parameter, or a value out of range.
 std::unique_ptr<Planner> make_planner(std::string_view name, std::span<const NamedParam> overrides = {});
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -24,7 +24,7 @@
 #include "dynchan/sim/pure_pursuit.hpp"
 #include "dynchan/search/speed_plan.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// The parameters dc adds to the paper's pipeline (PlannerConfig).
 struct SafeChannelConfig {
@@ -111,7 +111,7 @@ class SafeChannelPlanner final : public Planner {
 
   DynamicChannelPlanner route_;
   SafeChannelConfig safety_;
-  PurePursuitConfig pursuit_;
+  sim::PurePursuitConfig pursuit_;
   PredictedCrowd predicted_;
   std::vector<Vec2> positions_;
   std::vector<Pedestrian> near_;  // the pedestrians the route is planned among
@@ -128,4 +128,4 @@ class SafeChannelPlanner final : public Planner {
 /// throws std::invalid_argument for an unknown name (listing every valid one) or a bad value.
 std::unique_ptr<Planner> make_safe_channel_planner(std::span<const NamedParam> overrides);
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -12,7 +12,7 @@
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/planners/velocity_tracking.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// Parameters of the social force planner.
 struct SocialForceConfig {
@@ -81,4 +81,4 @@ class SocialForcePlanner final : public Planner {
   std::optional<double> last_time_s_;
 };
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

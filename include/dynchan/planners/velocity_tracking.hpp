@@ -10,7 +10,7 @@
 #include "dynchan/geometry.hpp"
 #include "dynchan/sim/robot.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// Parameters of track_velocity().
 struct VelocityTrackingConfig {
@@ -38,7 +38,7 @@ inline constexpr double stand_still_mps = 1e-6;
 /// so the car slows in proportion to its heading error. A desired speed below stand_still_mps
 /// commands speed 0 and keeps the current steering angle. Throws std::invalid_argument for a
 /// non-finite desired velocity or state, or invalid limits/config.
-Command track_velocity(const CarState& state, Vec2 desired, const RobotLimits& limits,
+sim::Command track_velocity(const sim::CarState& state, Vec2 desired, const sim::RobotLimits& limits,
                        const VelocityTrackingConfig& config);
 
 /// Earliest time t >= 0 at which |p - v t| < radius (p: position of the other relative to the
@@ -47,4 +47,4 @@ Command track_velocity(const CarState& state, Vec2 desired, const RobotLimits& l
 /// is returned.
 std::optional<double> time_to_collision(Vec2 p, Vec2 v, double radius);
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

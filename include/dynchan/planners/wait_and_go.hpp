@@ -11,7 +11,7 @@
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/planners/velocity_tracking.hpp"
 
-namespace dynchan::sim {
+namespace dynchan::planners {
 
 /// Parameters of the wait-and-go planner.
 struct WaitAndGoConfig {
@@ -56,4 +56,4 @@ class WaitAndGoPlanner final : public Planner {
   std::vector<Pedestrian> modelled_;  // the observed pedestrians with their effective velocities (scratch)
 };
 
-}  // namespace dynchan::sim
+}  // namespace dynchan::planners

@@ -150,8 +150,8 @@ struct StepRecord {
   const CarState* robot;                    ///< Robot state at the cycle's start.
   std::span<const Pedestrian> pedestrians;  ///< Every pedestrian present.
   std::span<const Pedestrian> sensed;       ///< Those given to the planner.
-  const Decision* decision;                 ///< The planner's answer.
-  const Planner* planner;                   ///< The planner (for planner-specific detail).
+  const planners::Decision* decision;       ///< The planner's answer.
+  const planners::Planner* planner;         ///< The planner (for planner-specific detail).
   const Command* command;                   ///< The command sent to the robot: the planner's, or pure pursuit's on its path.
 };
 using StepObserver = std::function<void(const StepRecord&)>;
@@ -163,11 +163,11 @@ int trial_cycles(const TrialSpec& spec, const SimConfig& config);
 /// Runs one trial. The planner is reset with spec.seed first. A planner that throws ends the trial
 /// with Outcome::error and the exception's message as reason. Throws std::invalid_argument for a
 /// bad config, or a trial longer than kMaxTrialCycles control cycles.
-TrialResult run_trial(const CrowdSource& crowd, Planner& planner, const TrialSpec& spec, const SimConfig& config,
+TrialResult run_trial(const CrowdSource& crowd, planners::Planner& planner, const TrialSpec& spec, const SimConfig& config,
                       const StepObserver& observer = {});
 
 /// Makes a fresh planner for each trial.
-using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
+using PlannerFactory = std::function<std::unique_ptr<planners::Planner>()>;
 /// Makes the crowd for a trial (one shared crowd for data sets; one per trial for synthetic crowds).
 using CrowdFactory = std::function<std::shared_ptr<const CrowdSource>(const TrialSpec&)>;
 

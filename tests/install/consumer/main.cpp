@@ -21,7 +21,7 @@ int main() {
     std::fprintf(stderr, "consumer: plan() gave %s\n", std::string(dynchan::to_string(result.status)).c_str());
     return 1;
   }
-  if (!dynchan::sim::make_planner("gvo")) {
+  if (!dynchan::planners::make_planner("gvo")) {
     std::fprintf(stderr, "consumer: make_planner(\"gvo\") gave nothing\n");
     return 1;
   }
