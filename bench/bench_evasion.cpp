@@ -2,8 +2,9 @@
 // The evasive manoeuvre (planners::Evasion::choose) with its default config (3 s horizon on a 0.1 s
 // prediction grid) among the benchmark crowds of 10, 50 and 200 pedestrians, the robot at the
 // crowd's centre; with nobody around, which is the crowd-independent part (the rollouts); without
-// the switching manoeuvres; with dc's 4 s horizon; with fewer and more sampled levels; and on
-// coarser prediction grids. Run:
+// the switching manoeuvres; with dc's 4 s horizon, also scoring every candidate over the whole
+// horizon (no branch and bound); with fewer and more sampled levels; and on coarser prediction
+// grids. Run:
 //   build/bench/bench_evasion --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -58,14 +59,20 @@ void run(benchmark::State& state, planners::Evasion& evasion, int n, double grid
   const auto inputs = inputs_of(n, limits, grid_step_s, evasion.config().horizon_s);
   std::size_t i = 0;
   int free = 0;
+  std::size_t candidates = 0;
+  std::size_t complete = 0;
   for (auto _ : state) {
     const Input& in = inputs[i % inputs.size()];
     const planners::EvasionChoice c = evasion.choose(in.robot, limits, in.crowd, in.preferred);
     benchmark::DoNotOptimize(c);
     free += c.status == planners::EvasionStatus::free ? 1 : 0;
+    candidates += evasion.candidates().size();
+    for (const planners::Manoeuvre& m : evasion.candidates()) complete += m.pruned ? 0 : 1;
     ++i;
   }
-  state.counters["candidates"] = static_cast<double>(evasion.candidates().size());
+  // Per call, on average: the candidates, and those scored over the whole horizon (not pruned).
+  state.counters["candidates"] = static_cast<double>(candidates) / static_cast<double>(i);
+  state.counters["complete"] = static_cast<double>(complete) / static_cast<double>(i);
   state.counters["free_share"] = static_cast<double>(free) / static_cast<double>(i);
   state.counters["calls_per_s"] = benchmark::Counter(static_cast<double>(i), benchmark::Counter::kIsRate);
 }
@@ -107,10 +114,20 @@ void BM_EvasionAsDc(benchmark::State& state) {
   run(state, evasion, static_cast<int>(state.range(0)));
 }
 
+// As dc calls it, every candidate scored over the whole horizon: what the branch and bound saves.
+void BM_EvasionAsDcExhaustive(benchmark::State& state) {
+  planners::EvasionConfig config;
+  config.horizon_s = 4.0;
+  config.exhaustive = 1;
+  planners::Evasion evasion(config);
+  run(state, evasion, static_cast<int>(state.range(0)));
+}
+
 }  // namespace
 
 BENCHMARK(BM_EvasionConstant)->Arg(0)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvasionAsDc)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvasionAsDcExhaustive)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Evasion)->Arg(0)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvasionLevels)->Args({3, 1})->Args({5, 1})->Args({7, 3})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvasionGrid)->Arg(200)->Arg(300)->Unit(benchmark::kMicrosecond);

@@ -13,7 +13,7 @@
 namespace dynchan::planners {
 
 std::span<const ConfigField<EvasionConfig>> EvasionConfig::fields() {
-  static const std::array<ConfigField<EvasionConfig>, 10> f{{
+  static const std::array<ConfigField<EvasionConfig>, 11> f{{
       {"collision_distance_m", &EvasionConfig::collision_distance_m, "m", 0, true, 100,
        "collision distance, centre to centre"},
       {"margin_m", &EvasionConfig::margin_m, "m", 0, false, 10, "safety margin at the present instant"},
@@ -30,6 +30,8 @@ std::span<const ConfigField<EvasionConfig>> EvasionConfig::fields() {
        "without a free manoeuvre: least likely to collide (0), or stand when no later to collide (1)"},
       {"switch_s", &EvasionConfig::switch_s, "s", 0, false, 60,
        "when no constant manoeuvre is free, also try switching to another command at this time (0: never)"},
+      {"exhaustive", &EvasionConfig::exhaustive, "1", 0, false, 1,
+       "score every candidate over the whole horizon (1), or give up on those that cannot be chosen (0)"},
   }};
   return f;
 }
@@ -60,6 +62,9 @@ constexpr std::size_t kNoTrunk = std::numeric_limits<std::size_t>::max();
 constexpr double kStateSlack = 1e-9;
 /// horizon_s / dt_s within this of a whole number of rows is that number (rounding of the quotient).
 constexpr double kRowRounding = 1e-9;
+/// Relative slack of the radius within which a pedestrian is near the robot (gather_crowd), and
+/// the absolute slack per metre of the robot's coordinates: far above the rounding of a rollout.
+constexpr double kNearSlack = 1e-9;
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("Evasion: " + what); }
 
@@ -183,6 +188,15 @@ double route_deviation(const Vec2* positions, const std::vector<Vec2>& route, co
   return worst;
 }
 
+/// The longest distance the car can drive in `t_s` from speed `v0_mps`: speeding up at full
+/// acceleration to full speed, then holding it (m).
+double farthest_travel_m(double v0_mps, const sim::RobotLimits& limits, double t_s) {
+  const double v0 = std::clamp(v0_mps, 0.0, limits.max_speed_mps);
+  const double t_up = (limits.max_speed_mps - v0) / limits.max_accel_mps2;
+  if (t_s <= t_up) return v0 * t_s + 0.5 * limits.max_accel_mps2 * t_s * t_s;
+  return v0 * t_up + 0.5 * limits.max_accel_mps2 * t_up * t_up + limits.max_speed_mps * (t_s - t_up);
+}
+
 }  // namespace
 
 Evasion::Evasion(EvasionConfig config) : config_(config) { validate(config_); }
@@ -192,133 +206,196 @@ EvasionChoice Evasion::choose(const sim::CarState& robot, const sim::RobotLimits
   check_state(robot, limits);
   const sim::Command preferred = clamped_preferred(preferred_in, limits);
   const int rows = horizon_rows(crowd, config_);
+  gather_crowd(robot, limits, crowd, rows);
   sample_commands(preferred, limits, config_, candidates_);
   trunk_.assign(candidates_.size(), kNoTrunk);
   const int switch_row = static_cast<int>(std::lround(config_.switch_s / crowd.dt_s));
   const bool switching = config_.switch_s > 0.0 && switch_row >= 1 && switch_row < rows;
-  score(robot, limits, crowd, rows, switching ? switch_row : 0, 0);
-  const bool none_free = std::none_of(collision_row_.begin(), collision_row_.end(), [&](int r) { return r > rows; });
-  if (switching && none_free) {
+  bound_ = {};
+  score(robot, limits, crowd.dt_s, rows, switching ? switch_row : 0, 0);
+  // A pruned candidate is in collision or loses to a complete free one: the bound knows whether
+  // any constant candidate is free.
+  if (switching && !bound_.free) {
     // The constant candidates keep their scores; only the switching ones are added and scored.
     const std::size_t constant = candidates_.size();
     add_switching(switch_row * crowd.dt_s, limits, candidates_, trunk_);
-    score(robot, limits, crowd, rows, switch_row, constant);
+    score(robot, limits, crowd.dt_s, rows, switch_row, constant);
   }
   return pick(preferred, limits, rows);
 }
 
-void Evasion::score(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd, int rows,
-                    int switch_row, std::size_t first) {
-  roll_out(robot, limits, crowd.dt_s, rows, switch_row, first);
-  measure_deviations(robot, rows, first);
-  check_crowd(crowd, rows, first);
-}
-
-void Evasion::roll_out(const sim::CarState& robot, const sim::RobotLimits& limits, double dt, int rows, int switch_row,
-                       std::size_t first) {
+void Evasion::gather_crowd(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd,
+                           int rows) {
   const double cap = config_.comfort_clearance_m;
-  const std::size_t n = candidates_.size();
   const auto r = static_cast<std::size_t>(rows);
-
-  // One rollout per candidate, independent of the crowd; a switching one continues its trunk's
-  // state at the switch.
-  positions_.resize(r * n);
-  at_switch_.resize(n);
-  for (std::size_t c = first; c < n; ++c) {
-    Manoeuvre& m = candidates_[c];
-    const std::size_t trunk = trunk_[c];
-    // Braking at rest: sim::step would move the car by exactly zero, whatever the steering does.
-    const bool stays_put = robot.speed_mps <= 0.0 && m.command.speed_mps == 0.0 &&
-                           (trunk == kNoTrunk || m.then.speed_mps == 0.0);
-    sim::CarState s = trunk == kNoTrunk ? robot : at_switch_[trunk];
-    Vec2* out = positions_.data() + c * r;
-    for (int k = 1; k <= rows; ++k) {
-      const auto row = static_cast<std::size_t>(k - 1);
-      if (trunk != kNoTrunk && k <= switch_row) {
-        out[row] = positions_[trunk * r + row];
-        continue;
-      }
-      if (!stays_put) s = step(s, trunk == kNoTrunk ? m.command : m.then, limits, dt);
-      out[row] = s.position;
-      // Standing still, the wheels still turn towards the command's steering angle.
-      if (k == switch_row) at_switch_[c] = stays_put ? step(robot, m.command, limits, k * dt) : s;
-    }
-    if (c == 0) preferred_end_heading_ = s.heading_rad;
-    m.ends_at_rest = stays_put || s.speed_mps == 0.0;
-    m.min_clearance_m = cap;
-    m.normalized_clearance = 1.0;
-  }
-}
-
-void Evasion::measure_deviations(const sim::CarState& robot, int rows, std::size_t first) {
-  const std::size_t n = candidates_.size();
-  const auto r = static_cast<std::size_t>(rows);
-  // The preferred command's route (candidate 0), and how far each manoeuvre strays from it: off its
-  // route, and behind or ahead of it in time.
-  if (first == 0) {
-    route_.resize(r + 1);
-    route_length_.resize(route_.size());
-    route_[0] = robot.position;
-    route_length_[0] = 0.0;
-    for (std::size_t k = 1; k <= r; ++k) {
-      route_[k] = positions_[k - 1];
-      route_length_[k] = route_length_[k - 1] + distance(route_[k], route_[k - 1]);
-    }
-  }
-  const Vec2 route_end_direction{std::cos(preferred_end_heading_), std::sin(preferred_end_heading_)};
-  route_deviation_.resize(n, 0.0);
-  deviation_.resize(n, 0.0);
-  for (std::size_t c = std::max<std::size_t>(first, 1); c < n; ++c) {
-    const Vec2* p = positions_.data() + c * r;
-    route_deviation_[c] = route_deviation(p, route_, route_length_, route_end_direction);
-    deviation_[c] = 0.0;
-    for (std::size_t row = 0; row < r; ++row) deviation_[c] += distance(p[row], positions_[row]) / rows;
-  }
-}
-
-void Evasion::check_crowd(const PredictedCrowd& crowd, int rows, std::size_t first) {
-  const double cap = config_.comfort_clearance_m;
-  const std::size_t n = candidates_.size();
-  const auto r = static_cast<std::size_t>(rows);
-  // Each row's pedestrians near any of the candidates from `first` on, against each of them.
-  collision_row_.resize(first);
-  collision_row_.resize(n, rows + 1);
+  required_m_.resize(r);
+  reach_sq_.resize(r);
+  margin_m_.resize(r);
+  near_.clear();
+  near_begin_.assign(1, 0);
+  const double slack = kNearSlack * (1.0 + std::abs(robot.position.x) + std::abs(robot.position.y));
   for (int k = 1; k <= rows; ++k) {
-    const double required = required_distance_m(config_, crowd.time_s(k));
-    const double reach = required + cap;
-    const double margin = margin_at_m(config_, crowd.time_s(k));
     const auto row = static_cast<std::size_t>(k - 1);
-    Vec2 lo = positions_[first * r + row];
-    Vec2 hi = lo;
-    for (std::size_t c = first + 1; c < n; ++c) {
-      const Vec2 p = positions_[c * r + row];
-      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
-      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
-    }
-    lo -= Vec2{reach, reach};
-    hi += Vec2{reach, reach};
+    const double t = crowd.time_s(k);
+    required_m_[row] = required_distance_m(config_, t);
+    const double reach = required_m_[row] + cap;
+    reach_sq_[row] = reach * reach;
+    margin_m_[row] = margin_at_m(config_, t);
+    // Every candidate is within the farthest the car can drive of the robot's position, so a
+    // pedestrian farther than that plus the reach is out of every candidate's reach.
+    const double radius = (farthest_travel_m(robot.speed_mps, limits, t) + reach) * (1.0 + kNearSlack) + slack;
     for (const Vec2& q : crowd.row(k)) {
-      if (!(q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y)) {
-        if (!is_finite(q)) fail("the prediction holds a non-finite position at row " + std::to_string(k));
-        continue;
-      }
-      for (std::size_t c = first; c < n; ++c) {
-        const Vec2 offset = positions_[c * r + row] - q;
-        const double d2 = dot(offset, offset);
-        if (d2 >= reach * reach) continue;
-        const double d = std::sqrt(d2);
-        const double clearance = d - required;
-        Manoeuvre& m = candidates_[c];
-        m.min_clearance_m = std::min(m.min_clearance_m, clearance);
-        m.normalized_clearance = std::min(m.normalized_clearance, (d - config_.collision_distance_m) / margin);
-        if (clearance < 0.0 && collision_row_[c] > rows) collision_row_[c] = k;
-      }
+      if (!is_finite(q)) fail("the prediction holds a non-finite position at row " + std::to_string(k));
+      const Vec2 offset = q - robot.position;
+      if (dot(offset, offset) < radius * radius) near_.push_back(q);
+    }
+    near_begin_.push_back(near_.size());
+  }
+}
+
+void Evasion::score(const sim::CarState& robot, const sim::RobotLimits& limits, double dt, int rows, int switch_row,
+                    std::size_t first) {
+  const std::size_t n = candidates_.size();
+  positions_.resize(static_cast<std::size_t>(rows) * n);
+  at_switch_.resize(n);
+  at_switch_score_.resize(n);
+  collision_row_.resize(n);
+  deviation_.resize(n, 0.0);
+  route_deviation_.resize(n, 0.0);
+  // Best first, to tighten the bound early: the switching candidates of the trunks with the
+  // largest normalized clearance up to the switch (an upper bound of theirs) first.
+  order_.clear();
+  for (std::size_t c = first; c < n; ++c) order_.push_back(c);
+  if (first > 0) {
+    std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
+      return at_switch_score_[trunk_[a]].normalized_clearance > at_switch_score_[trunk_[b]].normalized_clearance;
+    });
+  }
+  for (const std::size_t c : order_) score_candidate(c, robot, limits, dt, rows, switch_row);
+}
+
+void Evasion::score_candidate(std::size_t c, const sim::CarState& robot, const sim::RobotLimits& limits, double dt,
+                              int rows, int switch_row) {
+  const auto r = static_cast<std::size_t>(rows);
+  Manoeuvre& m = candidates_[c];
+  const std::size_t trunk = trunk_[c];
+  const bool constant = trunk == kNoTrunk;
+  // Braking at rest: sim::step would move the car by exactly zero, whatever the steering does.
+  const bool stays_put = robot.speed_mps <= 0.0 && m.command.speed_mps == 0.0 && (constant || m.then.speed_mps == 0.0);
+  const sim::Command held = constant ? m.command : m.then;
+  Vec2* out = positions_.data() + c * r;
+  m.pruned = false;
+  sim::CarState s = robot;
+  int k = 1;
+  if (constant) {
+    m.min_clearance_m = config_.comfort_clearance_m;
+    m.normalized_clearance = 1.0;
+    collision_row_[c] = rows + 1;
+  } else {
+    // The trunk's rows up to the switch, and its scores over them.
+    s = at_switch_[trunk];
+    std::copy_n(positions_.data() + trunk * r, static_cast<std::size_t>(switch_row), out);
+    const Partial& at = at_switch_score_[trunk];
+    m.min_clearance_m = at.min_clearance_m;
+    m.normalized_clearance = at.normalized_clearance;
+    collision_row_[c] = at.collision_row;
+    k = switch_row + 1;
+  }
+  // The preferred command's rollout is the route, and a constant candidate's state at the switch
+  // is its switching candidates' start: neither stops before.
+  const int keep_to = c == 0 ? rows : (constant ? switch_row : 0);
+  for (; k <= rows; ++k) {
+    if (k > keep_to && config_.exhaustive == 0 && !may_be_chosen(c, rows)) {
+      m.pruned = true;
+      break;
+    }
+    if (!stays_put) s = step(s, held, limits, dt);
+    out[k - 1] = s.position;
+    check_row(c, k, s.position);
+    if (k == switch_row && constant) {
+      // Standing still, the wheels still turn towards the command's steering angle.
+      at_switch_[c] = stays_put ? step(robot, m.command, limits, k * dt) : s;
+      at_switch_score_[c] = {m.min_clearance_m, m.normalized_clearance, collision_row_[c]};
     }
   }
-  for (std::size_t c = first; c < n; ++c) {
-    candidates_[c].time_to_collision_s =
-        collision_row_[c] > rows ? std::numeric_limits<double>::infinity() : crowd.time_s(collision_row_[c]);
+  m.time_to_collision_s = collision_row_[c] > rows ? std::numeric_limits<double>::infinity() : collision_row_[c] * dt;
+  m.ends_at_rest = !m.pruned && (stays_put || s.speed_mps == 0.0);
+  if (m.pruned) return;
+  if (c == 0) set_route(robot, rows, s.heading_rad);
+  measure_deviations(c, rows);
+  tighten_bound(c, rows);
+}
+
+void Evasion::check_row(std::size_t c, int k, Vec2 p) {
+  const auto row = static_cast<std::size_t>(k - 1);
+  const double required = required_m_[row];
+  const double reach_sq = reach_sq_[row];
+  const double margin = margin_m_[row];
+  Manoeuvre& m = candidates_[c];
+  for (std::size_t i = near_begin_[row]; i < near_begin_[row + 1]; ++i) {
+    const Vec2 offset = p - near_[i];
+    const double d2 = dot(offset, offset);
+    if (d2 >= reach_sq) continue;
+    const double d = std::sqrt(d2);
+    const double clearance = d - required;
+    m.min_clearance_m = std::min(m.min_clearance_m, clearance);
+    m.normalized_clearance = std::min(m.normalized_clearance, (d - config_.collision_distance_m) / margin);
+    if (clearance < 0.0 && collision_row_[c] > k) collision_row_[c] = k;
   }
+}
+
+bool Evasion::may_be_chosen(std::size_t c, int rows) const {
+  // More rows only lower a candidate's clearances and can only bring its collision (see pick()).
+  const Manoeuvre& m = candidates_[c];
+  const bool collides = collision_row_[c] <= rows;
+  // A complete one that keeps the comfort clearance implies a free one.
+  if (!collides) return !(bound_.comfortable && m.min_clearance_m < config_.comfort_clearance_m);
+  if (bound_.free) return false;  // any free one beats it
+  if (config_.passive_safety == 0) return !(m.normalized_clearance < bound_.normalized);
+  // Passive safety: the best (latest collision) can still be it, or the best ending at rest that
+  // is taken when the best's collision is at most a row later.
+  const int row = collision_row_[c];
+  return row >= bound_.latest_row || (row + 1 >= bound_.latest_row && row >= bound_.latest_rest_row);
+}
+
+void Evasion::set_route(const sim::CarState& robot, int rows, double end_heading_rad) {
+  const auto r = static_cast<std::size_t>(rows);
+  route_.resize(r + 1);
+  route_length_.resize(route_.size());
+  route_[0] = robot.position;
+  route_length_[0] = 0.0;
+  for (std::size_t k = 1; k <= r; ++k) {
+    route_[k] = positions_[k - 1];
+    route_length_[k] = route_length_[k - 1] + distance(route_[k], route_[k - 1]);
+  }
+  route_end_direction_ = {std::cos(end_heading_rad), std::sin(end_heading_rad)};
+}
+
+void Evasion::measure_deviations(std::size_t c, int rows) {
+  // How far a manoeuvre strays from the preferred command's route: off its route, and behind or
+  // ahead of it in time.
+  if (c == 0) {
+    route_deviation_[0] = 0.0;
+    deviation_[0] = 0.0;
+    return;
+  }
+  const auto r = static_cast<std::size_t>(rows);
+  const Vec2* p = positions_.data() + c * r;
+  route_deviation_[c] = route_deviation(p, route_, route_length_, route_end_direction_);
+  deviation_[c] = 0.0;
+  for (std::size_t row = 0; row < r; ++row) deviation_[c] += distance(p[row], positions_[row]) / rows;
+}
+
+void Evasion::tighten_bound(std::size_t c, int rows) {
+  const Manoeuvre& m = candidates_[c];
+  const int row = collision_row_[c];
+  if (row > rows) {
+    bound_.free = true;
+    bound_.comfortable = bound_.comfortable || m.min_clearance_m >= config_.comfort_clearance_m;
+  }
+  bound_.normalized = std::max(bound_.normalized, m.normalized_clearance);
+  bound_.latest_row = std::max(bound_.latest_row, row);
+  if (m.ends_at_rest) bound_.latest_rest_row = std::max(bound_.latest_rest_row, row);
 }
 
 EvasionChoice Evasion::pick(const sim::Command& preferred, const sim::RobotLimits& limits, int rows) const {
@@ -359,6 +436,7 @@ EvasionChoice Evasion::pick(const sim::Command& preferred, const sim::RobotLimit
   std::size_t best = none;
   std::size_t best_rest = none;
   for (std::size_t c = 0; c < n; ++c) {
+    if (candidates_[c].pruned) continue;  // loses to a complete one
     if (collision_row_[c] > rows && (best_free == none || free_better(c, best_free))) best_free = c;
     if (best == none || effort_better(c, best)) best = c;
     if (candidates_[c].ends_at_rest && (best_rest == none || effort_better(c, best_rest))) best_rest = c;

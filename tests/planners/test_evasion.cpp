@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -41,6 +42,14 @@ sim::CarState car_at_origin(double speed_mps, double steering_rad = 0.0) {
   s.speed_mps = speed_mps;
   s.steering_rad = steering_rad;
   return s;
+}
+
+/// The default config, scoring every candidate over the whole horizon: for reading the scores of
+/// candidates other than the chosen one.
+EvasionConfig exhaustive_config() {
+  EvasionConfig config;
+  config.exhaustive = 1;
+  return config;
 }
 
 /// The candidate braking straight to rest.
@@ -103,7 +112,7 @@ TEST_P(WalkerFromTheSide, AStoppedRobotOnItsCourseMovesOutOfTheWay) {
   const double through_s = 3.5 / 1.3;
   ASSERT_LT(through_s, spec.time_limit_s);
   EXPECT_LT(norm(walker[0].position + walker[0].velocity * through_s), 1e-12);
-  Evasion evasion;
+  Evasion evasion(exhaustive_config());
   const EvasionChoice first = evasion.choose(car_at_origin(0.0), sim.robot, predicted(walker), {0.0, 0.0});
   EXPECT_LT(straight_braking(evasion).time_to_collision_s, kInf);
   EXPECT_EQ(first.status, EvasionStatus::free);
@@ -175,7 +184,7 @@ TEST(Evasion, AWalkerComingHeadOnAtAStandingRobotIsDodgedNotAwaited) {
   // turns away, and keeps more distance from the walker than standing does.
   const std::vector<Pedestrian> walker{{PedId{1}, {3.0, 0.0}, {-1.3, 0.0}}};
   const sim::RobotLimits limits;
-  Evasion evasion;
+  Evasion evasion(exhaustive_config());
   const EvasionChoice c = evasion.choose(car_at_origin(0.0), limits, predicted(walker), {0.0, 0.0});
   ASSERT_EQ(c.status, EvasionStatus::best_effort);
   EXPECT_FALSE(c.manoeuvre.ends_at_rest);
@@ -191,7 +200,7 @@ TEST(Evasion, WhenNoConstantManoeuvreIsFreeOneThatSwitchesOnceIs) {
   // left and then turning back right at 1 s keeps clear of both.
   const std::vector<Pedestrian> walkers{{PedId{1}, {-2.5, -1.5}, {1.5, 0.9}}, {PedId{2}, {3.5, -2.0}, {-1.1, 0.6}}};
   const sim::RobotLimits limits;
-  Evasion evasion;
+  Evasion evasion(exhaustive_config());
   ASSERT_EQ(evasion.config().switch_s, 1.0);
   const EvasionChoice c = evasion.choose(car_at_origin(1.2), limits, predicted(walkers), {1.2, 0.0});
   EXPECT_EQ(c.status, EvasionStatus::free);
@@ -471,7 +480,7 @@ Reference reference(const RandomCase& c, const Manoeuvre& u, const sim::RobotLim
 
 TEST(EvasionProperty, EveryCandidatesTimeToCollisionAndClearanceMatchDenseBruteForce) {
   const sim::RobotLimits limits;
-  const EvasionConfig config;
+  const EvasionConfig config = exhaustive_config();
   testkit::Random rng(testkit::test_seed() + testkit::test_first());
   const int count = testkit::test_count(150);
   Evasion evasion(config);
@@ -562,6 +571,80 @@ TEST_P(EvasionChoiceProperty, TheChoiceFollowsItsRulesAndStaysWithinTheCarsLimit
   }
   EXPECT_GT(best_effort, count / 10) << "too few cases without a free manoeuvre to test the best effort";
 }
+
+/// Manoeuvre fields as text, for failure messages.
+std::string describe(const Manoeuvre& m) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "{command {" << m.command.speed_mps << ", " << m.command.steering_rad << "} then {" << m.then.speed_mps << ", "
+    << m.then.steering_rad << "} from " << m.switch_s << " s, ttc " << m.time_to_collision_s << ", min clearance "
+    << m.min_clearance_m << ", normalized " << m.normalized_clearance << ", at rest " << m.ends_at_rest << "}";
+  return s.str();
+}
+
+class EvasionPruningProperty : public ::testing::TestWithParam<int> {};
+
+TEST_P(EvasionPruningProperty, GivingUpOnCandidatesThatCannotBeChosenChoosesWhatScoringEveryOneChooses) {
+  // The branch and bound against scoring every candidate over the whole horizon, on seeded crowds
+  // from empty to dense, with the default horizon and dc's, switching at 1 s, 0.5 s or never.
+  const sim::RobotLimits limits;
+  testkit::Random rng(testkit::test_seed() + 2 + testkit::test_first());
+  const int count = testkit::test_count(400);
+  int pruned = 0;
+  int pruned_best_effort = 0;
+  int pruned_free = 0;
+  for (int k = 0; k < count; ++k) {
+    RandomCase c = random_case(rng, limits);
+    const int extra = rng.integer(0, 40);
+    for (int i = 0; i < extra; ++i) {
+      const Vec2 offset{rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0)};
+      c.peds.push_back({PedId{100 + i}, c.robot.position + offset, {rng.uniform(-1.3, 1.3), rng.uniform(-1.3, 1.3)}});
+    }
+    EvasionConfig config;
+    config.passive_safety = GetParam();
+    config.horizon_s = rng.integer(0, 1) == 0 ? 3.0 : 4.0;
+    config.switch_s = std::array{1.0, 0.5, 0.0}[static_cast<std::size_t>(rng.integer(0, 2))];
+    SCOPED_TRACE("case " + std::to_string(k) + ": horizon " + std::to_string(config.horizon_s) + " s, switch " +
+                 std::to_string(config.switch_s) + " s, " + describe(c));
+    const int rows = static_cast<int>(std::ceil(config.horizon_s / c.dt_s - 1e-9));
+    const PredictedCrowd crowd = predicted(c.peds, c.dt_s, rows);
+    Evasion bounded(config);
+    const EvasionChoice got = bounded.choose(c.robot, limits, crowd, c.preferred);
+    config.exhaustive = 1;
+    Evasion every(config);
+    const EvasionChoice want = every.choose(c.robot, limits, crowd, c.preferred);
+
+    EXPECT_EQ(got.status, want.status);
+    EXPECT_EQ(describe(got.manoeuvre), describe(want.manoeuvre));
+    ASSERT_EQ(bounded.candidates().size(), every.candidates().size());
+    int given_up = 0;
+    for (std::size_t i = 0; i < every.candidates().size(); ++i) {
+      const Manoeuvre& b = bounded.candidates()[i];
+      const Manoeuvre& e = every.candidates()[i];
+      SCOPED_TRACE("candidate " + std::to_string(i) + ": " + describe(b) + " against " + describe(e));
+      EXPECT_FALSE(e.pruned);
+      if (!b.pruned) {
+        EXPECT_EQ(describe(b), describe(e));
+        continue;
+      }
+      // Fewer rows checked: the scores so far are bounds of the whole horizon's.
+      ++given_up;
+      EXPECT_GE(b.time_to_collision_s, e.time_to_collision_s);
+      EXPECT_GE(b.min_clearance_m, e.min_clearance_m);
+      EXPECT_GE(b.normalized_clearance, e.normalized_clearance);
+      EXPECT_NE(i, 0U) << "the preferred command's candidate is the route";
+    }
+    pruned += given_up;
+    if (given_up > 0) ++(got.status == EvasionStatus::free ? pruned_free : pruned_best_effort);
+  }
+  // The comparison must cover calls that give candidates up, with and without a free one.
+  EXPECT_GT(pruned, count);
+  EXPECT_GT(pruned_free, count / 20);
+  EXPECT_GT(pruned_best_effort, count / 20);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothRules, EvasionPruningProperty, ::testing::Values(0, 1),
+                         [](const auto& info) { return info.param == 0 ? "least_risk" : "passive_safety"; });
 
 INSTANTIATE_TEST_SUITE_P(BothRules, EvasionChoiceProperty, ::testing::Values(0, 1),
                          [](const auto& info) { return info.param == 0 ? "least_risk" : "passive_safety"; });

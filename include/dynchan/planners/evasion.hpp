@@ -59,6 +59,10 @@ struct EvasionConfig {
   /// 0, or a time not strictly within the horizon: never.
   /// [Limit: >= 0, <= 60]
   double switch_s = 1.0;
+  /// Score every candidate over the whole horizon (1), or give up on one as soon as the candidates
+  /// scored so far show that it cannot be chosen (0: the same choice, at a fraction of the cost;
+  /// see Evasion). 1 is for inspecting every candidate's scores. [Limit: 0 or 1]
+  int exhaustive = 0;
 
   /// The fields by name.
   static std::span<const ConfigField<EvasionConfig>> fields();
@@ -108,6 +112,10 @@ struct Manoeuvre {
   /// exactly when time_to_collision_s is finite; < 0 when the car meets a predicted pedestrian.
   double normalized_clearance = 1.0;
   bool ends_at_rest = false;        ///< The speed is 0 at the end of the horizon.
+  /// Given up before the horizon because it could no longer be chosen (EvasionConfig::exhaustive
+  /// = 0): its time to collision and clearances cover only the rows checked (the clearances are
+  /// upper bounds), and ends_at_rest is false.
+  bool pruned = false;
 };
 
 /// The chosen manoeuvre and whether it is free.
@@ -123,9 +131,9 @@ struct EvasionChoice {
 /// each of them switching at switch_s to the six commands of EvasionConfig::switch_s besides.
 /// Each is held from the robot's state for the horizon and simulated with sim::step at the
 /// prediction's times k * dt, k = 1..ceil(horizon_s / dt); its positions are tested against every
-/// pedestrian the prediction puts near any candidate at that time (the pedestrians outside the box
-/// around all candidates' positions, grown by the required distance and comfort_clearance_m,
-/// cannot matter).
+/// pedestrian the prediction puts near the robot at that time: within the farthest the car can
+/// drive by then, plus the required distance and comfort_clearance_m, of the robot's position
+/// (the others cannot matter).
 ///
 /// Progress is measured against the preferred command's own rollout, its route: a manoeuvre's
 /// route deviation is the largest distance, over the rows, between its position and the route's
@@ -148,6 +156,17 @@ struct EvasionChoice {
 ///   4. remaining ties: the smaller deviation, then the command nearest the preferred one by
 ///      |v - v_pref| / max_speed + |delta - delta_pref| / (2 max_steering).
 /// The first candidate wins exact ties.
+///
+/// Branch and bound (unless EvasionConfig::exhaustive): each candidate is rolled out and checked
+/// row by row, and given up (Manoeuvre::pruned) once the candidates scored over the whole horizon
+/// so far show that it cannot be chosen, its scores only getting worse with more rows: it is in
+/// collision and a complete one is free; or it is in collision with a smaller normalized clearance
+/// than a complete one (passive_safety = 0), or with a collision row earlier than a complete one's
+/// and either more than a row earlier or earlier than a complete one ending at rest's
+/// (passive_safety = 1); or it is below comfort_clearance_m and a complete free one is not. A
+/// switching candidate starts from its trunk's scores at switch_s, so a trunk already out of the
+/// running there gives up its switching candidates unrolled. The preferred command's candidate is
+/// always complete (it is the route), and every constant one reaches switch_s (it is a trunk).
 class Evasion {
  public:
   explicit Evasion(EvasionConfig config = {});
@@ -164,30 +183,61 @@ class Evasion {
   [[nodiscard]] const EvasionConfig& config() const { return config_; }
 
  private:
-  /// Rolls out the candidates from `first` on and scores them against the prediction's rows
-  /// 1..rows (roll_out, measure_deviations, check_crowd); the earlier ones keep their scores. A
-  /// switching candidate's rows up to switch_row are its trunk's.
-  void score(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd, int rows, int switch_row,
+  /// A candidate's scores over the rows up to a switch (or any row): where its switching
+  /// candidates start from.
+  struct Partial {
+    double min_clearance_m = 0.0;
+    double normalized_clearance = 0.0;
+    int collision_row = 0;
+  };
+  /// What the candidates scored over the whole horizon so far guarantee of the choice.
+  struct Bound {
+    bool free = false;          // one is free
+    bool comfortable = false;   // one is free and keeps comfort_clearance_m
+    double normalized = -std::numeric_limits<double>::infinity();  // the largest normalized clearance
+    int latest_row = 0;         // the latest collision row (rows + 1: free)
+    int latest_rest_row = -1;   // the latest collision row of one ending at rest (-1: none)
+  };
+
+  /// Each row's required distance and the pedestrians near the robot then (near_), checking that
+  /// every position of rows 1..rows is finite.
+  void gather_crowd(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd, int rows);
+  /// Rolls out and scores the candidates from `first` on (score_candidate), in candidate order.
+  void score(const sim::CarState& robot, const sim::RobotLimits& limits, double dt, int rows, int switch_row,
              std::size_t first);
-  /// The positions over rows 1..rows of the candidates from `first` on (independent of the crowd).
-  void roll_out(const sim::CarState& robot, const sim::RobotLimits& limits, double dt, int rows, int switch_row,
-                std::size_t first);
-  /// How far each candidate from `first` on strays from the preferred command's route (candidate
-  /// 0's rollout, taken when `first` is 0), and from its positions.
-  void measure_deviations(const sim::CarState& robot, int rows, std::size_t first);
-  /// Each row's pedestrians near any candidate from `first` on against each of them: the time to
-  /// collision and the clearances.
-  void check_crowd(const PredictedCrowd& crowd, int rows, std::size_t first);
-  /// The lexicographic choice among the scored candidates.
+  /// Rolls candidate c out over rows 1..rows (a switching one continues its trunk's state at
+  /// switch_row, with its trunk's scores there), checking each row against the crowd, until the
+  /// horizon or until it cannot be chosen; then, if complete, its deviations and the bound.
+  void score_candidate(std::size_t c, const sim::CarState& robot, const sim::RobotLimits& limits, double dt, int rows,
+                       int switch_row);
+  /// Candidate c's position at row k against the pedestrians near the robot then.
+  void check_row(std::size_t c, int k, Vec2 p);
+  /// Whether candidate c, scored up to some row, can still be chosen over the complete ones.
+  [[nodiscard]] bool may_be_chosen(std::size_t c, int rows) const;
+  /// The preferred command's route (candidate 0's rollout, complete).
+  void set_route(const sim::CarState& robot, int rows, double end_heading_rad);
+  /// How far complete candidate c strays from the route, and from its positions.
+  void measure_deviations(std::size_t c, int rows);
+  /// Adds complete candidate c to the bound.
+  void tighten_bound(std::size_t c, int rows);
+  /// The lexicographic choice among the candidates not pruned.
   [[nodiscard]] EvasionChoice pick(const sim::Command& preferred, const sim::RobotLimits& limits, int rows) const;
 
   EvasionConfig config_;
   std::vector<Manoeuvre> candidates_;
   std::vector<std::size_t> trunk_;   // per candidate: the candidate it switches from, or none
-  std::vector<sim::CarState> at_switch_; // per candidate: its state at the switch row
+  std::vector<sim::CarState> at_switch_;  // per candidate: its state at the switch row
+  std::vector<Partial> at_switch_score_;  // per candidate: its scores over the rows up to the switch
   std::vector<int> collision_row_;  // per candidate: first row in collision, or rows + 1
   std::vector<Vec2> positions_;     // candidate-major: candidates x rows, rows 1..rows
-  double preferred_end_heading_ = 0.0;  // the preferred command's heading at the horizon
+  Bound bound_;                     // of the complete candidates so far
+  std::vector<std::size_t> order_;  // the order in which score() takes the candidates
+  std::vector<double> required_m_;  // per row 1..rows: required_distance_m
+  std::vector<double> reach_sq_;    // per row: (required distance + comfort_clearance_m)^2
+  std::vector<double> margin_m_;    // per row: margin_at_m
+  std::vector<Vec2> near_;          // the pedestrians near the robot, row by row
+  std::vector<std::size_t> near_begin_;  // row k's are near_[near_begin_[k - 1], near_begin_[k])
+  Vec2 route_end_direction_;            // the preferred command's heading at the horizon
   std::vector<double> deviation_;   // per candidate: mean distance from the preferred command's rollout
   std::vector<double> route_deviation_;  // per candidate: largest distance from its route
   std::vector<Vec2> route_;              // the preferred command's positions, rows 0..rows
