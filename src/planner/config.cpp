@@ -12,7 +12,7 @@ namespace dynchan {
 
 std::span<const ConfigField<PlannerConfig>> PlannerConfig::fields() {
   using C = PlannerConfig;
-  static const std::array<ConfigField<C>, 14> fields{{
+  static const std::array<ConfigField<C>, 15> fields{{
       {"r_obs", &C::r_obs, "m", 0.0, true, 1e6, "pedestrian radius expanded by the robot radius"},
       {"s_safe", &C::s_safe, "m", 0.0, false, 1e6, "minimum safe distance to pedestrians"},
       {"v_max", &C::v_max, "m/s", 1e-3, false, 1e3, "robot speed limit"},
@@ -33,6 +33,8 @@ std::span<const ConfigField<PlannerConfig>> PlannerConfig::fields() {
        "channels timed through the funnel; the fastest path is kept"},
       {"candidate_slack", &C::candidate_slack, "1", 0.0, false, 10.0,
        "a candidate channel's search ETA is within 1 + this of the best's"},
+      {"passing_rounds", &C::passing_rounds, "1", 0.0, false, 10.0,
+       "rounds placing the channel's circles where pedestrians are when the path passes (0: now)"},
       {"sample_step_m", &C::sample_step_m, "m", 1e-3, false, 1e3, "spacing of the time-stamped polyline"},
   }};
   return fields;

@@ -106,6 +106,8 @@ void reset(PlanResult& r) {
   r.path.duration_s = 0.0;
   r.local_free_circle.reset();
   r.expansions = 0;
+  r.passing_rounds = 0;
+  r.passing_converged = false;
   r.timing = {};
 }
 
@@ -170,6 +172,14 @@ struct ChannelPlanner::Workspace {
   SearchWorkspace search;
   SearchResult found;
   planner_detail::PathWorkspace path;
+  // The time-consistent channel (passing_rounds).
+  std::vector<SearchVertex> shifted;   // the vertices where they are when the path passes them
+  std::vector<double> passing;         // their passing times (s)
+  std::vector<double> passing_next;    // the next round's
+  std::vector<Vec2> polyline;          // the search's channel, or the timing given, as a timed polyline
+  std::vector<double> polyline_s;
+  std::vector<Vec2> timing;            // set_passing_timing()'s
+  std::vector<double> timing_s;
 };
 
 ChannelPlanner::ChannelPlanner(const PlannerConfig& config) : config_(config), ws_(std::make_unique<Workspace>()) {
@@ -186,6 +196,77 @@ PlanResult ChannelPlanner::plan(const Scene& scene) {
 }
 
 PlanResult plan(const Scene& scene, const PlannerConfig& config) { return ChannelPlanner(config).plan(scene); }
+
+bool ChannelPlanner::channel_path(const SearchProblem& problem, PlanResult& result) {
+  Workspace& ws = *ws_;
+  result.status = PlanStatus::no_path;
+  result.reason.clear();
+  result.channel.clear();
+  result.gates.clear();
+  planner_detail::ChannelPath path(config_, problem, ws.path, result);
+  path.choose_channel(ws.found);
+  report_channel(ws.found, ws.triangulation, result);
+  const bool ok = path.sample() && path.pass_beside(ws.found) && path.repair_missed_gates() && path.repair_strays();
+  if (ok) path.finish();
+  if (ok) result.status = path.strays() ? PlanStatus::stray_path : PlanStatus::ok;
+  return ok;
+}
+
+bool ChannelPlanner::time_consistent_path(const SearchProblem& now, PlanResult& result) {
+  Workspace& ws = *ws_;
+  SearchProblem problem = now;
+  const double cap = config_.horizon_s;  // passing times beyond the search's horizon are not checked
+  const auto round_at = [&](const std::vector<double>& times) {
+    planner_detail::shift_vertices(now.vertices, times, ws.shifted);
+    problem.vertices = ws.shifted;
+    return channel_path(problem, result);
+  };
+  if (ws.timing.empty()) {
+    planner_detail::search_polyline(now, ws.found, ws.polyline, ws.polyline_s);
+    planner_detail::passing_times(ws.polyline, ws.polyline_s, now.vertices, cap, ws.passing);
+  } else {
+    planner_detail::passing_times(ws.timing, ws.timing_s, now.vertices, cap, ws.passing);
+  }
+  // The first round places the circles at the search's ETAs (or along the timing given); a round
+  // that finds no path falls back on the previous round's, and the first on the paper's circles at
+  // the present positions.
+  if (!round_at(ws.passing)) return channel_path(now, result);
+  for (int round = 1;; ++round) {
+    planner_detail::passing_times(result.path.points, result.path.times_s, now.vertices, cap, ws.passing_next);
+    // Only the pedestrians with a circle shape the path: the others' closest approach can jump
+    // along a path they do not touch.
+    double moved = 0.0;
+    for (std::size_t i = 0; i < ws.passing.size(); ++i) {
+      if (result.circles[i].radius > 0.0) moved = std::max(moved, std::abs(ws.passing_next[i] - ws.passing[i]));
+    }
+    result.passing_rounds = round;
+    result.passing_converged = moved < kPassingTimeToleranceS;
+    if (result.passing_converged || round == config_.passing_rounds) return true;
+    std::swap(ws.passing, ws.passing_next);
+    if (!round_at(ws.passing)) {
+      round_at(ws.passing_next);  // the previous round, again
+      result.passing_rounds = round;
+      return true;
+    }
+  }
+}
+
+void ChannelPlanner::set_passing_timing(std::span<const Vec2> points, std::span<const double> times_s) {
+  if (!ws_) throw std::logic_error("ChannelPlanner::set_passing_timing: the planner was moved from");
+  if (points.size() != times_s.size()) {
+    throw std::invalid_argument("set_passing_timing: " + std::to_string(points.size()) + " points but " +
+                                std::to_string(times_s.size()) + " times");
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    require_finite(points[i], "set_passing_timing: point " + std::to_string(i));
+    if (!std::isfinite(times_s[i]) || (i > 0 && times_s[i] < times_s[i - 1])) {
+      throw std::invalid_argument("set_passing_timing: the times must be finite and ascending (time " +
+                                  std::to_string(i) + ")");
+    }
+  }
+  ws_->timing.assign(points.begin(), points.end());
+  ws_->timing_s.assign(times_s.begin(), times_s.end());
+}
 
 void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   if (!ws_) throw std::logic_error("ChannelPlanner::plan: the planner was moved from");
@@ -211,15 +292,15 @@ void ChannelPlanner::plan(const Scene& scene, PlanResult& result) {
   }
 
   // The funnel's path through the channel, round the clearance circles of its gates' ends (and of
-  // the pedestrians beside it), checked against the channel and planned again where it strays.
+  // the pedestrians beside it), checked against the channel and planned again where it strays;
+  // with passing_rounds, round the circles where those pedestrians will be as the path passes.
   const auto t_funnel = Clock::now();
-  planner_detail::ChannelPath path(config_, problem, ws.path, result);
-  path.choose_channel(found);
-  report_channel(found, ws.triangulation, result);
-  const bool ok = path.sample() && path.pass_beside(found) && path.repair_missed_gates() && path.repair_strays();
-  if (ok) path.finish();
+  if (config_.passing_rounds > 0) {
+    time_consistent_path(problem, result);
+  } else {
+    channel_path(problem, result);
+  }
   result.timing.funnel_us = micros_since(t_funnel);
-  if (ok) result.status = path.strays() ? PlanStatus::stray_path : PlanStatus::ok;
   result.timing.total_us = micros_since(t_start);
 }
 

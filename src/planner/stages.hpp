@@ -103,6 +103,22 @@ void beside_channel(const Triangulation& tri, std::span<const int> faces, std::s
 /// storage.
 void add_beside(std::vector<Beside>& beside, ChannelCircles& cc, ChannelCircles& scratch);
 
+// --- passing_times.cpp --------------------------------------------------------------------------
+
+/// For each vertex, the time (s, in [0, horizon_s]) at which the robot, moving along the polyline
+/// `points` at the time stamps `times`, comes closest to it moving at its velocity (0 for a static
+/// anchor).
+void passing_times(std::span<const Vec2> points, std::span<const double> times,
+                   std::span<const SearchVertex> vertices, double horizon_s, std::vector<double>& out);
+
+/// The search's channel as a timed polyline: the start at 0, each gate's crossing point at its ETA,
+/// the goal at the ETA there.
+void search_polyline(const SearchProblem& problem, const SearchResult& found, std::vector<Vec2>& points,
+                     std::vector<double>& times);
+
+/// The vertices `now`, each moved along its velocity to where it is at `times[i]`.
+void shift_vertices(std::span<const SearchVertex> now, std::span<const double> times, std::vector<SearchVertex>& out);
+
 // --- channel_path.cpp ---------------------------------------------------------------------------
 
 /// The funnel stage's storage, kept from call to call.

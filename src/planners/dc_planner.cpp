@@ -20,6 +20,7 @@ std::vector<NamedParam> DynamicChannelPlanner::params() const { return planner_c
 void DynamicChannelPlanner::reset(std::uint64_t /*seed*/) {
   last_scene_ = {};
   last_result_ = {};
+  timing_ = {};
 }
 
 Decision DynamicChannelPlanner::decide(const Observation& obs) {
@@ -43,6 +44,7 @@ Decision DynamicChannelPlanner::decide(const Observation& obs) {
     d.status = DecisionStatus::at_goal;
     return d;
   }
+  planner_->set_passing_timing(timing_.points, timing_.times_s);
   planner_->plan(scene, last_result_);
   if (has_path(last_result_.status)) {
     d.status = last_result_.status == PlanStatus::ok ? DecisionStatus::ok : DecisionStatus::stray_path;

@@ -15,13 +15,15 @@ namespace dynchan::planners {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
-  static const std::array<ConfigField<C>, 13> f{{
+  static const std::array<ConfigField<C>, 14> f{{
       {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
       {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
       {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
       {"hysteresis", &C::hysteresis, "1", 0, false, 1, "keep the previous route unless the new one is clearly better"},
       {"route_range", &C::route_range, "1", 0, false, 1,
        "plan the route among the pedestrians within v_max * horizon_s of the robot (1), or among all (0)"},
+      {"time_consistent", &C::time_consistent, "1", 0, false, 1,
+       "place the route's circles where pedestrians are as the robot passes them on last cycle's timing"},
       {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
       {"passive_safety", &C::passive_safety, "1", 0, false, 1,
        "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
@@ -61,8 +63,17 @@ EvasionConfig evasion_config(const SafeChannelConfig& c) {
 
 }  // namespace
 
+namespace {
+
+PlannerConfig route_config(PlannerConfig c, const SafeChannelConfig& safety) {
+  if (safety.time_consistent) c.passing_rounds = std::max(c.passing_rounds, 1);
+  return c;
+}
+
+}  // namespace
+
 SafeChannelPlanner::SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety)
-    : route_(route), safety_(safety), evasion_(evasion_config(safety)), speed_(speed_plan_config(safety)) {}
+    : route_(route_config(route, safety)), safety_(safety), evasion_(evasion_config(safety)), speed_(speed_plan_config(safety)) {}
 
 std::vector<NamedParam> SafeChannelPlanner::params() const {
   std::vector<NamedParam> out = route_.params();
@@ -74,6 +85,7 @@ void SafeChannelPlanner::reset(std::uint64_t seed) {
   route_.reset(seed);
   cycle_ = 0;
   previous_.reset();
+  driven_ = {};
 }
 
 namespace {
@@ -207,6 +219,24 @@ const Observation& SafeChannelPlanner::route_observation(const Observation& obs)
   return route_obs_;
 }
 
+void SafeChannelPlanner::pass_timing(const Observation& obs) {
+  TimedPath from_now;
+  const double elapsed = obs.time_s - driven_at_s_;
+  const std::vector<double>& ts = driven_.times_s;
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const double t = ts[i] - elapsed;
+    if (t < 0.0) continue;
+    if (from_now.points.empty() && i > 0 && ts[i] > ts[i - 1]) {  // where the robot was to be now
+      const double u = (elapsed - ts[i - 1]) / (ts[i] - ts[i - 1]);
+      from_now.points.push_back(lerp(driven_.points[i - 1], driven_.points[i], u));
+      from_now.times_s.push_back(0.0);
+    }
+    from_now.points.push_back(driven_.points[i]);
+    from_now.times_s.push_back(t);
+  }
+  route_.set_passing_timing(from_now);
+}
+
 int SafeChannelPlanner::check_rows() const {
   return std::min(predicted_.steps, static_cast<int>(std::ceil(safety_.horizon_s / safety_.dt_s - 1e-9))) + 1;
 }
@@ -232,6 +262,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   // The fresh route, and the previous cycle's from where the robot is now.
   Decision fresh;
   if (candidates_.empty()) {
+    if (safety_.time_consistent) pass_timing(obs);
     fresh = route_.decide(route_observation(obs));
     if (fresh.kind == Decision::Kind::path) candidates_.push_back({{}, std::move(fresh.path), fresh.status});
     Candidate previous;
@@ -249,6 +280,10 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
                            : f.safe         ? k.arrival_s <= f.arrival_s + safety_.hysteresis_s
                                             : k.conflict_s > f.conflict_s;
     if (take_kept) chosen = &candidates_[1];
+  }
+  if (safety_.time_consistent) {
+    driven_ = chosen != nullptr ? chosen->path : TimedPath{};
+    driven_at_s_ = obs.time_s;
   }
   Decision d;
   if (chosen != nullptr && chosen->safe) {

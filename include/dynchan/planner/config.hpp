@@ -9,6 +9,10 @@
 
 namespace dynchan {
 
+/// The time-consistent channel (PlannerConfig::passing_rounds) stops once no passing time moved by
+/// more than this between two rounds (s): a pedestrian walks under 0.1 m in it.
+inline constexpr double kPassingTimeToleranceS = 0.05;
+
 /// Parameters of the Dynamic Channel planner. Defaults follow the paper's experiments where it
 /// gives a value, and physical reasoning otherwise; none is tuned to a dataset.
 struct PlannerConfig {
@@ -55,6 +59,12 @@ struct PlannerConfig {
   /// A channel is a candidate only if the search's ETA at the goal through it is at most
   /// (1 + candidate_slack) times the best channel's (dimensionless). [Limit: 0 <= x <= 10]
   double candidate_slack = 0.1;
+  /// The time-consistent channel: rounds of placing the circles of the channel's pedestrians where
+  /// each will be (constant velocity) when the time-stamped path passes it, from the search's ETAs
+  /// in the first round and from the funnel path's own time stamps after, until the passing times
+  /// change by less than kPassingTimeToleranceS; capped at horizon_s. 0: the circles sit at the
+  /// present positions, as in the paper (a count). [Limit: 0 <= x <= 10]
+  int passing_rounds = 0;
   /// Spacing of the time-stamped polyline sampled along the path (m). [Limit: 0.001 <= x <= 1e3]
   double sample_step_m = 0.25;
 

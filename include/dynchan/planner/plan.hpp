@@ -5,6 +5,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,8 @@
 #include "dynchan/timed_path.hpp"
 
 namespace dynchan {
+
+struct SearchProblem;
 
 /// Outcome of a planning call.
 enum class PlanStatus {
@@ -71,6 +74,11 @@ struct PlanResult {
   TimedPath path;                            ///< Sampled, time-stamped path.
   std::optional<Circle> local_free_circle;   ///< Circumcircle of the robot's face (always set when a face was found).
   std::size_t expansions = 0;                ///< A* expansions made.
+  /// With PlannerConfig::passing_rounds: the rounds the path was planned in (0: none, or a first
+  /// round without a path fell back on the circles at the present positions), and whether the last
+  /// one's passing times were those of its own path, within kPassingTimeToleranceS.
+  int passing_rounds = 0;
+  bool passing_converged = false;
   PlanTiming timing;                         ///< Stage timings.
 };
 
@@ -111,9 +119,19 @@ class ChannelPlanner {
   /// The same into `result`, overwriting it and reusing its vectors' storage. An invalid scene
   /// throws before `result` is touched.
   void plan(const Scene& scene, PlanResult& result);
+  /// With passing_rounds: the first round reads each pedestrian's passing time from this timed
+  /// path (the robot's position at times_s[i] seconds from the next plan's scene, times ascending)
+  /// instead of the search's ETAs; kept until replaced, and cleared by an empty path.
+  void set_passing_timing(std::span<const Vec2> points, std::span<const double> times_s);
 
  private:
   struct Workspace;
+  /// The funnel stage on the search's channel (ws_->found): the path, its circles and its gates in
+  /// `result`; false (result no_path with the reason) when there is none.
+  bool channel_path(const SearchProblem& problem, PlanResult& result);
+  /// channel_path() round the circles of pedestrians where they are when the path passes them
+  /// (PlannerConfig::passing_rounds).
+  bool time_consistent_path(const SearchProblem& now, PlanResult& result);
   PlannerConfig config_;
   std::unique_ptr<Workspace> ws_;
 };

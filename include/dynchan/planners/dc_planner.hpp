@@ -31,12 +31,16 @@ class DynamicChannelPlanner final : public Planner {
   [[nodiscard]] const Scene& last_scene() const { return last_scene_; }
   [[nodiscard]] const PlanResult& last_result() const { return last_result_; }
   [[nodiscard]] const PlannerConfig& config() const { return config_; }
+  /// The timing the next plans read passing times from (ChannelPlanner::set_passing_timing);
+  /// an empty path clears it.
+  void set_passing_timing(const TimedPath& timing) { timing_ = timing; }
 
  private:
   PlannerConfig config_;
   std::optional<ChannelPlanner> planner_;  // config_ with v_max capped at the robot's limit
   Scene last_scene_;
   PlanResult last_result_;
+  TimedPath timing_;
 };
 
 /// Every config value of PlannerConfig by name (plus d_thresh).

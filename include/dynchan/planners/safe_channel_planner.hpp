@@ -46,6 +46,11 @@ struct SafeChannelConfig {
   /// when the robot gets there is not known, and a circle at its present position only lengthens the
   /// route; the speed planner and the evasion still see every sensed pedestrian. [Limit: 0 or 1]
   int route_range = 1;
+  /// The time-consistent channel: the route's circles are placed where each pedestrian will be
+  /// when the robot passes it, along the timing it planned to drive the cycle before (the speed
+  /// planner's; PlannerConfig::passing_rounds is then at least 1), or at the present positions (0).
+  /// [Limit: 0 or 1]
+  int time_consistent = 0;
   /// Control cycles between two plans of the route; in between, the previous route is followed
   /// while it stays safe (its speed planned afresh every cycle). 1 (every cycle) by default: a
   /// longer period lowered success (docs/ablation.md). [Limit: 1..100]
@@ -108,6 +113,8 @@ class SafeChannelPlanner final : public Planner {
   /// route_range_m() of the robot.
   const Observation& route_observation(const Observation& obs);
   [[nodiscard]] bool previous_route(const Observation& obs, TimedPath& out) const;
+  /// time_consistent: the route's passing timing, the path driven_ from now on.
+  void pass_timing(const Observation& obs);
 
   DynamicChannelPlanner route_;
   SafeChannelConfig safety_;
@@ -117,6 +124,8 @@ class SafeChannelPlanner final : public Planner {
   std::vector<Pedestrian> near_;  // the pedestrians the route is planned among
   Observation route_obs_;
   std::optional<TimedPath> previous_;  // the route followed last cycle
+  TimedPath driven_;                   // time_consistent: the path planned to be driven last cycle
+  double driven_at_s_ = 0.0;           // the observation time it was planned at
   Evasion evasion_;
   long cycle_ = 0;
   SpeedPlanner speed_;
