@@ -293,20 +293,28 @@ void Evasion::score_candidate(std::size_t c, const sim::CarState& robot, const s
     collision_row_[c] = rows + 1;
   } else {
     // The trunk's rows up to the switch, and its scores over them.
-    s = at_switch_[trunk];
-    std::copy_n(positions_.data() + trunk * r, static_cast<std::size_t>(switch_row), out);
     const Partial& at = at_switch_score_[trunk];
     m.min_clearance_m = at.min_clearance_m;
     m.normalized_clearance = at.normalized_clearance;
     collision_row_[c] = at.collision_row;
-    k = switch_row + 1;
+    // A trunk given up before the switch was in collision and out of the running already: its
+    // switching candidates share its rows up to then, so they are too, and the bound only grows.
+    m.pruned = !at.reached_switch;
+    if (!m.pruned) {
+      s = at_switch_[trunk];
+      std::copy_n(positions_.data() + trunk * r, static_cast<std::size_t>(switch_row), out);
+    }
+    k = m.pruned ? rows + 1 : switch_row + 1;
   }
-  // The preferred command's rollout is the route, and a constant candidate's state at the switch
-  // is its switching candidates' start: neither stops before.
-  const int keep_to = c == 0 ? rows : (constant ? switch_row : 0);
+  // The preferred command's rollout is the route: it never stops before the horizon.
+  const bool may_stop = c != 0 && config_.exhaustive == 0;
   for (; k <= rows; ++k) {
-    if (k > keep_to && config_.exhaustive == 0 && !may_be_chosen(c, rows)) {
+    if (may_stop && !may_be_chosen(c, rows)) {
       m.pruned = true;
+      // Its switching candidates start from here.
+      if (constant && k <= switch_row) {
+        at_switch_score_[c] = {m.min_clearance_m, m.normalized_clearance, collision_row_[c], false};
+      }
       break;
     }
     if (!stays_put) s = step(s, held, limits, dt);
@@ -315,7 +323,7 @@ void Evasion::score_candidate(std::size_t c, const sim::CarState& robot, const s
     if (k == switch_row && constant) {
       // Standing still, the wheels still turn towards the command's steering angle.
       at_switch_[c] = stays_put ? step(robot, m.command, limits, k * dt) : s;
-      at_switch_score_[c] = {m.min_clearance_m, m.normalized_clearance, collision_row_[c]};
+      at_switch_score_[c] = {m.min_clearance_m, m.normalized_clearance, collision_row_[c], true};
     }
   }
   m.time_to_collision_s = collision_row_[c] > rows ? std::numeric_limits<double>::infinity() : collision_row_[c] * dt;

@@ -163,10 +163,10 @@ struct EvasionChoice {
 /// collision and a complete one is free; or it is in collision with a smaller normalized clearance
 /// than a complete one (passive_safety = 0), or with a collision row earlier than a complete one's
 /// and either more than a row earlier or earlier than a complete one ending at rest's
-/// (passive_safety = 1); or it is below comfort_clearance_m and a complete free one is not. A
-/// switching candidate starts from its trunk's scores at switch_s, so a trunk already out of the
-/// running there gives up its switching candidates unrolled. The preferred command's candidate is
-/// always complete (it is the route), and every constant one reaches switch_s (it is a trunk).
+/// (passive_safety = 1); or it comes closer than comfort_clearance_m and a complete free one does
+/// not. A switching candidate starts from its trunk's scores at switch_s, so a trunk already out of
+/// the running there, or given up before it, gives up its switching candidates unrolled. The
+/// preferred command's candidate is always complete (it is the route).
 class Evasion {
  public:
   explicit Evasion(EvasionConfig config = {});
@@ -183,12 +183,13 @@ class Evasion {
   [[nodiscard]] const EvasionConfig& config() const { return config_; }
 
  private:
-  /// A candidate's scores over the rows up to a switch (or any row): where its switching
-  /// candidates start from.
+  /// A constant candidate's scores over the rows up to the switch, where its switching candidates
+  /// start from; or up to the row where it was given up, before the switch.
   struct Partial {
     double min_clearance_m = 0.0;
     double normalized_clearance = 0.0;
     int collision_row = 0;
+    bool reached_switch = false;  // false: given up before the switch
   };
   /// What the candidates scored over the whole horizon so far guarantee of the choice.
   struct Bound {
