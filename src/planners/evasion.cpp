@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Evasive manoeuvres: constant commands held over the horizon, simulated once each (independent of
-// the crowd), then tested against the predicted pedestrians near them.
+// Evasive manoeuvres: commands held over the horizon, or switching once, each simulated and tested
+// against the predicted pedestrians near the robot row by row, and given up as soon as the complete
+// ones show that it cannot be chosen (branch and bound).
 #include "dynchan/planners/evasion.hpp"
 
 #include <algorithm>

@@ -203,7 +203,8 @@ class Evasion {
   /// Each row's required distance and the pedestrians near the robot then (near_), checking that
   /// every position of rows 1..rows is finite.
   void gather_crowd(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd, int rows);
-  /// Rolls out and scores the candidates from `first` on (score_candidate), in candidate order.
+  /// Rolls out and scores the candidates from `first` on (score_candidate), in candidate order,
+  /// the switching ones best trunk first (the largest normalized clearance at the switch).
   void score(const sim::CarState& robot, const sim::RobotLimits& limits, double dt, int rows, int switch_row,
              std::size_t first);
   /// Rolls candidate c out over rows 1..rows (a switching one continues its trunk's state at
