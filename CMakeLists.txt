@@ -102,18 +102,26 @@ dynchan_add_layer(render SOURCES src/render/svg.cpp DEPS dynchan::core)
 # --- simulation layer: datasets (pedestrian tracks and their readers) ---
 dynchan_add_layer(datasets SOURCES src/datasets/dataset.cpp src/datasets/readers.cpp DEPS dynchan::core)
 
-# --- simulation layer: robot model, controller, synthetic crowd ---
-# The planners (src/planners/: the Planner interface, the registry, dc, dc-paper, dc-static, gvo,
-# wait-and-go, orca, social-force and velocity tracking) build into this library with the trials
-# that drive them: the planners steer the simulator's robot, and the trials create them by name.
-dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim/synthetic_crowd.cpp src/sim/prediction.cpp
-                      src/sim/trial.cpp src/sim/collision_class.cpp src/sim/oracle.cpp
-                      src/planners/planner.cpp src/planners/registry.cpp src/planners/dc_planner.cpp src/planners/safe_channel_planner.cpp
-                      src/planners/evasion.cpp src/planners/dc_static.cpp src/planners/velocity_tracking.cpp
-                      src/planners/gvo.cpp src/planners/wait_and_go.cpp src/planners/orca.cpp src/planners/social_force.cpp
-                  DEPS dynchan::core dynchan::datasets Threads::Threads)
+# --- simulation layer: the world the robot drives in (robot model, controller, crowds, prediction) ---
+dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim/synthetic_crowd.cpp src/sim/crowd_source.cpp
+                              src/sim/prediction.cpp
+                  DEPS dynchan::core dynchan::datasets)
 
-# Result files (CSV, JSON with provenance) sit on top of the simulator. The commit they name is
+# --- the planners: the Planner interface, the registry, dc, dc-paper, dc-static, gvo, wait-and-go,
+# orca, social-force and velocity tracking; they steer the world's robot ---
+dynchan_add_layer(planners SOURCES src/planners/planner.cpp src/planners/registry.cpp src/planners/dc_planner.cpp
+                                   src/planners/safe_channel_planner.cpp src/planners/evasion.cpp src/planners/dc_static.cpp
+                                   src/planners/velocity_tracking.cpp src/planners/gvo.cpp src/planners/wait_and_go.cpp
+                                   src/planners/orca.cpp src/planners/social_force.cpp
+                  DEPS dynchan::sim)
+
+# --- the trials: a planner (or the oracle) driven through a crowd and scored, the collision classes,
+# and trials by the planner's name ---
+dynchan_add_layer(trials SOURCES src/trials/trial.cpp src/trials/collision_class.cpp src/trials/oracle.cpp
+                                 src/trials/named_trials.cpp
+                  DEPS dynchan::planners Threads::Threads)
+
+# Result files (CSV, JSON with provenance) sit on top of the trials. The commit they name is
 # read at every build (cmake/git_commit.cmake), not when the build tree was configured.
 find_package(Git QUIET)
 set(DYNCHAN_GIT_COMMIT_SOURCE ${PROJECT_BINARY_DIR}/generated/git_commit.cpp)
@@ -123,7 +131,7 @@ add_custom_target(dynchan_git_commit
                   BYPRODUCTS ${DYNCHAN_GIT_COMMIT_SOURCE}
                   COMMENT "Reading the git commit for result provenance" VERBATIM)
 dynchan_add_layer(results SOURCES src/io/results.cpp ${DYNCHAN_GIT_COMMIT_SOURCE}
-                  DEPS dynchan::sim nlohmann_json::nlohmann_json)
+                  DEPS dynchan::trials nlohmann_json::nlohmann_json)
 add_dependencies(dynchan_results dynchan_git_commit)
 
 # The paper's experiments, one file each behind experiment.hpp (comparison, observability, scaling), run as
@@ -181,7 +189,8 @@ install(DIRECTORY include/dynchan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${dync
 install(FILES ${PROJECT_BINARY_DIR}/include/dynchan/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dynchan)
 # Every layer, so that an installed copy links as the build tree does (README, "Library").
 install(TARGETS dynchan_triangulation dynchan_gates dynchan_config dynchan_funnel dynchan_search dynchan_planner dynchan_scenes
-                dynchan_core dynchan_io dynchan_render dynchan_datasets dynchan_sim dynchan_results dynchan_bench
+                dynchan_core dynchan_io dynchan_render dynchan_datasets dynchan_sim dynchan_planners dynchan_trials
+                dynchan_results dynchan_bench
         EXPORT dynchanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set(DYNCHAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dynchan)
 install(EXPORT dynchanTargets NAMESPACE dynchan:: DESTINATION ${DYNCHAN_CMAKE_DIR})

@@ -28,9 +28,10 @@
 #include "dynchan/io/results.hpp"
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/planners/registry.hpp"
-#include "dynchan/sim/oracle.hpp"
 #include "dynchan/sim/pure_pursuit.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/named_trials.hpp"
+#include "dynchan/trials/oracle.hpp"
+#include "dynchan/trials/trial.hpp"
 
 namespace dynchan::python {
 namespace {

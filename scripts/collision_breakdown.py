@@ -17,7 +17,7 @@ Prints a Markdown table, one row per file, each column a share of all trials of 
   neither   neither did (side by side, or both slower than --closing-mps).
 Then, for CSVs with the collision taxonomy (the collision_class column), a second table: the
 collisions of each class (start_blocked, appeared, early, prediction, avoidable; defined in
-include/dynchan/sim/collision_class.hpp) and how many were passive (the robot slower than 0.1 m/s),
+include/dynchan/trials/collision_class.hpp) and how many were passive (the robot slower than 0.1 m/s),
 as counts, and the success rate over the trials that are not start_blocked.
 Standard library only. Bad input: one line on stderr and exit code 2.
 """

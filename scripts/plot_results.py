@@ -8,7 +8,7 @@ Run it with Debian's /usr/bin/python3 (python3-matplotlib); `--check` needs only
 Figures follow the paper: bars with one standard deviation per data set and planner (success rate,
 travel time, planning time, pedestrians per frame); curves against the sensor range; planning time
 against crowd size on log-log axes. Beyond the paper, `outcomes`: stacked bars of every comparison
-trial by outcome class (success, the collision classes of include/dynchan/sim/collision_class.hpp,
+trial by outcome class (success, the collision classes of include/dynchan/trials/collision_class.hpp,
 timeout, error).
 """
 import argparse
@@ -22,7 +22,7 @@ EXPERIMENTS = ("comparison", "observability", "scaling")
 PLANNER_COLOURS = {"dc": "#2ca02c", "gvo": "#1f77b4", "wait-and-go": "#d62728", "dc-static": "#98df8a",
                    "orca": "#9467bd", "social-force": "#ff7f0e", "oracle": "#7f7f7f"}
 TRIAL_COLUMNS = ("trial", "outcome", "travel_time_s", "plan_time_mean_us", "peds_mean", "collision_class")
-# The collision classes of include/dynchan/sim/collision_class.hpp, in their order of precedence.
+# The collision classes of include/dynchan/trials/collision_class.hpp, in their order of precedence.
 COLLISION_CLASSES = ("start_blocked", "appeared", "early", "prediction", "avoidable")
 SCALING_COLUMNS = ("n", "scene", "repeat", "ok", "decide_time_us")
 

@@ -5,7 +5,7 @@ include(GoogleTest)
 add_library(dynchan_testkit STATIC testkit/testkit.cpp testkit/reference_path.cpp testkit/funnel_channels.cpp
                                testkit/speed_plan_cases.cpp)
 target_include_directories(dynchan_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dynchan_testkit PUBLIC dynchan::core dynchan::sim GTest::gtest)
+target_link_libraries(dynchan_testkit PUBLIC dynchan::core dynchan::trials GTest::gtest)
 
 # dynchan_add_test(name SOURCES ... [DEPS ...] [USES_CLI]): USES_CLI tests run the dynchan executable,
 # whose path they get in DYNCHAN_EXE; every test gets DYNCHAN_SOURCE_DIR.
@@ -42,15 +42,15 @@ dynchan_add_test(test_datasets SOURCES datasets/test_dataset.cpp datasets/test_r
                  DEPS dynchan::datasets nlohmann_json::nlohmann_json)
 dynchan_add_test(test_sim_parts SOURCES sim/test_robot.cpp sim/test_pure_pursuit.cpp sim/test_synthetic_crowd.cpp DEPS dynchan::sim)
 dynchan_add_test(test_render SOURCES render/test_svg.cpp DEPS dynchan::render dynchan::io)
-dynchan_add_test(test_trial SOURCES sim/test_trial.cpp sim/test_prediction.cpp sim/test_collision_class.cpp
-                 planners/test_safe_channel_planner.cpp DEPS dynchan::sim)
-dynchan_add_test(test_oracle SOURCES sim/test_oracle.cpp DEPS dynchan::sim)
+dynchan_add_test(test_trial SOURCES trials/test_trial.cpp sim/test_prediction.cpp trials/test_collision_class.cpp
+                 planners/test_safe_channel_planner.cpp DEPS dynchan::trials)
+dynchan_add_test(test_oracle SOURCES trials/test_oracle.cpp DEPS dynchan::trials)
 dynchan_add_test(test_baselines SOURCES planners/test_baselines.cpp planners/test_planner_conformance.cpp planners/test_planner_prediction.cpp
-                 DEPS dynchan::sim)
-dynchan_add_test(test_evasion SOURCES planners/test_evasion.cpp DEPS dynchan::sim)
+                 DEPS dynchan::trials)
+dynchan_add_test(test_evasion SOURCES planners/test_evasion.cpp DEPS dynchan::planners)
 dynchan_add_test(test_robustness SOURCES robustness/test_hostile.cpp robustness/test_sim_robustness.cpp
                  robustness/test_regressions.cpp
-                 DEPS dynchan::sim dynchan::io dynchan::datasets)
+                 DEPS dynchan::trials dynchan::io dynchan::datasets)
 dynchan_add_test(test_cli_edges SOURCES cli/test_cli_edges.cpp USES_CLI)
 dynchan_add_test(test_stats SOURCES util/test_stats.cpp)
 dynchan_add_test(test_bench SOURCES bench/test_experiments.cpp bench/test_report.cpp bench/test_episode.cpp DEPS dynchan::bench)

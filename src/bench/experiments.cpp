@@ -11,8 +11,9 @@
 
 #include "dynchan/bench/cell_files.hpp"
 #include "dynchan/io/results.hpp"
-#include "dynchan/sim/oracle.hpp"
 #include "dynchan/text.hpp"
+#include "dynchan/trials/named_trials.hpp"
+#include "dynchan/trials/oracle.hpp"
 #include "stages.hpp"
 
 namespace dynchan::bench {

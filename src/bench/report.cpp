@@ -13,7 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dynchan/sim/oracle.hpp"
+#include "dynchan/trials/oracle.hpp"
 
 namespace dynchan::bench {
 
@@ -379,7 +379,7 @@ void figure(std::ostringstream& md, const ReportInput& in, const std::string& na
   md << "![" << caption << "](" << base << ".png)\n\n*" << caption << "* ([SVG](" << base << ".svg))\n\n";
 }
 
-// The collision classes of sim/collision_class.hpp, in their order of precedence.
+// The collision classes of trials/collision_class.hpp, in their order of precedence.
 constexpr const char* kClassNames[] = {"start_blocked", "appeared", "early", "prediction", "avoidable"};
 
 // "N (x%)" of the cell's trials; "–" when the cell predates the taxonomy.
@@ -419,7 +419,7 @@ void taxonomy_table(std::ostringstream& md, const json& agg, const std::vector<s
   md << "\n";
 }
 
-// What the classes mean, once (the thresholds of sim/collision_class.hpp).
+// What the classes mean, once (the thresholds of trials/collision_class.hpp).
 void taxonomy_legend(std::ostringstream& md) {
   md << "Each collision has one class, the first that matches: **start_blocked**, the colliding pedestrian within 1.5 m of the start "
         "at t = 0 and the hit within 2 s; **appeared**, the colliding pedestrian had been in the crowd for less than "
@@ -427,7 +427,7 @@ void taxonomy_legend(std::ostringstream& md) {
         "than 1 m from the constant-velocity prediction made 2 s before; **avoidable**, everything else (seen for 2 s "
         "or more, moving close to linearly). The per-trial classes are the `collision_class` column of each cell's "
         "CSV (with `ped_seen_s`, `prediction_error_m`, `robot_speed_mps`, `ped_speed_mps`, `passive`); the "
-        "definitions are in `include/dynchan/sim/collision_class.hpp`.\n\n";
+        "definitions are in `include/dynchan/trials/collision_class.hpp`.\n\n";
 }
 
 // The observability group of a sensor range (null: unlimited), and its label.

@@ -9,9 +9,10 @@
 #include <stdexcept>
 
 #include "dynchan/io/results.hpp"
+#include "dynchan/planners/registry.hpp"
 #include "dynchan/scenes/random_scene.hpp"
-#include "dynchan/sim/oracle.hpp"
 #include "dynchan/stats.hpp"
+#include "dynchan/trials/oracle.hpp"
 #include "stages.hpp"
 
 namespace dynchan::bench {

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dynchan/bench/experiment.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 
 namespace dynchan::bench {
 

@@ -4,8 +4,9 @@
 #include <algorithm>
 
 #include "dynchan/io/results.hpp"
-#include "dynchan/sim/oracle.hpp"
 #include "dynchan/stats.hpp"
+#include "dynchan/trials/named_trials.hpp"
+#include "dynchan/trials/oracle.hpp"
 #include "stages.hpp"
 
 namespace dynchan::bench {

@@ -15,8 +15,8 @@
 #include <CLI/CLI.hpp>
 
 #include "dynchan/datasets/datasets.hpp"
-#include "dynchan/sim/trial.hpp"
 #include "dynchan/io/atomic_file.hpp"
+#include "dynchan/trials/trial.hpp"
 
 namespace dynchan::cli {
 

@@ -12,7 +12,7 @@
 #include "dynchan/io/scene_json.hpp"
 #include "dynchan/planners/dc_planner.hpp"
 #include "dynchan/render/svg.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 
 namespace dynchan::cli {
 namespace {

@@ -14,8 +14,9 @@
 
 #include "commands.hpp"
 #include "dynchan/io/results.hpp"
-#include "dynchan/sim/oracle.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/named_trials.hpp"
+#include "dynchan/trials/oracle.hpp"
+#include "dynchan/trials/trial.hpp"
 
 namespace dynchan::cli {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/sim/crowd_source.hpp"
 
 namespace dynchan::sim {
 

@@ -20,7 +20,7 @@
 #include "dynchan/planners/social_force.hpp"
 #include "dynchan/planners/velocity_tracking.hpp"
 #include "dynchan/planners/wait_and_go.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 

@@ -16,7 +16,7 @@
 
 #include "dynchan/planners/evasion.hpp"
 #include "dynchan/sim/prediction.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 

@@ -14,7 +14,7 @@
 
 #include "dynchan/planners/dc_planner.hpp"
 #include "dynchan/planners/registry.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 

@@ -10,7 +10,7 @@
 #include "dynchan/planners/registry.hpp"
 #include "dynchan/planners/safe_channel_planner.hpp"
 #include "dynchan/scenes/random_scene.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 

@@ -17,7 +17,7 @@
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/planners/registry.hpp"
 #include "dynchan/scenes/random_scene.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan::sim {

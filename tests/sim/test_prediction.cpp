@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "dynchan/sim/prediction.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 
 namespace dynchan::sim {

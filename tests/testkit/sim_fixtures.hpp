@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 
 namespace dynchan::testkit {
 

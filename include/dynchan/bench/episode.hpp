@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 
 namespace dynchan::bench {
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dynchan/planners/planner.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/trial.hpp"
 
 namespace dynchan::io {
 

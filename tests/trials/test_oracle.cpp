@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "dynchan/scenes/random_scene.hpp"
-#include "dynchan/sim/oracle.hpp"
+#include "dynchan/trials/named_trials.hpp"
+#include "dynchan/trials/oracle.hpp"
 #include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 

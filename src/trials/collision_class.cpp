@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "dynchan/sim/collision_class.hpp"
+#include "dynchan/trials/collision_class.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
 
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/sim/crowd_source.hpp"
 #include "dynchan/tolerances.hpp"
 
 namespace dynchan::sim {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "dynchan/sim/collision_class.hpp"
-#include "dynchan/sim/trial.hpp"
+#include "dynchan/trials/collision_class.hpp"
+#include "dynchan/trials/trial.hpp"
 #include "testkit/sim_fixtures.hpp"
 
 namespace dynchan::sim {
