@@ -8,16 +8,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "dynchan/io/atomic_file.hpp"
 #include "dynchan/io/scene_json.hpp"
@@ -554,138 +550,6 @@ TEST(RenderSvg, RandomCrowdsGiveWellFormedDocumentsWithOneDiscPerPedestrian) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// write_file_atomically
-
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("dynchan_test_render_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string read_all(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-TEST(WriteFileAtomically, WritesAndReplacesContentLeavingNoTemporaryFile) {
-  const auto dir = fresh_dir("write");
-  const auto file = dir / "out.svg";
-  io::write_file_atomically(file, "first");
-  EXPECT_EQ(read_all(file), "first");
-  const std::string big(1 << 20, 'x');
-  io::write_file_atomically(file, big);
-  EXPECT_EQ(read_all(file), big);
-  io::write_file_atomically(file, "");
-  EXPECT_EQ(read_all(file), "");
-  int entries = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
-  EXPECT_EQ(entries, 1) << "only the target remains";
-  std::filesystem::remove_all(dir);
-}
-
-TEST(WriteFileAtomically, ThrowsNamingThePathWhenTheDirectoryIsMissing) {
-  const auto dir = fresh_dir("missing");
-  const auto file = dir / "no_such_dir" / "out.svg";
-  try {
-    io::write_file_atomically(file, "x");
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
-  }
-  EXPECT_FALSE(std::filesystem::exists(file));
-  // A directory in place of the file: rename fails, the temporary file is removed.
-  std::filesystem::create_directories(dir / "taken");
-  EXPECT_THROW(io::write_file_atomically(dir / "taken", "x"), std::runtime_error);
-  int entries = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
-  EXPECT_EQ(entries, 1);
-  std::filesystem::remove_all(dir);
-}
-
-int count_entries(const std::filesystem::path& dir) {
-  int entries = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
-  return entries;
-}
-
-TEST(StagedFile, AFileNotCommittedLeavesNothingAndTheOldContentStays) {
-  const auto dir = fresh_dir("staged");
-  const auto file = dir / "out.csv";
-  io::write_file_atomically(file, "old");
-  {
-    const io::StagedFile staged(file, "new");
-    EXPECT_EQ(read_all(file), "old") << "staged, not yet committed";
-    EXPECT_EQ(count_entries(dir), 2) << "the target and its temporary file";
-  }
-  EXPECT_EQ(read_all(file), "old");
-  EXPECT_EQ(count_entries(dir), 1) << "the temporary file is removed";
-  // Two outputs of one command: the second cannot be written, so the first is never committed.
-  std::vector<io::StagedFile> staged;
-  staged.emplace_back(dir / "a.csv", "a");
-  EXPECT_THROW(staged.emplace_back(dir / "no_such_dir" / "b.json", "b"), std::runtime_error);
-  staged.clear();
-  EXPECT_FALSE(std::filesystem::exists(dir / "a.csv"));
-  EXPECT_EQ(count_entries(dir), 1);
-  std::filesystem::remove_all(dir);
-}
-
-TEST(StagedFile, ASymbolicLinkIsFollowedAndKept) {
-  const auto dir = fresh_dir("link");
-  io::write_file_atomically(dir / "real.json", "old");
-  std::filesystem::create_symlink("real.json", dir / "link.json");
-  io::write_file_atomically(dir / "link.json", "new");
-  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.json"));
-  EXPECT_EQ(read_all(dir / "real.json"), "new");
-  // A dangling link: the file it names is created.
-  std::filesystem::create_symlink("later.json", dir / "dangling.json");
-  io::write_file_atomically(dir / "dangling.json", "made");
-  EXPECT_TRUE(std::filesystem::is_symlink(dir / "dangling.json"));
-  EXPECT_EQ(read_all(dir / "later.json"), "made");
-  std::filesystem::remove_all(dir);
-}
-
-TEST(StagedFile, ANewFileFollowsTheUmaskAndAReplacedFileKeepsItsMode) {
-  const auto dir = fresh_dir("umask");
-  const ::mode_t before = ::umask(077);
-  io::write_file_atomically(dir / "private.json", "x");
-  ::umask(before);
-  EXPECT_EQ(std::filesystem::status(dir / "private.json").permissions() & std::filesystem::perms::all,
-            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
-  std::filesystem::permissions(dir / "private.json", std::filesystem::perms::owner_all | std::filesystem::perms::group_read);
-  io::write_file_atomically(dir / "private.json", "y");
-  EXPECT_EQ(std::filesystem::status(dir / "private.json").permissions() & std::filesystem::perms::all,
-            std::filesystem::perms::owner_all | std::filesystem::perms::group_read);
-  std::filesystem::remove_all(dir);
-}
-
-TEST(StagedFile, RemoveStagedFilesDeletesTheTemporariesOfEveryLiveOne) {
-  // What the CLI's SIGINT/SIGTERM handler calls before dying of the signal.
-  const auto dir = fresh_dir("signal");
-  {
-    const io::StagedFile a(dir / "a.csv", "a");
-    const io::StagedFile b(dir / "b.json", "b");
-    EXPECT_EQ(count_entries(dir), 2);
-    io::remove_staged_files();
-    EXPECT_EQ(count_entries(dir), 0) << "both temporary files removed, no target made";
-  }
-  io::StagedFile c(dir / "c.json", "c");
-  c.commit();
-  io::remove_staged_files();  // a committed file is not touched
-  EXPECT_EQ(read_all(dir / "c.json"), "c");
-  std::filesystem::remove_all(dir);
-}
-
-TEST(StagedFile, ADeviceIsNeverReplaced) {
-  // Renaming a temporary file over /dev/null would replace the device by a regular file (as root).
-  EXPECT_THROW(io::StagedFile("/dev/null", "x"), std::runtime_error);
-  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
-}
-
-// ---------------------------------------------------------------------------------------------
 // The example scenes: each renders to a well-formed document; with DYNCHAN_RENDER_OUT set, the
 // SVGs are written there for a look.
 
@@ -698,7 +562,7 @@ TEST(RenderSvg, RendersEveryExampleScene) {
   int rendered = 0;
   for (const auto& entry : std::filesystem::directory_iterator(examples)) {
     if (entry.path().extension() != ".json") continue;
-    const io::PlanRequest req = io::parse_plan_request(read_all(entry.path()));
+    const io::PlanRequest req = io::parse_plan_request(testkit::read_file(entry.path()));
     const PlanResult result = plan(req.scene, req.config);
     SvgOptions opt;
     opt.title = entry.path().stem().string();

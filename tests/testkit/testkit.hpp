@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Helpers shared by the tests, written once: seeds and counts from the environment, portable
-// random numbers, random crowds, printing a failing input, and temporary folders.
+// random numbers, random crowds, printing a failing input, temporary folders and reading a file.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +42,9 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// The whole file, byte for byte ("" when it cannot be opened).
+std::string read_file(const std::filesystem::path& path);
 
 using dynchan::CrowdSpec;
 using dynchan::Random;
