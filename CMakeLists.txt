@@ -87,6 +87,7 @@ dynchan_add_layer(search SOURCES src/search/speed_profile.cpp src/search/timed_a
 dynchan_add_layer(planner SOURCES src/planner/config.cpp src/planner/path_timing.cpp src/planner/plan.cpp
                                   src/planner/vertices.cpp src/planner/channel_circles.cpp src/planner/channel_path.cpp
                                   src/planner/beside.cpp src/planner/repair.cpp src/planner/passing_times.cpp
+                  src/planner/exit.cpp
                   src/planner/predicted_crowd.cpp
                   DEPS dynchan::search dynchan::funnel)
 dynchan_add_layer(scenes SOURCES src/scenes/random_scene.cpp DEPS dynchan::planner)

@@ -12,7 +12,7 @@ namespace dynchan {
 
 std::span<const ConfigField<PlannerConfig>> PlannerConfig::fields() {
   using C = PlannerConfig;
-  static const std::array<ConfigField<C>, 15> fields{{
+  static const std::array<ConfigField<C>, 16> fields{{
       {"r_obs", &C::r_obs, "m", 0.0, true, 1e6, "pedestrian radius expanded by the robot radius"},
       {"s_safe", &C::s_safe, "m", 0.0, false, 1e6, "minimum safe distance to pedestrians"},
       {"v_max", &C::v_max, "m/s", 1e-3, false, 1e3, "robot speed limit"},
@@ -35,6 +35,8 @@ std::span<const ConfigField<PlannerConfig>> PlannerConfig::fields() {
        "a candidate channel's search ETA is within 1 + this of the best's"},
       {"passing_rounds", &C::passing_rounds, "1", 0.0, false, 10.0,
        "rounds placing the channel's circles where pedestrians are when the path passes (0: now)"},
+      {"exit_circles", &C::exit_circles, "1", 0.0, false, 1.0,
+       "a robot inside a channel circle leaves it (1), or the circle shrinks to it (0)"},
       {"sample_step_m", &C::sample_step_m, "m", 1e-3, false, 1e3, "spacing of the time-stamped polyline"},
   }};
   return fields;

@@ -180,6 +180,7 @@ struct ChannelPlanner::Workspace {
   std::vector<double> polyline_s;
   std::vector<Vec2> timing;            // set_passing_timing()'s
   std::vector<double> timing_s;
+  planner_detail::ChannelCircles exit_circles;  // exit_circles: the search's channel's circles
 };
 
 ChannelPlanner::ChannelPlanner(const PlannerConfig& config) : config_(config), ws_(std::make_unique<Workspace>()) {
@@ -198,6 +199,26 @@ PlanResult ChannelPlanner::plan(const Scene& scene) {
 PlanResult plan(const Scene& scene, const PlannerConfig& config) { return ChannelPlanner(config).plan(scene); }
 
 bool ChannelPlanner::channel_path(const SearchProblem& problem, PlanResult& result) {
+  if (config_.exit_circles) {
+    // The search's channel's circles, unshrunk: a robot inside one leaves it first.
+    planner_detail::channel_circles(ws_->found.gates, problem.vertices, problem.clearance, ws_->exit_circles);
+    if (const std::optional<Vec2> exit = planner_detail::exit_point(problem.start, problem.heading,
+                                                                    ws_->exit_circles.circles)) {
+      SearchProblem from_exit = problem;
+      from_exit.start = *exit;
+      if (funnel_stage(from_exit, result)) {
+        planner_detail::prepend_exit(problem.start, *exit, config_.sample_step_m, result);
+        result.path.times_s = time_stamps(problem.profile, result.path.points, problem.speed_mps, problem.heading);
+        result.path.length_m = result.funnel.length_m;
+        result.path.duration_s = result.path.times_s.back();
+        return true;
+      }
+    }
+  }
+  return funnel_stage(problem, result);
+}
+
+bool ChannelPlanner::funnel_stage(const SearchProblem& problem, PlanResult& result) {
   Workspace& ws = *ws_;
   result.status = PlanStatus::no_path;
   result.reason.clear();

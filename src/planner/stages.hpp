@@ -119,6 +119,21 @@ void search_polyline(const SearchProblem& problem, const SearchResult& found, st
 /// The vertices `now`, each moved along its velocity to where it is at `times[i]`.
 void shift_vertices(std::span<const SearchVertex> now, std::span<const double> times, std::vector<SearchVertex>& out);
 
+// --- exit.cpp -----------------------------------------------------------------------------------
+
+/// Most circles exit_point() moves out of in turn; and how far outside a circle it stops (m).
+inline constexpr std::size_t kMaxExitSteps = 8;
+inline constexpr double kExitMarginM = 0.01;
+
+/// The point where a robot at `start`, inside some of `circles`, is outside all of them: moved
+/// straight out of the circle it is deepest in, in turn (a robot on a centre moves along
+/// `heading`). None when `start` is inside none, or no point outside all is found in kMaxExitSteps.
+std::optional<Vec2> exit_point(Vec2 start, Vec2 heading, std::span<const Circle> circles);
+
+/// Puts the straight way out from `start` to `exit`, sampled at `step_m`, before result's path
+/// (which starts at `exit`) and its funnel's pieces. The time stamps are the caller's.
+void prepend_exit(Vec2 start, Vec2 exit, double step_m, PlanResult& result);
+
 // --- channel_path.cpp ---------------------------------------------------------------------------
 
 /// The funnel stage's storage, kept from call to call.

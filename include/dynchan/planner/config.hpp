@@ -65,6 +65,11 @@ struct PlannerConfig {
   /// change by less than kPassingTimeToleranceS; capped at horizon_s. 0: the circles sit at the
   /// present positions, as in the paper (a count). [Limit: 0 <= x <= 10]
   int passing_rounds = 0;
+  /// No clearance ratchet: when the robot is inside a circle of its channel, the path first leaves
+  /// it straight away from the pedestrian and the circle keeps its radius (1); or the circle
+  /// shrinks to the robot's distance, as in the paper (0), and the next plan keeps that smaller
+  /// clearance. [Limit: 0 or 1]
+  int exit_circles = 0;
   /// Spacing of the time-stamped polyline sampled along the path (m). [Limit: 0.001 <= x <= 1e3]
   double sample_step_m = 0.25;
 

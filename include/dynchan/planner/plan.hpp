@@ -129,6 +129,8 @@ class ChannelPlanner {
   /// The funnel stage on the search's channel (ws_->found): the path, its circles and its gates in
   /// `result`; false (result no_path with the reason) when there is none.
   bool channel_path(const SearchProblem& problem, PlanResult& result);
+  /// channel_path() from problem.start, inside circles or not.
+  bool funnel_stage(const SearchProblem& problem, PlanResult& result);
   /// channel_path() round the circles of pedestrians where they are when the path passes them
   /// (PlannerConfig::passing_rounds).
   bool time_consistent_path(const SearchProblem& now, PlanResult& result);
