@@ -16,6 +16,10 @@ namespace dynchan::funnel_detail {
 
 namespace {
 
+/// Bound on the rounding of the distances check_arc() compares, relative to the size of the
+/// coordinates involved (1 m at the least): many times a double's rounding (2.2e-16).
+constexpr double kArcGapRounding = 1e-12;
+
 /// Pulls the funnel's path taut around EVERY circle at full radius. The funnel decides from the
 /// circles of the chains it holds; a circle it popped or has not met yet (a small circle tucked
 /// behind a big neighbour, an overlapping neighbour on the same side, a circle from far along a
@@ -436,13 +440,24 @@ class Tightener : public FunnelCircles {
     if (!(sweep * own.radius > tol::enter_depth_m)) return false;
     Hit best_before;
     Hit best_after;
+    // The arc's ends lie on the circle up to rounding: no point of the arc is nearer o's centre
+    // than the circle's radius and the ends' distances from the centre allow (the triangle
+    // inequality, less a bound on the rounding).
+    const double r_from = norm(a);
+    const double r_to = norm(b);
+    const double scale = 1.0 + std::abs(own.center.x) + std::abs(own.center.y) + r_from + r_to + own.radius;
     grid_.begin();
     grid_.visit(own.center - Vec2{own.radius, own.radius}, own.center + Vec2{own.radius, own.radius}, [&](int c) {
       if (c == node.circle) return;
       const Circle& o = circles_[static_cast<std::size_t>(c)];
+      const Vec2 rel = o.center - own.center;
+      // A circle that cannot reach the arc by enter_depth_m is out before the angles are measured.
+      const double d = norm(rel);
+      const double least_gap = std::min({std::abs(d - own.radius), std::abs(d - r_from), std::abs(d - r_to)}) -
+                               kArcGapRounding * (scale + d);
+      if (!(o.radius - least_gap > tol::enter_depth_m)) return;
       // The point of the arc nearest o's centre: the radial projection if the arc covers it,
       // else the nearer end.
-      const Vec2 rel = o.center - own.center;
       double phi = std::atan2(node.side * cross(a, rel), dot(a, rel));
       if (phi < 0.0) phi += 2.0 * std::numbers::pi;
       double at_angle = 0.0;
