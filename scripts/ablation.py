@@ -17,21 +17,25 @@ import sys
 import tempfile
 
 SETS = ["eth_hotel", "eth_univ", "ucy_univ", "ucy_zara01", "ucy_zara02"]
-# Each variant adds one thing to the one before it.
+# Each variant adds one thing to the one before it, up to dc; after dc, each adds one to dc.
 VARIANTS = [
     ("dc-paper", "dc-paper", []),
     ("+ prediction check (brake on conflict)", "dc",
-     ["speed_planning=0", "evasion=0", "hysteresis=0", "predict_check=1", "route_range=0"]),
+     ["speed_planning=0", "evasion=0", "hysteresis=0", "predict_check=1", "route_range=0", "drivable_start=0"]),
     ("+ evasion by constant manoeuvres, passive safety (stand when no sooner hit)", "dc",
      ["speed_planning=0", "evasion=1", "passive_safety=1", "switch_s=0", "hysteresis=0", "predict_check=1",
-      "route_range=0"]),
+      "route_range=0", "drivable_start=0"]),
     ("+ the manoeuvre least likely to collide instead", "dc",
-     ["speed_planning=0", "evasion=1", "switch_s=0", "hysteresis=0", "predict_check=1", "route_range=0"]),
+     ["speed_planning=0", "evasion=1", "switch_s=0", "hysteresis=0", "predict_check=1", "route_range=0", "drivable_start=0"]),
     ("+ switching manoeuvres", "dc",
-     ["speed_planning=0", "evasion=1", "hysteresis=0", "predict_check=1", "route_range=0"]),
-    ("+ speed planning", "dc", ["route_range=0"]),
-    ("+ route among the pedestrians within its reach (dc)", "dc", []),
+     ["speed_planning=0", "evasion=1", "hysteresis=0", "predict_check=1", "route_range=0", "drivable_start=0"]),
+    ("+ speed planning", "dc", ["route_range=0", "drivable_start=0"]),
+    ("+ route among the pedestrians within its reach", "dc", ["drivable_start=0"]),
+    ("+ drivable start (dc)", "dc", []),
+    # Additions that are built but off by default: each on its own on top of dc.
     ("+ hysteresis", "dc", ["hysteresis=1"]),
+    ("+ time-consistent channel (circles at passing times)", "dc", ["time_consistent=1"]),
+    ("+ no clearance ratchet (leave circles)", "dc", ["exit_circles=1"]),
 ]
 SYNTHETIC_RANGE_M = 10
 SYNTHETIC_TRIALS = 100

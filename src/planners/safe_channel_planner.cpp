@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dynchan/planners/drivable_start.hpp"
 #include "dynchan/search/speed_profile.hpp"
 #include "dynchan/tolerances.hpp"
 
@@ -15,7 +16,7 @@ namespace dynchan::planners {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
-  static const std::array<ConfigField<C>, 14> f{{
+  static const std::array<ConfigField<C>, 15> f{{
       {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
       {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
       {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
@@ -24,6 +25,8 @@ std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
        "plan the route among the pedestrians within v_max * horizon_s of the robot (1), or among all (0)"},
       {"time_consistent", &C::time_consistent, "1", 0, false, 1,
        "place the route's circles where pedestrians are as the robot passes them on last cycle's timing"},
+      {"drivable_start", &C::drivable_start, "1", 0, false, 1,
+       "start the route along the car's heading, no tighter than its turning radius"},
       {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
       {"passive_safety", &C::passive_safety, "1", 0, false, 1,
        "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
@@ -185,7 +188,21 @@ void SafeChannelPlanner::plan_speed_along(const Observation& obs, Candidate& c) 
   c.path = std::move(timed);
 }
 
+void SafeChannelPlanner::make_drivable(const Observation& obs, Candidate& c) const {
+  const sim::RobotLimits& l = obs.limits;
+  const double radius = l.wheelbase_m / (kDrivableTurnFraction * std::tan(l.max_steering_rad));
+  const PlannerConfig& rc = route_.config();
+  c.path.points = drivable_start(c.path.points, obs.robot.position, obs.robot.heading_rad, radius, rc.sample_step_m);
+  const SpeedProfile profile{std::min(rc.v_max, l.max_speed_mps), rc.a_max, rc.turn_speed_floor};
+  const Vec2 heading{std::cos(obs.robot.heading_rad), std::sin(obs.robot.heading_rad)};
+  c.path.times_s = time_stamps(profile, c.path.points, obs.robot.speed_mps, obs.robot.speed_mps > 0.0 ? heading : Vec2{});
+  c.path.duration_s = c.path.times_s.empty() ? 0.0 : c.path.times_s.back();
+  c.path.length_m = 0.0;
+  for (std::size_t i = 1; i < c.path.points.size(); ++i) c.path.length_m += distance(c.path.points[i - 1], c.path.points[i]);
+}
+
 void SafeChannelPlanner::judge(const Observation& obs, Candidate& c) {
+  if (safety_.drivable_start && c.path.points.size() >= 2) make_drivable(obs, c);
   c.route = c.path;
   if (c.path.points.size() < 2) {
     c.safe = false;

@@ -122,6 +122,31 @@ TEST(SafeChannel, PlansItsRouteAmongThePedestriansWithinReachOfTheRoutesHorizon)
   }
 }
 
+TEST(SafeChannel, StartsItsRouteAlongTheCarsHeadingWhenTheGoalIsBehindIt) {
+  // The car faces away from its goal: the route as planned starts backwards, the drivable one
+  // forwards, turning round no tighter than the car can.
+  Observation obs;
+  obs.robot.position = {0.0, 0.0};
+  obs.robot.heading_rad = M_PI;
+  obs.goal = {20.0, 0.0};
+  obs.workspace = {{-10.0, -10.0}, {25.0, 10.0}};
+  for (const int drivable : {0, 1}) {
+    SafeChannelConfig safety;
+    safety.drivable_start = drivable;
+    SafeChannelPlanner dc(PlannerConfig{}, safety);
+    dc.reset(1);
+    const Decision d = dc.decide(obs);
+    ASSERT_GE(d.path.points.size(), 2u);
+    const Vec2 first = d.path.points[1] - d.path.points[0];
+    const Vec2 heading{std::cos(obs.robot.heading_rad), std::sin(obs.robot.heading_rad)};
+    if (drivable) {
+      EXPECT_GT(dot(first, heading), 0.99 * norm(first)) << "the drivable route leaves along the heading";
+    } else {
+      EXPECT_LT(dot(first, heading), 0.0) << "the route as planned leaves backwards";
+    }
+  }
+}
+
 TEST(SafeChannel, NamesEveryParameterOfTheRouteAndOfItsAdditions) {
   const auto p = make_planner("dc");
   std::vector<std::string> names;

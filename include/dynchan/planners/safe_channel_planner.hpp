@@ -26,6 +26,10 @@
 
 namespace dynchan::planners {
 
+/// A drivable start turns at this fraction of the car's full-lock curvature, leaving pure pursuit
+/// room to correct while the steering ramps.
+inline constexpr double kDrivableTurnFraction = 0.8;
+
 /// The parameters dc adds to the paper's pipeline (PlannerConfig).
 struct SafeChannelConfig {
   /// Without speed planning: check the route at its own timing against the predictions, and treat a
@@ -50,7 +54,14 @@ struct SafeChannelConfig {
   /// when the robot passes it, along the timing it planned to drive the cycle before (the speed
   /// planner's; PlannerConfig::passing_rounds is then at least 1), or at the present positions (0).
   /// [Limit: 0 or 1]
+  /// Off by default: on the five shared data sets and the synthetic crowd it lowered success
+  /// (docs/ablation.md).
   int time_consistent = 0;
+  /// A drivable start: the route begins with the car's own way onto it, along its heading and no
+  /// tighter than its turning radius (drivable_start(), at kDrivableTurnFraction of full lock), and
+  /// that is what is timed, checked and pursued (1); or the route as planned, which can start
+  /// sideways or behind the car (0). [Limit: 0 or 1]
+  int drivable_start = 1;
   /// Control cycles between two plans of the route; in between, the previous route is followed
   /// while it stays safe (its speed planned afresh every cycle). 1 (every cycle) by default: a
   /// longer period lowered success (docs/ablation.md). [Limit: 1..100]
@@ -106,6 +117,7 @@ class SafeChannelPlanner final : public Planner {
     double command_speed_mps = 0.0; ///< With speed planning: the speed to command next.
   };
   void judge(const Observation& obs, Candidate& c);
+  void make_drivable(const Observation& obs, Candidate& c) const;
   void plan_speed_along(const Observation& obs, Candidate& c);
   void check_own_timing(Candidate& c);
   [[nodiscard]] int check_rows() const;
