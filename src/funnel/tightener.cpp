@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // The tightener: pulls the funnel's path taut around every circle at full radius, to a fixed point.
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
 #include <span>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -406,6 +409,17 @@ class Tightener : public FunnelCircles {
 
   /// The segment from `a` to `b` that runs from node k - 1 to node k.
   bool check_segment(const std::vector<Wrapped>& path, std::size_t k, Vec2 a, Vec2 b, std::vector<Hit>& hits) {
+    const PieceKey key = segment_key(path, k);
+    const auto [at, fresh] = segment_hits_.try_emplace(key);
+    if (fresh) at->second = segment_hit(path, k, a, b);
+    const Hit& best = at->second;
+    if (best.circle < 0 || best.depth <= hits[k].depth) return false;
+    hits[k] = best;
+    return true;
+  }
+
+  /// The deepest circle the segment from a to b, between nodes k - 1 and k, enters (circle -1: none).
+  [[nodiscard]] Hit segment_hit(const std::vector<Wrapped>& path, std::size_t k, Vec2 a, Vec2 b) {
     Hit best;
     const Vec2 dir = b - a;
     int x = -1;  // The portals the segment runs past, from x to y, once a circle is entered.
@@ -423,23 +437,40 @@ class Tightener : public FunnelCircles {
       }
       consider(best, c, a, dir, depth, path[k - 1].node, path[k].node, x, y);
     });
-    if (best.circle < 0 || best.depth <= hits[k].depth) return false;
-    hits[k] = best;
-    return true;
+    return best;
   }
 
   /// The arc around node i from `from` to `to`.
   bool check_arc(const std::vector<Wrapped>& path, std::size_t i, Vec2 from, Vec2 to, std::vector<Hit>& hits) {
+    const PieceKey key = arc_key(path, i);
+    const auto [at, fresh] = arc_hits_.try_emplace(key);
+    if (fresh) at->second = arc_hits(path, i, from, to);
+    const auto& [best_before, best_after] = at->second;
+    bool any = false;
+    if (best_before.circle >= 0 && best_before.depth > hits[i].depth) {
+      hits[i] = best_before;
+      any = true;
+    }
+    if (best_after.circle >= 0 && best_after.depth > hits[i + 1].depth) {
+      hits[i + 1] = best_after;
+      any = true;
+    }
+    return any;
+  }
+
+  /// The deepest circles the arc around node i from `from` to `to` enters in its first half and in
+  /// its second (circle -1: none).
+  [[nodiscard]] std::pair<Hit, Hit> arc_hits(const std::vector<Wrapped>& path, std::size_t i, Vec2 from, Vec2 to) {
+    Hit best_before;
+    Hit best_after;
     const Node node = path[i].node;
     const Circle own = circle(node.circle);
-    if (!(own.radius > tol::enter_depth_m)) return false;
+    if (!(own.radius > tol::enter_depth_m)) return {best_before, best_after};
     const Vec2 a = from - own.center;
     const Vec2 b = to - own.center;
     double sweep = std::atan2(node.side * cross(a, b), dot(a, b));
     sweep = std::max(0.0, continue_wrap(sweep, path[i].wrap));
-    if (!(sweep * own.radius > tol::enter_depth_m)) return false;
-    Hit best_before;
-    Hit best_after;
+    if (!(sweep * own.radius > tol::enter_depth_m)) return {best_before, best_after};
     // The arc's ends lie on the circle up to rounding: no point of the arc is nearer o's centre
     // than the circle's radius and the ends' distances from the centre allow (the triangle
     // inequality, less a bound on the rounding).
@@ -488,19 +519,46 @@ class Tightener : public FunnelCircles {
                  std::max(path[i - 1].hi, path[i].hi));
       }
     });
-    bool any = false;
-    if (best_before.circle >= 0 && best_before.depth > hits[i].depth) {
-      hits[i] = best_before;
-      any = true;
-    }
-    if (best_after.circle >= 0 && best_after.depth > hits[i + 1].depth) {
-      hits[i + 1] = best_after;
-      any = true;
-    }
-    return any;
+    return {best_before, best_after};
   }
 
   [[nodiscard]] bool pinned(const Wrapped& w) const { return w.node.circle >= real_; }
+
+  /// What a piece's check reads of the path: the nodes around it, the portals they are passed at,
+  /// whether it starts at the start or ends at the goal, and for an arc its circle's tracked wrap
+  /// (by its bits). A pass finds the same circles as the pass before along every piece whose key
+  /// it had then: most pieces, as a pass changes the path only where it inserts or drops a circle.
+  struct PieceKey {
+    std::array<int, 10> v{};
+    std::uint64_t wrap = 0;
+    bool operator==(const PieceKey&) const = default;
+  };
+  struct PieceKeyHash {
+    std::size_t operator()(const PieceKey& k) const {
+      std::uint64_t h = 14695981039346656037ULL;  // FNV-1a
+      for (const int x : k.v) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ULL;
+      return static_cast<std::size_t>((h ^ k.wrap) * 1099511628211ULL);
+    }
+  };
+
+  /// The segment between nodes k - 1 and k.
+  [[nodiscard]] static PieceKey segment_key(const std::vector<Wrapped>& path, std::size_t k) {
+    const Wrapped& a = path[k - 1];
+    const Wrapped& b = path[k];
+    return {{a.node.circle, a.node.side, a.lo, a.hi, b.node.circle, b.node.side, b.lo, b.hi, k == 1 ? 1 : 0,
+             k + 1 == path.size() ? 1 : 0},
+            0};
+  }
+
+  /// The arc around node i.
+  [[nodiscard]] static PieceKey arc_key(const std::vector<Wrapped>& path, std::size_t i) {
+    const Wrapped& p = path[i - 1];
+    const Wrapped& n = path[i];
+    const Wrapped& q = path[i + 1];
+    return {{p.node.circle, p.node.side, p.hi, n.node.circle, n.node.side, n.lo, n.hi, q.node.circle, q.node.side,
+             q.lo},
+            std::bit_cast<std::uint64_t>(n.wrap)};
+  }
 
   int real_ = 0;
   CircleGrid grid_;
@@ -513,6 +571,9 @@ class Tightener : public FunnelCircles {
   };
   std::vector<End> ends_;  // Empty until find_ends().
   std::vector<std::size_t> best_gap_;  // Scratch for insert_entered(): 0 = none.
+  // What the checks of the pieces found, by their keys, for the passes to come.
+  std::unordered_map<PieceKey, Hit, PieceKeyHash> segment_hits_;
+  std::unordered_map<PieceKey, std::pair<Hit, Hit>, PieceKeyHash> arc_hits_;
   std::span<const Portal> portal_list_;  // The channel's portals.
   // Number of pinch waypoints (the circles from real_ on): with the portals, they bound the nodes a
   // path needs (see tighten()).
