@@ -347,8 +347,16 @@ Command add_bench_command(CLI::App& app) {
     sub->add_option("--jobs", o->jobs, "Trials run in parallel (results identical to --jobs 1)")
         ->capture_default_str()
         ->check(whole_number(1, 256));
+    // The defaults named in the help are the experiments' own.
+    const auto joined = [](const std::vector<std::string>& names) {
+      std::string out;
+      for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
+      return out;
+    };
     sub->add_option("--planners", o->planners,
-                    "Comma-separated planners (paper/comparison default dc,gvo,wait-and-go,oracle; observability dc; scaling all but the oracle)");
+                    "Comma-separated planners (default: comparison " + joined(bench::ComparisonConfig{}.planners) +
+                        "; observability " + joined(bench::ObservabilityConfig{}.planners) +
+                        "; scaling every planner but the oracle)");
     sub->add_option("--param", o->params, "Planner parameter override NAME=VALUE for every planner (repeatable)");
     sub->add_flag("--quick", o->quick, "The documented quick subset (under two minutes)");
     sub->add_option("--shard", o->shard, "Run part K of N disjoint parts of the cells, e.g. 1/2");
