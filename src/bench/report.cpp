@@ -176,7 +176,7 @@ namespace {
 Claim claim_highest_success(const json& comparison) {
   const std::vector<std::string> datasets = config_list(comparison, "datasets");
   const std::vector<std::string> planners = config_list(comparison, "planners");
-  Claim c{"The Dynamic Channel planner has the highest success rate on all five data sets.", Verdict::not_measured, ""};
+  Claim c{"The Dynamic Channel planner has the highest success rate on all five data sets.", Verdict::not_measured, "", ""};
   int held = 0, tested = 0;
   std::vector<std::string> ev;
   for (const std::string& d : datasets) {
@@ -206,7 +206,7 @@ Claim claim_highest_success(const json& comparison) {
 // Claim 2: up to 6x GVO's success on the most crowded set.
 Claim claim_six_times_gvo(const json& comparison) {
   const std::vector<std::string> datasets = config_list(comparison, "datasets");
-  Claim c{"On the most crowded set the Dynamic Channel planner reaches up to 6x GVO's success rate.", Verdict::not_measured, ""};
+  Claim c{"On the most crowded set the Dynamic Channel planner reaches up to 6x GVO's success rate.", Verdict::not_measured, "", ""};
   std::string crowded;
   double most = -1.0;
   for (const std::string& d : datasets)
@@ -223,6 +223,16 @@ Claim claim_six_times_gvo(const json& comparison) {
     c.evidence = "most crowded set (pedestrians per frame seen by dc): " + crowded + " (" + fmt("%.1f", most) + "); dc " + pct(a) +
                  ", gvo " + pct(b) + ": " + (std::isfinite(ratio) ? fmt("%.2f", ratio) + "x" : std::string("gvo never succeeded")) +
                  (ratio >= 6.0 ? "" : (ratio > 1.0 ? " (better, but not 6x)" : " (not better)")) + ".";
+    if (ratio < 6.0) {
+      // The factor compares two planners; the oracle says how much of the set can be solved at all.
+      const json* oracle = find_cell(comparison, crowded, "oracle");
+      c.why = "the factor compares dc with our gvo, which succeeds in " + pct(b) + " of " + crowded + "'s trials";
+      if (oracle && num(*oracle, "success_rate") > 0) {
+        c.why += "; the omniscient oracle solves " + pct(num(*oracle, "success_rate")) + " of them, so dc reaches " +
+                 pct(a / num(*oracle, "success_rate")) + " of what can be solved there";
+      }
+      c.why += ".";
+    }
   } else {
     c.evidence = "needs dc and gvo on the comparison sets.";
   }
@@ -254,7 +264,7 @@ SetTally dc_below(const json& comparison, const std::string& rival, const char* 
 
 // Claim 3: travel time below wait-and-go.
 Claim claim_faster_than_wait_and_go(const json& comparison) {
-  Claim c{"The Dynamic Channel planner's travel time is below wait-and-go's.", Verdict::not_measured, ""};
+  Claim c{"The Dynamic Channel planner's travel time is below wait-and-go's.", Verdict::not_measured, "", ""};
   const SetTally t = dc_below(
       comparison, "wait-and-go", "travel_time_mean_s",
       [](const json& dc, const json& wg) { return !(num(dc, "success_rate") <= 0) && !(num(wg, "success_rate") <= 0); },
@@ -263,12 +273,27 @@ Claim claim_faster_than_wait_and_go(const json& comparison) {
   c.evidence = t.tested ? std::to_string(t.held) + " of " + std::to_string(t.tested) +
                               " sets (mean over each planner's successful trials). " + join(t.evidence, "; ") + "."
                         : "needs dc and wait-and-go with successful trials.";
+  if (t.held < t.tested) {
+    // Each mean is over the planner's own successes: dc's include trials wait-and-go does not survive.
+    int slower = 0, more = 0;
+    for (const std::string& d : config_list(comparison, "datasets")) {
+      const json* dc = find_cell(comparison, d, "dc");
+      const json* wg = find_cell(comparison, d, "wait-and-go");
+      if (!dc || !wg || !(num(*dc, "travel_time_mean_s") >= num(*wg, "travel_time_mean_s"))) continue;
+      ++slower;
+      more += num(*dc, "success_rate") > num(*wg, "success_rate") ? 1 : 0;
+    }
+    c.why = "each mean is over the planner's own successes, and on " + std::to_string(more) + " of the " +
+            std::to_string(slower) + " sets where dc is slower it succeeds in more trials than wait-and-go: the trials it "
+            "survives by waiting for walkers to pass or evading them are long ones (the oracle table compares travel "
+            "times over the trials both succeed in).";
+  }
   return c;
 }
 
 // Claim 4: planning cheaper than GVO.
 Claim claim_cheaper_than_gvo(const json& comparison, const json& scaling) {
-  Claim c{"Planning is significantly cheaper than GVO's.", Verdict::not_measured, ""};
+  Claim c{"Planning is significantly cheaper than GVO's.", Verdict::not_measured, "", ""};
   const SetTally t = dc_below(
       comparison, "gvo", "plan_time_mean_us", [](const json&, const json&) { return true; },
       [](double a, double b) {
@@ -292,6 +317,13 @@ Claim claim_cheaper_than_gvo(const json& comparison, const json& scaling) {
                        : std::string()) +
                (s_tested ? "Scaling: cheaper at " + std::to_string(s_held) + " of " + std::to_string(s_tested) + " crowd sizes." : "");
   if (tested + s_tested == 0) c.evidence = "needs dc and gvo.";
+  if (s_held < s_tested) {
+    c.why = "the scaling crowds stand the robot at rest in a dense random crowd, where in nearly every call no timing "
+            "of the route is conflict-free and dc runs its evasion (docs/performance.md); on the real crowds, where it "
+            "drives, it is cheaper than gvo on " + std::to_string(held) + " of " + std::to_string(tested) + " sets.";
+  } else if (held < tested) {
+    c.why = "on the sets where dc is not cheaper its evasion and speed planner run in most cycles (docs/performance.md).";
+  }
   return c;
 }
 
@@ -327,7 +359,7 @@ std::string real_crowd_cycles(const json& comparison) {
 
 // Claim 5: 50 Hz with over 50 pedestrians, 100 Hz under 30.
 Claim claim_replanning_rate(const json& comparison, const json& scaling) {
-  Claim c{"It replans at 50 Hz with over 50 pedestrians and at 100 Hz with fewer than 30.", Verdict::not_measured, ""};
+  Claim c{"It replans at 50 Hz with over 50 pedestrians and at 100 Hz with fewer than 30.", Verdict::not_measured, "", ""};
   std::vector<std::string> ev;
   int held = 0, tested = 0;
   if (scaling.is_object() && scaling.contains("config"))
@@ -619,9 +651,9 @@ void scaling_section(std::ostringstream& md, const ReportInput& in, const json& 
 // The paper's claims held against the measurements.
 void claims_section(std::ostringstream& md, const json& comparison, const json& scaling) {
   md << "## The paper's claims against these measurements\n\n";
-  md << "| claim | verdict | measured |\n|---|---|---|\n";
+  md << "| claim | verdict | measured | why it does not hold |\n|---|---|---|---|\n";
   for (const Claim& c : evaluate_claims(comparison, scaling))
-    md << "| " << c.claim << " | **" << to_string(c.verdict) << "** | " << c.evidence << " |\n";
+    md << "| " << c.claim << " | **" << to_string(c.verdict) << "** | " << c.evidence << " | " << c.why << " |\n";
   md << "\n";
   md << "Where a claim does not hold, that is what we measured with this implementation and these baselines (see "
         "`docs/design.md` for the choices the paper leaves open: our trial schedule gives other trial counts than the "

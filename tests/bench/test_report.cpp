@@ -75,7 +75,10 @@ Verdict verdict_of(const std::vector<Claim>& claims, std::size_t i) { return cla
 TEST(Claims, AllHoldWhenTheMeasurementsAgreeWithThePaper) {
   const auto claims = evaluate_claims(comparison(0.75, 10), scaling(2, 8));
   ASSERT_EQ(claims.size(), 5u);
-  for (const Claim& c : claims) EXPECT_EQ(c.verdict, Verdict::holds) << c.claim << ": " << c.evidence;
+  for (const Claim& c : claims) {
+    EXPECT_EQ(c.verdict, Verdict::holds) << c.claim << ": " << c.evidence;
+    EXPECT_TRUE(c.why.empty()) << c.claim << ": a claim that holds needs no why: " << c.why;
+  }
   EXPECT_NE(claims[1].evidence.find("6.00x"), std::string::npos) << claims[1].evidence;
   EXPECT_NE(claims[1].evidence.find("b (30.0)"), std::string::npos) << "the most crowded set is named: " << claims[1].evidence;
 }
@@ -88,6 +91,17 @@ TEST(Claims, AreReportedAsNotHoldingWhenTheMeasurementsDisagree) {
   EXPECT_EQ(verdict_of(claims, 2), Verdict::partly) << claims[2].evidence;  // slower than wait-and-go on a
   EXPECT_EQ(verdict_of(claims, 3), Verdict::holds) << claims[3].evidence;
   EXPECT_EQ(verdict_of(claims, 4), Verdict::fails) << claims[4].evidence;  // 15 ms at 20, 40 ms at 100
+  // The factor against gvo, and the travel times over each planner's own successes, say why.
+  EXPECT_NE(claims[1].why.find("our gvo, which succeeds in"), std::string::npos) << claims[1].why;
+  EXPECT_NE(claims[2].why.find("own successes"), std::string::npos) << claims[2].why;
+  EXPECT_TRUE(claims[3].why.empty()) << claims[3].why;
+}
+
+TEST(Claims, SayHowMuchOfTheMostCrowdedSetTheOracleSolves) {
+  json with_oracle = comparison(0.0625, 30);
+  for (const char* d : {"a", "b"}) with_oracle["cells"].push_back(comparison_cell(d, "oracle", 0.5, 9, 0, 5));
+  const auto claims = evaluate_claims(with_oracle, scaling(2, 8));
+  EXPECT_NE(claims[1].why.find("the omniscient oracle solves 50.0%"), std::string::npos) << claims[1].why;
 }
 
 TEST(Claims, TheOracleIsAReferenceNotARivalOfTheDynamicChannelPlanner) {

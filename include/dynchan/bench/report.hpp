@@ -27,6 +27,7 @@ struct Claim {
   std::string claim;     ///< The paper's statement, shortened.
   Verdict verdict = Verdict::not_measured;
   std::string evidence;  ///< The measured numbers, in words.
+  std::string why;       ///< When it does not hold: what the measurements show of why (empty otherwise).
 };
 
 /// The paper's five claims held against the aggregates (comparison, scaling; either may be null):
