@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The Dynamic Channel planner that keeps its distance from where people will be ("dc"). The
-// paper's pipeline (dc-paper: triangulation, gates, Timed A*, funnel) gives the route each cycle;
+// paper's pipeline (dc-paper: triangulation, gates, Timed A*, funnel) gives the route each cycle,
+// started the way the car drives onto it (along its heading, no tighter than its turning radius);
 // dc then times the route against every sensed pedestrian's prediction up to a horizon, with a
 // clearance that grows with the look-ahead (the speed planner: slow down, wait or speed up so that a
 // walker crossing the route passes first), and, when no timing of the route is safe, chooses an
