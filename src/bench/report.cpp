@@ -318,11 +318,13 @@ Claim claim_cheaper_than_gvo(const json& comparison, const json& scaling) {
                (s_tested ? "Scaling: cheaper at " + std::to_string(s_held) + " of " + std::to_string(s_tested) + " crowd sizes." : "");
   if (tested + s_tested == 0) c.evidence = "needs dc and gvo.";
   if (s_held < s_tested) {
-    c.why = "the scaling crowds stand the robot at rest in a dense random crowd, where in nearly every call no timing "
-            "of the route is conflict-free and dc runs its evasion (docs/performance.md); on the real crowds, where it "
-            "drives, it is cheaper than gvo on " + std::to_string(held) + " of " + std::to_string(tested) + " sets.";
+    c.why = "the scaling crowds stand the robot at rest in a dense random crowd, where dc often finds no "
+            "conflict-free timing of the route and runs its evasion (each call's `status` in the scaling cells' CSVs; "
+            "docs/performance.md has the evasion's cost); on the real crowds, where it drives, it is cheaper than gvo "
+            "on " + std::to_string(held) + " of " + std::to_string(tested) + " sets.";
   } else if (held < tested) {
-    c.why = "on the sets where dc is not cheaper its evasion and speed planner run in most cycles (docs/performance.md).";
+    c.why = "dc's cycle is the route, the speed planner and, when no timing is safe, the evasion: docs/performance.md "
+            "has what each costs.";
   }
   return c;
 }

@@ -95,11 +95,15 @@ void ChannelPath::run_funnel() {
   result_.funnel = funnel_path(problem_.start, problem_.goal, circles_, portals, at);
 }
 
+void time_stamp_path(const SearchProblem& problem, PlanResult& result) {
+  result.path.times_s = time_stamps(problem.profile, result.path.points, problem.speed_mps, problem.heading);
+  result.path.length_m = result.funnel.length_m;
+  result.path.duration_s = result.path.times_s.empty() ? 0.0 : result.path.times_s.back();
+}
+
 void ChannelPath::finish() {
   report_circles(ws_.channel, problem_.vertices.size(), result_.circles, result_.funnel);
-  result_.path.times_s = time_stamps(problem_.profile, result_.path.points, problem_.speed_mps, problem_.heading);
-  result_.path.length_m = result_.funnel.length_m;
-  result_.path.duration_s = result_.path.times_s.empty() ? 0.0 : result_.path.times_s.back();
+  time_stamp_path(problem_, result_);
 }
 
 }  // namespace dynchan::planner_detail

@@ -208,9 +208,7 @@ bool ChannelPlanner::channel_path(const SearchProblem& problem, PlanResult& resu
       from_exit.start = *exit;
       if (funnel_stage(from_exit, result)) {
         planner_detail::prepend_exit(problem.start, *exit, config_.sample_step_m, result);
-        result.path.times_s = time_stamps(problem.profile, result.path.points, problem.speed_mps, problem.heading);
-        result.path.length_m = result.funnel.length_m;
-        result.path.duration_s = result.path.times_s.back();
+        planner_detail::time_stamp_path(problem, result);  // from the robot, the way out included
         return true;
       }
     }

@@ -136,6 +136,10 @@ void prepend_exit(Vec2 start, Vec2 exit, double step_m, PlanResult& result);
 
 // --- channel_path.cpp ---------------------------------------------------------------------------
 
+/// Time-stamps result.path from the problem's start, speed and heading, with its length (the
+/// funnel's) and duration.
+void time_stamp_path(const SearchProblem& problem, PlanResult& result);
+
 /// The funnel stage's storage, kept from call to call.
 struct PathWorkspace {
   std::vector<Beside> beside;           // Pedestrians beside the channel (see beside_channel).

@@ -124,16 +124,20 @@ bool SafeChannelPlanner::previous_route(const Observation& obs, TimedPath& out) 
   if (!previous_ || previous_->points.size() < 2) return false;
   out.points = remainder_from(previous_->points, obs.robot.position);
   if (out.points.size() < 2) return false;
+  time_along(obs, out);
+  return true;
+}
+
+void SafeChannelPlanner::time_along(const Observation& obs, TimedPath& path) const {
   const PlannerConfig& c = route_.config();
   const SpeedProfile profile{std::min(c.v_max, obs.limits.max_speed_mps), c.a_max, c.turn_speed_floor};
   const Vec2 heading = obs.robot.speed_mps > 0.0
                            ? Vec2{std::cos(obs.robot.heading_rad), std::sin(obs.robot.heading_rad)}
                            : Vec2{};
-  out.times_s = time_stamps(profile, out.points, obs.robot.speed_mps, heading);
-  out.duration_s = out.times_s.back();
-  out.length_m = 0.0;
-  for (std::size_t i = 1; i < out.points.size(); ++i) out.length_m += distance(out.points[i - 1], out.points[i]);
-  return true;
+  path.times_s = time_stamps(profile, path.points, obs.robot.speed_mps, heading);
+  path.duration_s = path.times_s.empty() ? 0.0 : path.times_s.back();
+  path.length_m = 0.0;
+  for (std::size_t i = 1; i < path.points.size(); ++i) path.length_m += distance(path.points[i - 1], path.points[i]);
 }
 
 void SafeChannelPlanner::check_own_timing(Candidate& c) {
@@ -191,14 +195,9 @@ void SafeChannelPlanner::plan_speed_along(const Observation& obs, Candidate& c) 
 void SafeChannelPlanner::make_drivable(const Observation& obs, Candidate& c) const {
   const sim::RobotLimits& l = obs.limits;
   const double radius = l.wheelbase_m / (kDrivableTurnFraction * std::tan(l.max_steering_rad));
-  const PlannerConfig& rc = route_.config();
-  c.path.points = drivable_start(c.path.points, obs.robot.position, obs.robot.heading_rad, radius, rc.sample_step_m);
-  const SpeedProfile profile{std::min(rc.v_max, l.max_speed_mps), rc.a_max, rc.turn_speed_floor};
-  const Vec2 heading{std::cos(obs.robot.heading_rad), std::sin(obs.robot.heading_rad)};
-  c.path.times_s = time_stamps(profile, c.path.points, obs.robot.speed_mps, obs.robot.speed_mps > 0.0 ? heading : Vec2{});
-  c.path.duration_s = c.path.times_s.empty() ? 0.0 : c.path.times_s.back();
-  c.path.length_m = 0.0;
-  for (std::size_t i = 1; i < c.path.points.size(); ++i) c.path.length_m += distance(c.path.points[i - 1], c.path.points[i]);
+  c.path.points = drivable_start(c.path.points, obs.robot.position, obs.robot.heading_rad, radius,
+                                 route_.config().sample_step_m);
+  time_along(obs, c.path);
 }
 
 void SafeChannelPlanner::judge(const Observation& obs, Candidate& c) {

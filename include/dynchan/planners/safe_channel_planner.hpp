@@ -119,6 +119,9 @@ class SafeChannelPlanner final : public Planner {
   };
   void judge(const Observation& obs, Candidate& c);
   void make_drivable(const Observation& obs, Candidate& c) const;
+  /// Time-stamps `path`'s points as the route's speed profile drives them from the robot's state,
+  /// with its length and duration.
+  void time_along(const Observation& obs, TimedPath& path) const;
   void plan_speed_along(const Observation& obs, Candidate& c);
   void check_own_timing(Candidate& c);
   [[nodiscard]] int check_rows() const;
