@@ -104,7 +104,8 @@ std::string trace_cycle_line(const sim::TrialSpec& spec, const sim::StepRecord& 
   j["command"] = {{"speed_mps", step.command->speed_mps}, {"steering_rad", step.command->steering_rad}};
   j["status"] = std::string(to_string(step.decision->status));
   j["ok"] = step.decision->ok();
-  if (step.decision->kind == planners::Decision::Kind::path) {
+  // The path planned this cycle, also when a command drives it (dc steers by pure pursuit of it).
+  if (!step.decision->path.points.empty()) {
     nlohmann::json points = nlohmann::json::array();
     for (const Vec2 p : step.decision->path.points) points.push_back({p.x, p.y});
     j["path"] = {{"points", points}, {"times_s", step.decision->path.times_s}};

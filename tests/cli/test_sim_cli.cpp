@@ -146,6 +146,7 @@ TEST_F(CliTest, ATraceAloneRecomputesEveryCollisionAndEveryCycle) {
   std::istringstream lines(read_file(trace));
   std::vector<int> cycles(8, 0);
   int collisions = 0;
+  int with_path = 0;
   for (std::string text; std::getline(lines, text);) {
     const json line = json::parse(text);
     const int k = line["trial"].get<int>();
@@ -157,6 +158,7 @@ TEST_F(CliTest, ATraceAloneRecomputesEveryCollisionAndEveryCycle) {
       EXPECT_NEAR(line["time_s"].get<double>(), 0.1 * cycles[k], 1e-9);
       EXPECT_TRUE(line["command"]["speed_mps"].is_number());
       EXPECT_TRUE(line["path"].is_null() || line["path"]["points"].size() == line["path"]["times_s"].size());
+      if (!line["path"].is_null()) ++with_path;
       ++cycles[k];
       continue;
     }
@@ -170,6 +172,7 @@ TEST_F(CliTest, ATraceAloneRecomputesEveryCollisionAndEveryCycle) {
     }
   }
   EXPECT_GT(collisions, 0) << "ucy_univ's first 8 trials hold collisions";
+  EXPECT_GT(with_path, 0) << "dc steers by commands, and its cycles still carry the path it follows";
   // A trace needs a file of its own.
   EXPECT_EQ(run("sim --synthetic --trials 1 --trace -").exit_code, 2);
   EXPECT_EQ(run("sim --synthetic --trials 1 --summary " + shell_quote(trace.string()) + " --trace " + shell_quote(trace.string())).exit_code, 2);

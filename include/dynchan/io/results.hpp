@@ -25,7 +25,8 @@ std::string trials_csv(const std::vector<sim::TrialResult>& results);
 ///   {"trial", "time_s" (since the trial's start), "crowd_time_s" (on the crowd's clock, not wrapped),
 ///    "robot": {"x", "y", "heading_rad", "speed_mps", "steering_rad"} at the cycle's start,
 ///    "command": {"speed_mps", "steering_rad"} sent to the robot, "status" and "ok" of the planner,
-///    "path": {"points": [[x, y], ...], "times_s": [...] (from time_s)} or null for a command,
+///    "path": {"points": [[x, y], ...], "times_s": [...] (from time_s)}: the path planned, also when
+///    a command drives it (dc); null when the planner gave none,
 ///    "pedestrians": [{"id", "x", "y", "vx", "vy"}, ...] given to the planner}
 /// and after a trial's cycles one line for the instant it ended:
 ///   {"trial", "time_s", "crowd_time_s", "end" (the outcome), "reason", "robot",
