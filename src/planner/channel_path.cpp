@@ -40,19 +40,23 @@ double ChannelPath::arrival_s(const FunnelPath& path) const {
 // The search ranks channels by the time through its crossing points, but the robot drives the
 // funnel's path, and the two orders can differ.
 void ChannelPath::choose_channel(SearchResult& found) {
+  ws_.others.clear();
   pull(found.gates, ws_.channel, result_.funnel);
   if (found.alternatives.empty()) return;
   double best_s = arrival_s(result_.funnel);
   for (SearchChannel& alt : found.alternatives) {
     pull(alt.gates, ws_.candidate, ws_.candidate_funnel);
-    const double t = arrival_s(ws_.candidate_funnel);
-    if (!(t < best_s)) continue;
-    best_s = t;
-    std::swap(found.faces, alt.faces);
-    std::swap(found.gates, alt.gates);
-    std::swap(found.eta_goal_s, alt.eta_goal_s);
-    std::swap(ws_.channel, ws_.candidate);
-    std::swap(result_.funnel, ws_.candidate_funnel);
+    double t = arrival_s(ws_.candidate_funnel);
+    if (t < best_s) {
+      std::swap(t, best_s);
+      std::swap(found.faces, alt.faces);
+      std::swap(found.gates, alt.gates);
+      std::swap(found.eta_goal_s, alt.eta_goal_s);
+      std::swap(ws_.channel, ws_.candidate);
+      std::swap(result_.funnel, ws_.candidate_funnel);
+    }
+    // The one not chosen (the candidate, or the one it replaced; t its arrival), when returnable.
+    if (config_.alternatives && std::isfinite(t)) ws_.others.push_back(ws_.candidate_funnel);
   }
 }
 
@@ -104,6 +108,15 @@ void time_stamp_path(const SearchProblem& problem, PlanResult& result) {
 void ChannelPath::finish() {
   report_circles(ws_.channel, problem_.vertices.size(), result_.circles, result_.funnel);
   time_stamp_path(problem_, result_);
+  result_.alternatives.clear();
+  for (const FunnelPath& f : ws_.others) {
+    if (!f.settled || f.pieces.empty() || !(f.length_m / config_.sample_step_m < kMaxPathSamples)) continue;
+    TimedPath& alt = result_.alternatives.emplace_back();
+    alt.points = sample_path(f, config_.sample_step_m);
+    alt.times_s = time_stamps(problem_.profile, alt.points, problem_.speed_mps, problem_.heading);
+    alt.length_m = f.length_m;
+    alt.duration_s = alt.times_s.empty() ? 0.0 : alt.times_s.back();
+  }
 }
 
 }  // namespace dynchan::planner_detail

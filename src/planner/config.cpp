@@ -12,7 +12,7 @@ namespace dynchan {
 
 std::span<const ConfigField<PlannerConfig>> PlannerConfig::fields() {
   using C = PlannerConfig;
-  static const std::array<ConfigField<C>, 16> fields{{
+  static const std::array<ConfigField<C>, 17> fields{{
       {"r_obs", &C::r_obs, "m", 0.0, true, 1e6, "pedestrian radius expanded by the robot radius"},
       {"s_safe", &C::s_safe, "m", 0.0, false, 1e6, "minimum safe distance to pedestrians"},
       {"v_max", &C::v_max, "m/s", 1e-3, false, 1e3, "robot speed limit"},
@@ -37,6 +37,8 @@ std::span<const ConfigField<PlannerConfig>> PlannerConfig::fields() {
        "rounds placing the channel's circles where pedestrians are when the path passes (0: now)"},
       {"exit_circles", &C::exit_circles, "1", 0.0, false, 1.0,
        "a robot inside a channel circle leaves it (1), or the circle shrinks to it (0)"},
+      {"alternatives", &C::alternatives, "1", 0.0, false, 1.0,
+       "also report the other candidate channels' paths (PlanResult::alternatives)"},
       {"sample_step_m", &C::sample_step_m, "m", 1e-3, false, 1e3, "spacing of the time-stamped polyline"},
   }};
   return fields;

@@ -104,6 +104,7 @@ void reset(PlanResult& r) {
   r.path.times_s.clear();
   r.path.length_m = 0.0;
   r.path.duration_s = 0.0;
+  r.alternatives.clear();
   r.local_free_circle.reset();
   r.expansions = 0;
   r.passing_rounds = 0;
@@ -222,6 +223,7 @@ bool ChannelPlanner::funnel_stage(const SearchProblem& problem, PlanResult& resu
   result.reason.clear();
   result.channel.clear();
   result.gates.clear();
+  result.alternatives.clear();
   planner_detail::ChannelPath path(config_, problem, ws.path, result);
   path.choose_channel(ws.found);
   report_channel(ws.found, ws.triangulation, result);

@@ -151,6 +151,7 @@ struct PathWorkspace {
   ChannelCircles channel;               // The chosen channel's circles (see ChannelCircles).
   ChannelCircles candidate;             // A candidate channel's circles (see choose_channel).
   FunnelPath candidate_funnel;          // Its funnel path.
+  std::vector<FunnelPath> others;       // PlannerConfig::alternatives: the funnel paths not chosen.
 };
 
 /// The funnel stage of one plan() call, after the search found a channel: the path through the

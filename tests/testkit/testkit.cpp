@@ -32,6 +32,13 @@ Scene static_comparison_crowd(std::uint64_t seed, int k) {
   return random_crowd(spec, seed + 15485863u * static_cast<std::uint64_t>(k));
 }
 
+Scene moving_crowd(std::uint64_t seed, int k, int fewest) {
+  CrowdSpec spec;
+  spec.pedestrians = fewest + k % 30;
+  spec.density_per_m2 = 0.04 + 0.02 * (k % 4);
+  return random_crowd(spec, seed + 7919u * static_cast<std::uint64_t>(k));
+}
+
 std::string describe(const Scene& s) {
   std::ostringstream out;
   out << std::setprecision(17);

@@ -54,6 +54,9 @@ using dynchan::random_crowd;
 /// pedestrians at 0.02 to 0.06 per m^2, start and goal at the midpoints of opposite sides.
 Scene static_comparison_crowd(std::uint64_t seed, int k);
 
+/// Case k of a moving crowd: `fewest` to `fewest` + 29 walking pedestrians at 0.04 to 0.10 per m^2.
+Scene moving_crowd(std::uint64_t seed, int k, int fewest);
+
 /// The scene as the JSON accepted by `dynchan plan`, for failure messages.
 std::string describe(const Scene& scene);
 

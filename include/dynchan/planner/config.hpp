@@ -70,6 +70,10 @@ struct PlannerConfig {
   /// shrinks to the robot's distance, as in the paper (0), and the next plan keeps that smaller
   /// clearance. [Limit: 0 or 1]
   int exit_circles = 0;
+  /// Report the other candidate channels' paths too (PlanResult::alternatives), for a caller that
+  /// judges them by more than the funnel's arrival (dc times each against the predictions) (1); or
+  /// only the chosen one (0). Either way the chosen path is the same. [Limit: 0 or 1]
+  int alternatives = 0;
   /// Spacing of the time-stamped polyline sampled along the path (m). [Limit: 0.001 <= x <= 1e3]
   double sample_step_m = 0.25;
 

@@ -72,6 +72,11 @@ struct PlanResult {
   std::vector<Circle> circles;               ///< Clearance circle of each gate end and of each pedestrian beside the channel that the path was planned round (docs/design.md, section 4); parallel to vertices, radius 0 when unused.
   FunnelPath funnel;                         ///< Exact path: segments and arcs.
   TimedPath path;                            ///< Sampled, time-stamped path.
+  /// With PlannerConfig::alternatives: the paths through the other candidate channels (those
+  /// within candidate_slack of the search's best), sampled and time-stamped like `path`, in the
+  /// search's order. Each is the funnel's path through its channel's circles, not planned again
+  /// round the pedestrians beside that channel: a caller checks them against the crowd itself.
+  std::vector<TimedPath> alternatives;
   std::optional<Circle> local_free_circle;   ///< Circumcircle of the robot's face (always set when a face was found).
   std::size_t expansions = 0;                ///< A* expansions made.
   /// With PlannerConfig::passing_rounds: the rounds the path was planned in (0: none, or a first
