@@ -29,9 +29,10 @@ VARIANTS = [
      ["speed_planning=0", "evasion=1", "switch_s=0", "hysteresis=0", "predict_check=1", "route_range=0", "drivable_start=0"]),
     ("+ switching manoeuvres", "dc",
      ["speed_planning=0", "evasion=1", "hysteresis=0", "predict_check=1", "route_range=0", "drivable_start=0"]),
-    ("+ speed planning", "dc", ["route_range=0", "drivable_start=0"]),
-    ("+ route among the pedestrians within its reach", "dc", ["drivable_start=0"]),
-    ("+ drivable start (dc)", "dc", []),
+    ("+ speed planning", "dc", ["route_range=0", "drivable_start=0", "route_choice=0"]),
+    ("+ route among the pedestrians within its reach", "dc", ["drivable_start=0", "route_choice=0"]),
+    ("+ drivable start", "dc", ["route_choice=0"]),
+    ("+ route choice by the speed planner (dc)", "dc", []),
     # Additions that are built but off by default: each on its own on top of dc.
     ("+ hysteresis", "dc", ["hysteresis=1"]),
     ("+ time-consistent channel (circles at passing times)", "dc", ["time_consistent=1"]),

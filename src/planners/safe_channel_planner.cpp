@@ -16,7 +16,7 @@ namespace dynchan::planners {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
-  static const std::array<ConfigField<C>, 15> f{{
+  static const std::array<ConfigField<C>, 16> f{{
       {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
       {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
       {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
@@ -27,6 +27,8 @@ std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
        "place the route's circles where pedestrians are as the robot passes them on last cycle's timing"},
       {"drivable_start", &C::drivable_start, "1", 0, false, 1,
        "start the route along the car's heading, no tighter than its turning radius"},
+      {"route_choice", &C::route_choice, "1", 0, false, 1,
+       "when the chosen route is delayed or unsafe, follow the candidate channel that safely arrives first"},
       {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
       {"passive_safety", &C::passive_safety, "1", 0, false, 1,
        "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
@@ -70,6 +72,7 @@ namespace {
 
 PlannerConfig route_config(PlannerConfig c, const SafeChannelConfig& safety) {
   if (safety.time_consistent) c.passing_rounds = std::max(c.passing_rounds, 1);
+  if (safety.route_choice && safety.speed_planning) c.alternatives = 1;
   return c;
 }
 
@@ -218,6 +221,27 @@ void SafeChannelPlanner::judge(const Observation& obs, Candidate& c) {
   }
 }
 
+namespace {
+
+/// Safe before unsafe; of two safe ones the earlier arrival, of two unsafe ones the later conflict.
+bool better(const auto& a, const auto& b) {
+  if (a.safe != b.safe) return a.safe;
+  return a.safe ? a.arrival_s < b.arrival_s : a.conflict_s > b.conflict_s;
+}
+
+}  // namespace
+
+void SafeChannelPlanner::choose_route(const Observation& obs) {
+  Candidate& first = candidates_[0];
+  // Driven at its own pace (within a step of the speed planner's grid): nothing to gain.
+  if (first.safe && first.arrival_s <= first.route.duration_s + safety_.dt_s) return;
+  for (const TimedPath& alt : route_.last_result().alternatives) {
+    Candidate c{{}, alt, first.status};
+    judge(obs, c);
+    if (better(c, candidates_[0])) candidates_[0] = std::move(c);
+  }
+}
+
 double SafeChannelPlanner::route_range_m() const {
   const PlannerConfig& c = route_.config();
   return c.v_max * c.horizon_s;
@@ -285,6 +309,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
     previous.status = DecisionStatus::kept;
     if (safety_.hysteresis && previous_route(obs, previous.path)) candidates_.push_back(std::move(previous));
     for (Candidate& c : candidates_) judge(obs, c);
+    if (safety_.route_choice && safety_.speed_planning && fresh.kind == Decision::Kind::path) choose_route(obs);
   }
   // Safe before unsafe; of two safe ones the fresh route only when it arrives hysteresis_s
   // earlier; of two unsafe ones the later conflict.

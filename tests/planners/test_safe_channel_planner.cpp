@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -147,13 +148,45 @@ TEST(SafeChannel, StartsItsRouteAlongTheCarsHeadingWhenTheGoalIsBehindIt) {
   }
 }
 
+TEST(SafeChannel, ChoosingAmongTheCandidateChannelsNeverTradesASafeRouteForAnUnsafeOne) {
+  // Random moving crowds, the car driving through at 1 m/s: with route_choice, a route the speed
+  // planner delays or finds unsafe is weighed against the other candidate channels' paths.
+  const std::uint64_t seed = testkit::test_seed();
+  const int count = testkit::test_count(150);
+  int changed = 0;
+  for (int k = 0; k < count; ++k) {
+    const Scene scene = testkit::moving_crowd(seed, k, 10);
+    SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(k) + ": " + testkit::describe(scene));
+    Observation obs;
+    obs.robot.position = scene.robot.position;
+    obs.robot.heading_rad = std::atan2(scene.goal.y - scene.robot.position.y, scene.goal.x - scene.robot.position.x);
+    obs.robot.speed_mps = 1.0;
+    obs.goal = scene.goal;
+    obs.pedestrians = scene.pedestrians;
+    obs.workspace = *scene.workspace;
+    Decision d[2];
+    for (const int choice : {0, 1}) {
+      SafeChannelConfig safety;
+      safety.route_choice = choice;
+      SafeChannelPlanner dc(PlannerConfig{}, safety);
+      dc.reset(1);
+      d[choice] = dc.decide(obs);
+    }
+    if (d[0].ok()) {
+      EXPECT_TRUE(d[1].ok()) << "gave up a safe route: " << to_string(d[1].status);
+    }
+    if (d[0].path.points != d[1].path.points) ++changed;
+  }
+  EXPECT_GT(changed, 0) << "in crowds like these the speed planner sometimes prefers another channel";
+}
+
 TEST(SafeChannel, NamesEveryParameterOfTheRouteAndOfItsAdditions) {
   const auto p = make_planner("dc");
   std::vector<std::string> names;
   for (const NamedParam& q : p->params()) names.push_back(q.first);
   for (const char* n : {"r_obs", "horizon_s", "channel_candidates", "clearance_m", "clearance_growth_mps",
                         "safety_horizon_s", "speed_planning", "evasion", "passive_safety", "switch_s",
-                        "route_range", "hysteresis"}) {
+                        "route_range", "hysteresis", "route_choice", "drivable_start"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
 }

@@ -63,6 +63,12 @@ struct SafeChannelConfig {
   /// that is what is timed, checked and pursued (1); or the route as planned, which can start
   /// sideways or behind the car (0). [Limit: 0 or 1]
   int drivable_start = 1;
+  /// Route choice by the speed planner: when the route the funnel chose cannot be driven at its own
+  /// pace (the speed planner delays it or finds no safe timing), the other candidate channels'
+  /// paths (PlannerConfig::alternatives) are timed against the predictions too, and the one that
+  /// reaches the goal first safely is followed (1); or only the funnel's choice is timed (0).
+  /// [Limit: 0 or 1]
+  int route_choice = 1;
   /// Control cycles between two plans of the route; in between, the previous route is followed
   /// while it stays safe (its speed planned afresh every cycle). 1 (every cycle) by default: a
   /// longer period lowered success (docs/ablation.md). [Limit: 1..100]
@@ -118,6 +124,9 @@ class SafeChannelPlanner final : public Planner {
     double command_speed_mps = 0.0; ///< With speed planning: the speed to command next.
   };
   void judge(const Observation& obs, Candidate& c);
+  /// route_choice: candidates_[0] replaced by the best of it and the route planner's alternatives
+  /// when it is delayed or unsafe.
+  void choose_route(const Observation& obs);
   void make_drivable(const Observation& obs, Candidate& c) const;
   /// Time-stamps `path`'s points as the route's speed profile drives them from the robot's state,
   /// with its length and duration.
