@@ -79,10 +79,10 @@ PlannerConfig route_config(PlannerConfig c, const SafeChannelConfig& safety) {
 }  // namespace
 
 SafeChannelPlanner::SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety)
-    : route_(route_config(route, safety)), safety_(safety), evasion_(evasion_config(safety)), speed_(speed_plan_config(safety)) {}
+    : given_(route), route_(route_config(route, safety)), safety_(safety), evasion_(evasion_config(safety)), speed_(speed_plan_config(safety)) {}
 
 std::vector<NamedParam> SafeChannelPlanner::params() const {
-  std::vector<NamedParam> out = route_.params();
+  std::vector<NamedParam> out = planner_config_params(given_);
   for (const NamedParam& p : config_params(safety_)) out.push_back(p);
   return out;
 }

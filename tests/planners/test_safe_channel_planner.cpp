@@ -49,12 +49,10 @@ TEST(SafeChannel, LetsAWalkerCrossingItsRouteGoFirstWhereThePapersPipelineIsHit)
 
 TEST(SafeChannel, WithItsRoutesCirclesWhereWalkersWillBeStillLetsACrossingWalkerGoFirst) {
   const std::vector<NamedParam> params{{"time_consistent", 1}};
-  const auto p = make_planner("dc", params);
-  for (const NamedParam& q : p->params()) {
-    if (q.first == "passing_rounds") {
-      EXPECT_EQ(q.second, 1.0) << "the route places its circles at passing times";
-    }
-  }
+  SafeChannelConfig safety;
+  safety.time_consistent = 1;
+  EXPECT_EQ(SafeChannelPlanner(PlannerConfig{}, safety).route().config().passing_rounds, 1)
+      << "the route places its circles at passing times";
   for (const Crossing c : {Crossing{{6.0, 2.0}, 1.2}, Crossing{{10.0, 2.0}, 0.9}}) {
     const LinearCrowd crowd({{PedId{1}, c.from, {0.0, c.speed_mps}}}, {{0, 0}, {20, 20}});
     const sim::TrialResult dc = drive("dc", crowd, {0, 10}, {20, 10}, 60, params);

@@ -129,7 +129,7 @@ def test_planner_params_lists_every_parameter_the_plan_reports():
     assert horizon["unit"] == "s" and horizon["infinity_allowed"] and horizon["default"] == reported["horizon_s"]
     counts = {p["name"]: p["default"] for p in dynchan.planner_params() if p["integer"]}
     assert counts == {"max_expansions": 0, "state_expansions": 3, "channel_candidates": 4, "passing_rounds": 0,
-                      "exit_circles": 0}
+                      "exit_circles": 0, "alternatives": 0}
     assert all(type(v) is int for v in counts.values())
 
 

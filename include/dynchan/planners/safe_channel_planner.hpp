@@ -102,6 +102,8 @@ class SafeChannelPlanner final : public Planner {
  public:
   SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety);
   [[nodiscard]] std::string_view name() const override { return "dc"; }
+  /// The route's parameters as given and dc's own (what the route runs may differ where an addition
+  /// needs it: time_consistent runs at least one passing round, route_choice reports alternatives).
   [[nodiscard]] std::vector<NamedParam> params() const override;
   void reset(std::uint64_t seed) override;
   Decision decide(const Observation& observation) override;
@@ -141,6 +143,7 @@ class SafeChannelPlanner final : public Planner {
   /// time_consistent: the route's passing timing, the path driven_ from now on.
   void pass_timing(const Observation& obs);
 
+  PlannerConfig given_;  // the route's parameters as given (params()); route_ runs them as dc needs
   DynamicChannelPlanner route_;
   SafeChannelConfig safety_;
   sim::PurePursuitConfig pursuit_;
