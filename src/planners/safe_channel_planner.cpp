@@ -199,7 +199,8 @@ void SafeChannelPlanner::make_drivable(const Observation& obs, Candidate& c) con
   const sim::RobotLimits& l = obs.limits;
   const double radius = l.wheelbase_m / (kDrivableTurnFraction * std::tan(l.max_steering_rad));
   c.path.points = drivable_start(c.path.points, obs.robot.position, obs.robot.heading_rad, radius,
-                                 route_.config().sample_step_m);
+                                 route_.config().sample_step_m,
+                                 EndReach{sim::turning_radius(l.max_steering_rad, l), obs.goal_tolerance_m});
   time_along(obs, c.path);
 }
 

@@ -263,7 +263,8 @@ class TrialRun {
 
   // The planner's decision, timed; false when the planner threw (the trial ends in an error).
   bool decide(int cycle, double t, planners::Decision& decision) {
-    planners::Observation obs{t, state_, config_.robot, spec_.goal, sensed_, crowd_.workspace(), predictor_};
+    planners::Observation obs{t, state_, config_.robot, spec_.goal, sensed_, crowd_.workspace(), predictor_,
+                               config_.goal_tolerance_m};
     const auto t0 = std::chrono::steady_clock::now();
     try {
       decision = planner_.decide(obs);

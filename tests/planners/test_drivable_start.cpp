@@ -108,11 +108,86 @@ TEST(DrivableStart, TurnsRoundToAPathThatStartsBehindTheCar) {
   EXPECT_NEAR(farthest_ahead, r, 0.05) << "a U-turn of the radius reaches r ahead of the car";
 }
 
+// Checks that `out` leaves `from` along `heading` and that no chord of it (up to `chords`) turns
+// sharper than an arc of radius `radius` over its length and the one before.
+void expect_drivable(const std::vector<Vec2>& out, double heading, double radius, std::size_t chords) {
+  Vec2 dir{std::cos(heading), std::sin(heading)};
+  double half_before = 0.0;
+  for (std::size_t i = 1; i <= chords; ++i) {
+    const Vec2 seg = out[i] - out[i - 1];
+    ASSERT_LE(norm(seg), kStep + 1e-6) << "step " << i;
+    if (!(norm(seg) > 1e-9)) continue;
+    const double half = std::asin(std::min(1.0, norm(seg) / (2.0 * radius)));
+    ASSERT_LE(turn_between(dir, seg), half_before + half + 1e-6) << "step " << i;
+    dir = seg;
+    half_before = half;
+  }
+}
+
+TEST(DrivableStart, DrivesToAnEndWithinTwoTurningRadiiNoTighterThanFullLockAndNeverRoundItForEver) {
+  // Seeded random ends within 2 r of the car, which faces +x; full lock turns at 0.8 r.
+  const std::uint64_t seed = testkit::test_seed();
+  Random rng(seed);
+  const int count = testkit::test_count(2000);
+  const double tolerance = 0.3;
+  int inside = 0;
+  for (int k = 0; k < count; ++k) {
+    const double r = rng.uniform(0.5, 3.0);
+    const EndReach end{0.8 * r, tolerance};
+    const double a = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    const Vec2 target = Vec2{std::cos(a), std::sin(a)} * (2.0 * r * rng.uniform(0.05, 0.99));
+    const std::vector<Vec2> path{{0, 0}, target};
+    SCOPED_TRACE("seed " + std::to_string(seed) + " case " + std::to_string(k) + ": radius " + std::to_string(r) +
+                 ", end (" + std::to_string(target.x) + ", " + std::to_string(target.y) + ")");
+    EXPECT_EQ(drivable_start(path, {0, 0}, 0.0, r, kStep), path) << "without `end` a short path stays";
+    const std::vector<Vec2> out = drivable_start(path, {0, 0}, 0.0, r, kStep, end);
+    ASSERT_GE(out.size(), 2u);
+    ASSERT_EQ(out.front(), Vec2{});
+    ASSERT_EQ(out.back(), target);
+    const double side = target.y >= 0.0 ? 1.0 : -1.0;
+    const bool deep = distance(target, Vec2{0.0, side * r}) < r;
+    if (out == path) {  // reached along an arc no tighter than r, turning less than half a circle
+      EXPECT_TRUE(target.x >= 0.0 && !deep) << "a path left as it is must be drivable as it is";
+      continue;
+    }
+    if (!deep) {
+      expect_drivable(out, 0.0, r, out.size() - 1);
+      continue;
+    }
+    ++inside;
+    // Inside the turning circle on its side: no tighter than full lock, except a last step of at
+    // most the tolerance (the full-lock arc ends there); at most two arcs long.
+    const bool last_step_short = distance(out[out.size() - 2], target) <= tolerance + 1e-9;
+    expect_drivable(out, 0.0, end.min_radius_m, out.size() - (last_step_short ? 2 : 1));
+    double length = 0.0;
+    for (std::size_t i = 1; i < out.size(); ++i) length += distance(out[i - 1], out[i]);
+    EXPECT_LT(length, 4.0 * std::numbers::pi * r) << "two arcs at most, not round and round";
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(inside, count / 10) << "some ends lie inside a turning circle";
+}
+
+TEST(DrivableStart, ReachesAnEndAtTheCentreOfItsTurningCircleByTurningAwayAndBack) {
+  // Where pure pursuit circles for ever: the end at the centre of the full-lock circle.
+  const double r = 1.8;
+  const EndReach end{1.46, 0.5};
+  const Vec2 target{0.0, 1.46};
+  const std::vector<Vec2> out = drivable_start(std::vector<Vec2>{{0, 0}, target}, {0, 0}, 0.0, r, kStep, end);
+  ASSERT_EQ(out.back(), target);
+  EXPECT_LT(out[1].y, 0.0) << "first away from the end, to the right";
+  double farthest = 0.0;
+  for (const Vec2& p : out) farthest = std::max(farthest, norm(p));
+  EXPECT_GT(farthest, 2.0 * r) << "out of the circle, then back to its centre";
+  expect_drivable(out, 0.0, r, out.size() - 1);
+}
+
 TEST(DrivableStart, RefusesANonPositiveRadiusOrStep) {
   const std::vector<Vec2> path{{0, 0}, {5, 0}};
   EXPECT_THROW(drivable_start(path, {0, 0}, 0.0, 0.0, kStep), std::invalid_argument);
   EXPECT_THROW(drivable_start(path, {0, 0}, 0.0, 1.0, -1.0), std::invalid_argument);
   EXPECT_THROW(drivable_start(path, {0, 0}, 0.0, NAN, kStep), std::invalid_argument);
+  EXPECT_THROW(drivable_start(path, {0, 0}, 0.0, 1.0, kStep, EndReach{2.0, 0.5}), std::invalid_argument);
+  EXPECT_THROW(drivable_start(path, {0, 0}, 0.0, 1.0, kStep, EndReach{0.5, -1.0}), std::invalid_argument);
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ struct Observation {
   std::span<const Pedestrian> pedestrians;  ///< Pedestrians within sensor range.
   Workspace workspace;                      ///< The trial's workspace.
   const sim::Predictor* predictor = nullptr; ///< Where the pedestrians will be; nullptr: constant velocity.
+  double goal_tolerance_m = 0.5;            ///< The goal counts as reached this close (m): the trial's.
 };
 
 /// The observation's predictor, or the constant-velocity one when it names none.

@@ -60,8 +60,9 @@ struct SafeChannelConfig {
   int time_consistent = 0;
   /// A drivable start: the route begins with the car's own way onto it, along its heading and no
   /// tighter than its turning radius (drivable_start(), at kDrivableTurnFraction of full lock), and
-  /// that is what is timed, checked and pursued (1); or the route as planned, which can start
-  /// sideways or behind the car (0). [Limit: 0 or 1]
+  /// a route that ends close by is the car's way to the goal (no tighter than full lock, two arcs
+  /// for a goal inside a turning circle); that is what is timed, checked and pursued (1); or the
+  /// route as planned, which can start sideways or behind the car (0). [Limit: 0 or 1]
   int drivable_start = 1;
   /// Route choice by the speed planner: when the route the funnel chose cannot be driven at its own
   /// pace (the speed planner delays it or finds no safe timing), the other candidate channels'
