@@ -36,7 +36,7 @@ dynchan_add_test(test_search SOURCES search/test_speed_profile.cpp search/test_t
                  search/test_speed_plan_optimality.cpp)
 dynchan_add_test(test_planner SOURCES planner/test_plan.cpp planner/test_plan_properties.cpp planner/test_channel_planner.cpp
                  planner/test_path_timing.cpp planner/test_passing_rounds.cpp planner/test_exit_circles.cpp
-                 planner/test_alternatives.cpp)
+                 planner/test_alternatives.cpp planner/test_standing_gates.cpp)
 dynchan_add_test(test_io SOURCES io/test_scene_json.cpp io/test_atomic_file.cpp DEPS dynchan::io)
 dynchan_add_test(test_cli SOURCES cli/test_cli.cpp cli/test_sim_cli.cpp USES_CLI DEPS nlohmann_json::nlohmann_json)
 dynchan_add_test(test_datasets SOURCES datasets/test_dataset.cpp datasets/test_readers.cpp

@@ -7,7 +7,7 @@
 namespace dynchan::planner_detail {
 
 void channel_circles(std::span<const SearchGate> gates, std::span<const SearchVertex> vertices,
-                     const ClearanceModel& clearance, ChannelCircles& out) {
+                     const ClearanceModel& clearance, double standing_speed_mps, ChannelCircles& out) {
   out.vertex.clear();
   for (const SearchGate& g : gates) {
     out.vertex.push_back(g.left);
@@ -26,6 +26,23 @@ void channel_circles(std::span<const SearchGate> gates, std::span<const SearchVe
     cl = {l.position, std::max(cl.radius, clearance_radius(l, r, clearance))};
     cr = {r.position, std::max(cr.radius, clearance_radius(r, l, clearance))};
     out.portals.push_back(portal);
+  }
+  if (!(standing_speed_mps > 0.0)) return;
+  // The funnel shrinks both ends of a gate narrower than their circles in proportion; a standing
+  // end keeps its circle (up to the gate's width) and a walking one gives way, as far as it must.
+  for (std::size_t k = 0; k < gates.size(); ++k) {
+    const SearchVertex& l = vertices[static_cast<std::size_t>(gates[k].left)];
+    const SearchVertex& r = vertices[static_cast<std::size_t>(gates[k].right)];
+    if (l.clearance_m == 0.0 || r.clearance_m == 0.0) continue;  // a static anchor
+    const bool l_stands = norm(l.velocity) < standing_speed_mps;
+    const bool r_stands = norm(r.velocity) < standing_speed_mps;
+    if (l_stands == r_stands) continue;
+    Circle& stands = out.circles[static_cast<std::size_t>(l_stands ? out.portals[k].left : out.portals[k].right)];
+    Circle& walks = out.circles[static_cast<std::size_t>(l_stands ? out.portals[k].right : out.portals[k].left)];
+    const double width = distance(l.position, r.position);
+    if (!(stands.radius + walks.radius > width)) continue;
+    stands.radius = std::min(stands.radius, width);
+    walks.radius = std::min(walks.radius, width - stands.radius);
   }
 }
 

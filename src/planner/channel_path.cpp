@@ -23,7 +23,7 @@ ChannelPath::ChannelPath(const PlannerConfig& config, const SearchProblem& probl
 
 /// The channel's circles (made consistent) and the funnel's path through them.
 void ChannelPath::pull(std::span<const SearchGate> gates, ChannelCircles& cc, FunnelPath& path) const {
-  channel_circles(gates, problem_.vertices, problem_.clearance, cc);
+  channel_circles(gates, problem_.vertices, problem_.clearance, config_.standing_speed_mps, cc);
   make_circles_consistent(problem_.start, problem_.goal, cc.circles, cc.portals);
   path = funnel_path(problem_.start, problem_.goal, cc.circles, cc.portals);
 }

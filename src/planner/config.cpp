@@ -12,7 +12,7 @@ namespace dynchan {
 
 std::span<const ConfigField<PlannerConfig>> PlannerConfig::fields() {
   using C = PlannerConfig;
-  static const std::array<ConfigField<C>, 17> fields{{
+  static const std::array<ConfigField<C>, 18> fields{{
       {"r_obs", &C::r_obs, "m", 0.0, true, 1e6, "pedestrian radius expanded by the robot radius"},
       {"s_safe", &C::s_safe, "m", 0.0, false, 1e6, "minimum safe distance to pedestrians"},
       {"v_max", &C::v_max, "m/s", 1e-3, false, 1e3, "robot speed limit"},
@@ -39,6 +39,8 @@ std::span<const ConfigField<PlannerConfig>> PlannerConfig::fields() {
        "a robot inside a channel circle leaves it (1), or the circle shrinks to it (0)"},
       {"alternatives", &C::alternatives, "1", 0.0, false, 1.0,
        "also report the other candidate channels' paths (PlanResult::alternatives)"},
+      {"standing_speed_mps", &C::standing_speed_mps, "m/s", 0.0, false, 10.0,
+       "a narrow gate's standing end (slower than this) keeps its circle and the walker's gives way (0: in proportion)"},
       {"sample_step_m", &C::sample_step_m, "m", 1e-3, false, 1e3, "spacing of the time-stamped polyline"},
   }};
   return fields;

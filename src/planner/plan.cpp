@@ -202,7 +202,8 @@ PlanResult plan(const Scene& scene, const PlannerConfig& config) { return Channe
 bool ChannelPlanner::channel_path(const SearchProblem& problem, PlanResult& result) {
   if (config_.exit_circles) {
     // The search's channel's circles, unshrunk: a robot inside one leaves it first.
-    planner_detail::channel_circles(ws_->found.gates, problem.vertices, problem.clearance, ws_->exit_circles);
+    planner_detail::channel_circles(ws_->found.gates, problem.vertices, problem.clearance, config_.standing_speed_mps,
+                                    ws_->exit_circles);
     if (const std::optional<Vec2> exit = planner_detail::exit_point(problem.start, problem.heading,
                                                                     ws_->exit_circles.circles)) {
       SearchProblem from_exit = problem;

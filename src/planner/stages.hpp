@@ -69,8 +69,10 @@ struct ChannelCircles {
 
 /// The clearance circles of a channel: one per gate end, the largest any of its gates asks for,
 /// and the gates as the funnel's portals.
+/// With standing_speed_mps > 0 (PlannerConfig), a gate narrower than its ends' circles between a
+/// standing and a walking pedestrian takes the room it lacks from the walker's circle.
 void channel_circles(std::span<const SearchGate> gates, std::span<const SearchVertex> vertices,
-                     const ClearanceModel& clearance, ChannelCircles& out);
+                     const ClearanceModel& clearance, double standing_speed_mps, ChannelCircles& out);
 
 /// The circles as PlanResult reports them (one per vertex, parallel to `vertices` of them), and the
 /// funnel's arcs indexed into them (a pinch waypoint's index stays past the vertices').

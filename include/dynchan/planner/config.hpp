@@ -74,6 +74,12 @@ struct PlannerConfig {
   /// judges them by more than the funnel's arrival (dc times each against the predictions) (1); or
   /// only the chosen one (0). Either way the chosen path is the same. [Limit: 0 or 1]
   int alternatives = 0;
+  /// A gate narrower now than its two ends' circles, between a standing pedestrian (slower than
+  /// standing_speed_mps) and a walking one: the standing one keeps its circle, up to the gate's
+  /// width, and the walker's gives way, for the standing one will still be there when the robot
+  /// passes and the walker will not (m/s); 0: both shrink in proportion, as the funnel does.
+  /// [Limit: >= 0, <= 10]
+  double standing_speed_mps = 0.0;
   /// Spacing of the time-stamped polyline sampled along the path (m). [Limit: 0.001 <= x <= 1e3]
   double sample_step_m = 0.25;
 
