@@ -16,7 +16,7 @@ namespace dynchan::planners {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
-  static const std::array<ConfigField<C>, 16> f{{
+  static const std::array<ConfigField<C>, 17> f{{
       {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
       {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
       {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
@@ -29,6 +29,8 @@ std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
        "start the route along the car's heading, no tighter than its turning radius"},
       {"route_choice", &C::route_choice, "1", 0, false, 1,
        "when the chosen route is delayed or unsafe, follow the candidate channel that safely arrives first"},
+      {"standing_gates", &C::standing_gates, "1", 0, false, 1,
+       "a narrow gate keeps a standing pedestrian's circle and takes the room from the walker's"},
       {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
       {"passive_safety", &C::passive_safety, "1", 0, false, 1,
        "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
@@ -73,6 +75,7 @@ namespace {
 PlannerConfig route_config(PlannerConfig c, const SafeChannelConfig& safety) {
   if (safety.time_consistent) c.passing_rounds = std::max(c.passing_rounds, 1);
   if (safety.route_choice && safety.speed_planning) c.alternatives = 1;
+  if (safety.standing_gates && c.standing_speed_mps == 0.0) c.standing_speed_mps = kStandingSpeedMps;
   return c;
 }
 

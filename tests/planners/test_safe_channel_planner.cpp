@@ -71,7 +71,8 @@ TEST(SafeChannel, GetsOutOfTheWayOfAWalkerHeadingStraightForIt) {
 }
 
 TEST(SafeChannel, WithEveryAdditionOffDecidesAsThePapersPipeline) {
-  const std::vector<NamedParam> off{{"predict_check", 0}, {"speed_planning", 0}, {"evasion", 0}, {"hysteresis", 0}};
+  const std::vector<NamedParam> off{{"predict_check", 0}, {"speed_planning", 0}, {"evasion", 0}, {"hysteresis", 0},
+                                    {"standing_gates", 0}};
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     CrowdSpec spec;
     spec.pedestrians = 5 + static_cast<int>(seed) * 4;
@@ -184,7 +185,7 @@ TEST(SafeChannel, NamesEveryParameterOfTheRouteAndOfItsAdditions) {
   for (const NamedParam& q : p->params()) names.push_back(q.first);
   for (const char* n : {"r_obs", "horizon_s", "channel_candidates", "clearance_m", "clearance_growth_mps",
                         "safety_horizon_s", "speed_planning", "evasion", "passive_safety", "switch_s",
-                        "route_range", "hysteresis", "route_choice", "drivable_start"}) {
+                        "route_range", "hysteresis", "route_choice", "drivable_start", "standing_gates"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
 }

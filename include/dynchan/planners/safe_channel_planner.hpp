@@ -31,6 +31,11 @@ namespace dynchan::planners {
 /// room to correct while the steering ramps.
 inline constexpr double kDrivableTurnFraction = 0.8;
 
+/// Below this speed a pedestrian stands (m/s): the constant-velocity prediction of one slower than
+/// this hardly errs (on the shared sets its error after 2 s has a median of 0 m and a 90th
+/// percentile of 0.14 m, against 0.32 m and 0.84 m for walkers).
+inline constexpr double kStandingSpeedMps = 0.1;
+
 /// The parameters dc adds to the paper's pipeline (PlannerConfig).
 struct SafeChannelConfig {
   /// Without speed planning: check the route at its own timing against the predictions, and treat a
@@ -70,6 +75,13 @@ struct SafeChannelConfig {
   /// reaches the goal first safely is followed (1); or only the funnel's choice is timed (0).
   /// [Limit: 0 or 1]
   int route_choice = 1;
+  /// Narrow gates between a standing and a walking pedestrian: the route keeps the standing one's
+  /// circle and takes the room the gate lacks now from the walker's, who will have moved on when the
+  /// robot passes (PlannerConfig::standing_speed_mps at kStandingSpeedMps, unless that is set) (1);
+  /// or both circles shrink in proportion, as the paper's funnel does (0). Without it a route can
+  /// squeeze past a standing pedestrian closer than the speed planner's clearance, and the robot
+  /// waits in front of a gap that never opens. [Limit: 0 or 1]
+  int standing_gates = 1;
   /// Control cycles between two plans of the route; in between, the previous route is followed
   /// while it stays safe (its speed planned afresh every cycle). 1 (every cycle) by default: a
   /// longer period lowered success (docs/ablation.md). [Limit: 1..100]
@@ -104,7 +116,8 @@ class SafeChannelPlanner final : public Planner {
   SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety);
   [[nodiscard]] std::string_view name() const override { return "dc"; }
   /// The route's parameters as given and dc's own (what the route runs may differ where an addition
-  /// needs it: time_consistent runs at least one passing round, route_choice reports alternatives).
+  /// needs it: time_consistent runs at least one passing round, route_choice reports alternatives,
+  /// standing_gates sets standing_speed_mps).
   [[nodiscard]] std::vector<NamedParam> params() const override;
   void reset(std::uint64_t seed) override;
   Decision decide(const Observation& observation) override;
