@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The Dynamic Channel planner that keeps its distance from where people will be ("dc"). The
 // paper's pipeline (dc-paper: triangulation, gates, Timed A*, funnel) gives the route each cycle,
-// started the way the car drives onto it (along its heading, no tighter than its turning radius);
-// dc then times the route against every sensed pedestrian's prediction up to a horizon, with a
+// its narrow gates keeping a standing pedestrian's room, started the way the car drives onto it
+// (along its heading, no tighter than its turning radius) and ending the way the car can reach the
+// goal; dc then times the route against every sensed pedestrian's prediction up to a horizon, with a
 // clearance that grows with the look-ahead (the speed planner: slow down, wait or speed up so that a
-// walker crossing the route passes first), and, when no timing of the route is safe, chooses an
+// walker crossing the route passes first), times the other candidate channels too when that one is
+// delayed or unsafe and follows the first to arrive safely, and, when no timing is safe, chooses an
 // evasive manoeuvre of the car (forward arcs and braking: the car has no reverse). Pure pursuit of the
 // route steers; the planned profile gives the speed. Every addition can be switched off by a
 // parameter, and with all of them off dc decides as dc-paper (the ablation of docs/ablation.md).
