@@ -99,23 +99,31 @@ void ChannelPath::run_funnel() {
   result_.funnel = funnel_path(problem_.start, problem_.goal, circles_, portals, at);
 }
 
+namespace {
+
+/// Time-stamps `path`'s points from the problem's start, speed and heading; `length_m` is the exact
+/// path's.
+void stamp(const SearchProblem& problem, double length_m, TimedPath& path) {
+  path.times_s = time_stamps(problem.profile, path.points, problem.speed_mps, problem.heading);
+  path.length_m = length_m;
+  path.duration_s = path.times_s.empty() ? 0.0 : path.times_s.back();
+}
+
+}  // namespace
+
 void time_stamp_path(const SearchProblem& problem, PlanResult& result) {
-  result.path.times_s = time_stamps(problem.profile, result.path.points, problem.speed_mps, problem.heading);
-  result.path.length_m = result.funnel.length_m;
-  result.path.duration_s = result.path.times_s.empty() ? 0.0 : result.path.times_s.back();
+  stamp(problem, result.funnel.length_m, result.path);
 }
 
 void ChannelPath::finish() {
   report_circles(ws_.channel, problem_.vertices.size(), result_.circles, result_.funnel);
   time_stamp_path(problem_, result_);
-  result_.alternatives.clear();
+  // choose_channel() kept only the funnel paths with a finite arrival: settled, and short enough
+  // to sample.
   for (const FunnelPath& f : ws_.others) {
-    if (!f.settled || f.pieces.empty() || !(f.length_m / config_.sample_step_m < kMaxPathSamples)) continue;
     TimedPath& alt = result_.alternatives.emplace_back();
     alt.points = sample_path(f, config_.sample_step_m);
-    alt.times_s = time_stamps(problem_.profile, alt.points, problem_.speed_mps, problem_.heading);
-    alt.length_m = f.length_m;
-    alt.duration_s = alt.times_s.empty() ? 0.0 : alt.times_s.back();
+    stamp(problem_, f.length_m, alt);
   }
 }
 

@@ -199,11 +199,12 @@ void SafeChannelPlanner::plan_speed_along(const Observation& obs, Candidate& c) 
 }
 
 void SafeChannelPlanner::make_drivable(const Observation& obs, Candidate& c) const {
+  // The car's turning radii: at kDrivableTurnFraction of full lock, and at full lock.
   const sim::RobotLimits& l = obs.limits;
-  const double radius = l.wheelbase_m / (kDrivableTurnFraction * std::tan(l.max_steering_rad));
-  c.path.points = drivable_start(c.path.points, obs.robot.position, obs.robot.heading_rad, radius,
-                                 route_.config().sample_step_m,
-                                 EndReach{sim::turning_radius(l.max_steering_rad, l), obs.goal_tolerance_m});
+  const double tan_lock = std::tan(l.max_steering_rad);
+  c.path.points = drivable_start(c.path.points, obs.robot.position, obs.robot.heading_rad,
+                                 l.wheelbase_m / (kDrivableTurnFraction * tan_lock), route_.config().sample_step_m,
+                                 EndReach{l.wheelbase_m / tan_lock, obs.goal_tolerance_m});
   time_along(obs, c.path);
 }
 
@@ -236,11 +237,12 @@ bool better(const auto& a, const auto& b) {
 }  // namespace
 
 void SafeChannelPlanner::choose_route(const Observation& obs) {
-  Candidate& first = candidates_[0];
+  const Candidate& first = candidates_[0];
   // Driven at its own pace (within a step of the speed planner's grid): nothing to gain.
   if (first.safe && first.arrival_s <= first.route.duration_s + safety_.dt_s) return;
+  const DecisionStatus status = first.status;  // the route planner's, for every channel it offers
   for (const TimedPath& alt : route_.last_result().alternatives) {
-    Candidate c{{}, alt, first.status};
+    Candidate c{{}, alt, status};
     judge(obs, c);
     if (better(c, candidates_[0])) candidates_[0] = std::move(c);
   }

@@ -41,6 +41,27 @@ std::string describe(const std::vector<Vec2>& path, double heading) {
   return s;
 }
 
+// Checks that `out` leaves its first point along `heading` and that none of its first `chords`
+// chords is longer than the sampling or turns sharper than an arc of radius `radius` allows: a chord
+// of length c on such an arc turns asin(c / 2r) from the arc's tangent at either end, so two chords
+// (or a chord and the straight after it) meet at most at the sum. `tolerance` on the steps and
+// turns; with `repeats`, a step of length zero (a point repeated) is skipped, else refused.
+void expect_drivable(const std::vector<Vec2>& out, double heading, double radius, std::size_t chords,
+                     double tolerance, bool repeats) {
+  Vec2 dir{std::cos(heading), std::sin(heading)};
+  double half_before = 0.0;  // the turn of the chord before from its arc's tangent (0: the heading)
+  for (std::size_t i = 1; i <= chords; ++i) {
+    const Vec2 seg = out[i] - out[i - 1];
+    ASSERT_LE(norm(seg), kStep + tolerance) << "step " << i;
+    if (repeats && !(norm(seg) > 1e-9)) continue;
+    ASSERT_GT(norm(seg), 0.0) << "step " << i;
+    const double half = std::asin(std::min(1.0, norm(seg) / (2.0 * radius)));
+    ASSERT_LE(turn_between(dir, seg), half_before + half + tolerance) << "step " << i;
+    dir = seg;
+    half_before = half;
+  }
+}
+
 TEST(DrivableStart, LeavesAlongTheHeadingTurnsNoTighterThanTheRadiusAndJoinsThePath) {
   const std::uint64_t seed = testkit::test_seed();
   Random rng(seed);
@@ -66,20 +87,8 @@ TEST(DrivableStart, LeavesAlongTheHeadingTurnsNoTighterThanTheRadiusAndJoinsTheP
     for (std::size_t i = 0; i < rest; ++i) ASSERT_EQ(out[out.size() - rest + i], path[join + i]);
     // Before it: along the heading at first, no step longer than the sampling, and no corner
     // sharper than an arc of the radius turns over the step before it.
-    const Vec2 h{std::cos(heading), std::sin(heading)};
-    Vec2 dir = h;
-    double half_before = 0.0;  // the turn of the chord before from its arc's tangent (0: the heading)
-    for (std::size_t i = 1; i <= out.size() - rest; ++i) {
-      const Vec2 seg = out[i] - out[i - 1];
-      ASSERT_LE(norm(seg), kStep + 1e-9) << "step " << i;
-      ASSERT_GT(norm(seg), 0.0) << "step " << i;
-      // A chord of length c on an arc of radius r turns asin(c / 2r) from the arc's tangent at
-      // either end, so two chords (or a chord and the straight after it) meet at most at the sum.
-      const double half = std::asin(std::min(1.0, norm(seg) / (2.0 * radius)));
-      ASSERT_LE(turn_between(dir, seg), half_before + half + 1e-9) << "step " << i;
-      dir = seg;
-      half_before = half;
-    }
+    expect_drivable(out, heading, radius, out.size() - rest, 1e-9, /*repeats=*/false);
+    if (HasFatalFailure()) return;
   }
   EXPECT_GT(changed, count / 3) << "most random paths start where the car cannot go";
 }
@@ -106,22 +115,6 @@ TEST(DrivableStart, TurnsRoundToAPathThatStartsBehindTheCar) {
   double farthest_ahead = 0.0;
   for (const Vec2& p : out) farthest_ahead = std::max(farthest_ahead, p.x);
   EXPECT_NEAR(farthest_ahead, r, 0.05) << "a U-turn of the radius reaches r ahead of the car";
-}
-
-// Checks that `out` leaves `from` along `heading` and that no chord of it (up to `chords`) turns
-// sharper than an arc of radius `radius` over its length and the one before.
-void expect_drivable(const std::vector<Vec2>& out, double heading, double radius, std::size_t chords) {
-  Vec2 dir{std::cos(heading), std::sin(heading)};
-  double half_before = 0.0;
-  for (std::size_t i = 1; i <= chords; ++i) {
-    const Vec2 seg = out[i] - out[i - 1];
-    ASSERT_LE(norm(seg), kStep + 1e-6) << "step " << i;
-    if (!(norm(seg) > 1e-9)) continue;
-    const double half = std::asin(std::min(1.0, norm(seg) / (2.0 * radius)));
-    ASSERT_LE(turn_between(dir, seg), half_before + half + 1e-6) << "step " << i;
-    dir = seg;
-    half_before = half;
-  }
 }
 
 TEST(DrivableStart, DrivesToAnEndWithinTwoTurningRadiiNoTighterThanFullLockAndNeverRoundItForEver) {
@@ -151,14 +144,14 @@ TEST(DrivableStart, DrivesToAnEndWithinTwoTurningRadiiNoTighterThanFullLockAndNe
       continue;
     }
     if (!deep) {
-      expect_drivable(out, 0.0, r, out.size() - 1);
+      expect_drivable(out, 0.0, r, out.size() - 1, 1e-6, /*repeats=*/true);
       continue;
     }
     ++inside;
     // Inside the turning circle on its side: no tighter than full lock, except a last step of at
     // most the tolerance (the full-lock arc ends there); at most two arcs long.
     const bool last_step_short = distance(out[out.size() - 2], target) <= tolerance + 1e-9;
-    expect_drivable(out, 0.0, end.min_radius_m, out.size() - (last_step_short ? 2 : 1));
+    expect_drivable(out, 0.0, end.min_radius_m, out.size() - (last_step_short ? 2 : 1), 1e-6, /*repeats=*/true);
     double length = 0.0;
     for (std::size_t i = 1; i < out.size(); ++i) length += distance(out[i - 1], out[i]);
     EXPECT_LT(length, 4.0 * std::numbers::pi * r) << "two arcs at most, not round and round";
@@ -178,7 +171,7 @@ TEST(DrivableStart, ReachesAnEndAtTheCentreOfItsTurningCircleByTurningAwayAndBac
   double farthest = 0.0;
   for (const Vec2& p : out) farthest = std::max(farthest, norm(p));
   EXPECT_GT(farthest, 2.0 * r) << "out of the circle, then back to its centre";
-  expect_drivable(out, 0.0, r, out.size() - 1);
+  expect_drivable(out, 0.0, r, out.size() - 1, 1e-6, /*repeats=*/true);
 }
 
 TEST(DrivableStart, RefusesANonPositiveRadiusOrStep) {
