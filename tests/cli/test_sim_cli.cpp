@@ -246,6 +246,38 @@ TEST_F(CliTest, CollisionReasonsSayWhoClosedInAndTheBreakdownScriptTalliesThem) 
   EXPECT_NE(read_file(err).find("not a trial CSV"), std::string::npos) << read_file(err);
 }
 
+TEST_F(CliTest, TheTraceStatisticsScriptReadsATraceAndItsTrials) {
+  const fs::path csv = dir_ / "trials.csv";
+  const fs::path trace = dir_ / "trace.jsonl";
+  const RunResult r = run("sim --synthetic --trials 4 --jobs 2 --out " + shell_quote(csv.string()) + " --summary " +
+                          shell_quote((dir_ / "s.json").string()) + " --trace " + shell_quote(trace.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream rows(read_file(csv));
+  std::string line;
+  std::getline(rows, line);
+  int successes = 0;
+  while (std::getline(rows, line)) successes += line.find(",success,") != std::string::npos ? 1 : 0;
+  const std::string script = "/usr/bin/python3 " + shell_quote(source_dir_ + "/scripts/trace_stats.py") + " ";
+  const fs::path out = dir_ / "out.txt";
+  ASSERT_EQ(std::system((script + "prediction-error " + shell_quote(trace.string()) + " > " + shell_quote(out.string())).c_str()), 0);
+  EXPECT_NE(read_file(out).find("0.6 to inf m/s: "), std::string::npos) << read_file(out);
+  ASSERT_EQ(std::system((script + "goal-approach " + shell_quote(csv.string()) + " " + shell_quote(trace.string()) + " > " +
+                         shell_quote(out.string())).c_str()),
+            0);
+  // Every success ends within 0.5 m of its goal, so each came within 2 m of it first.
+  EXPECT_EQ(read_file(out).rfind(std::to_string(successes) + " successful trials came within 2 m of the goal", 0), 0u)
+      << read_file(out);
+  // Bad input: one line, exit code 2.
+  const fs::path err = dir_ / "err.txt";
+  const int bad = std::system((script + "goal-approach " + shell_quote(trace.string()) + " " + shell_quote(trace.string()) +
+                               " 2> " + shell_quote(err.string())).c_str());
+  EXPECT_TRUE(WIFEXITED(bad) && WEXITSTATUS(bad) == 2) << bad;
+  EXPECT_NE(read_file(err).find("not a trial CSV"), std::string::npos) << read_file(err);
+  const int bad_trace = std::system((script + "prediction-error " + shell_quote(csv.string()) + " 2> " + shell_quote(err.string())).c_str());
+  EXPECT_TRUE(WIFEXITED(bad_trace) && WEXITSTATUS(bad_trace) == 2) << bad_trace;
+  EXPECT_NE(read_file(err).find("not a trace line"), std::string::npos) << read_file(err);
+}
+
 TEST_F(CliTest, RenderDrawsASceneFileAndATrialMoment) {
   const fs::path svg = dir_ / "scene.svg";
   const RunResult a = run("render " + shell_quote(example("crossing.json").string()) + " -o " + shell_quote(svg.string()));

@@ -34,8 +34,9 @@ namespace dynchan::planners {
 inline constexpr double kDrivableTurnFraction = 0.8;
 
 /// Below this speed a pedestrian stands (m/s): the constant-velocity prediction of one slower than
-/// this hardly errs (on the shared sets its error after 2 s has a median of 0 m and a 90th
-/// percentile of 0.14 m, against 0.32 m and 0.84 m for walkers).
+/// this hardly errs (on the five shared sets its error after 2 s has a median of 0 m and a 90th
+/// percentile of 0.17 m, against 0.30 m and 0.79 m above 0.6 m/s; docs/design.md section 11 gives
+/// the command).
 inline constexpr double kStandingSpeedMps = 0.1;
 
 /// The parameters dc adds to the paper's pipeline (PlannerConfig).
