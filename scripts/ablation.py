@@ -41,6 +41,7 @@ VARIANTS = [
     ("+ hysteresis", "dc", ["hysteresis=1"]),
     ("+ time-consistent channel (circles at passing times)", "dc", ["time_consistent=1"]),
     ("+ no clearance ratchet (leave circles)", "dc", ["exit_circles=1"]),
+    ("+ arcs at the planned speed (pure pursuit slows for the heading error)", "dc", ["arc_speed=1"]),
 ]
 SYNTHETIC_RANGE_M = 10
 SYNTHETIC_TRIALS = 100

@@ -16,7 +16,7 @@ namespace dynchan::planners {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
-  static const std::array<ConfigField<C>, 17> f{{
+  static const std::array<ConfigField<C>, 18> f{{
       {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
       {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
       {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
@@ -31,6 +31,8 @@ std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
        "when the chosen route is delayed or unsafe, follow the candidate channel that safely arrives first"},
       {"standing_gates", &C::standing_gates, "1", 0, false, 1,
        "a narrow gate keeps a standing pedestrian's circle and takes the room from the walker's"},
+      {"arc_speed", &C::arc_speed, "1", 0, false, 1,
+       "pure pursuit slows for the heading error to the route, not for the angle to its goal point"},
       {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
       {"passive_safety", &C::passive_safety, "1", 0, false, 1,
        "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
@@ -82,7 +84,9 @@ PlannerConfig route_config(PlannerConfig c, const SafeChannelConfig& safety) {
 }  // namespace
 
 SafeChannelPlanner::SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety)
-    : given_(route), route_(route_config(route, safety)), safety_(safety), evasion_(evasion_config(safety)), speed_(speed_plan_config(safety)) {}
+    : given_(route), route_(route_config(route, safety)), safety_(safety), evasion_(evasion_config(safety)), speed_(speed_plan_config(safety)) {
+  pursuit_.slow_for_goal_angle = safety_.arc_speed == 0;
+}
 
 std::vector<NamedParam> SafeChannelPlanner::params() const {
   std::vector<NamedParam> out = planner_config_params(given_);

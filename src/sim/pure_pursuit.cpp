@@ -159,8 +159,9 @@ double locate(PursuitResult& r, const std::vector<Vertex>& v, Vec2 p, bool timed
     r.progress_m = proj.s;
     r.remaining_m = std::max(0.0, total - proj.s);
     r.goal_point = point_at(v, std::min(total, proj.s + r.lookahead_m));
+    const std::size_t j = segment_at(v, proj.s);
+    r.path_direction = v[j + 1].p - v[j].p;
     if (timed) {
-      const std::size_t j = segment_at(v, proj.s);
       const double dt = v[j + 1].t_first - v[j].t_last;
       path_speed = dt > 0.0 ? (v[j + 1].s - v[j].s) / dt : v_max;
     }
@@ -178,6 +179,8 @@ void steer(PursuitResult& r, const CarState& state, double path_speed, const Rob
   const Vec2 heading{std::cos(state.heading_rad), std::sin(state.heading_rad)};
   const Vec2 to_goal = r.goal_point - p;
   r.alpha_rad = std::atan2(cross(heading, to_goal), dot(heading, to_goal));
+  const Vec2 along = r.path_direction;
+  r.heading_error_rad = along == Vec2{} ? 0.0 : std::atan2(cross(heading, along), dot(heading, along));
   const double v_stop =
       std::sqrt(2.0 * config.stop_brake_fraction * limits.max_brake_mps2 * r.remaining_m);
   const double v_path = std::min(path_speed, v_max);
@@ -194,8 +197,9 @@ void steer(PursuitResult& r, const CarState& state, double path_speed, const Rob
   const double chord = std::max(norm(to_goal), config.min_lookahead_m);
   const double steering = std::atan(2.0 * limits.wheelbase_m * std::sin(r.alpha_rad) / chord);
   r.command.steering_rad = std::clamp(steering, -limits.max_steering_rad, limits.max_steering_rad);
-  // Slow down for large |alpha|, but turning alone never drops the speed below creep speed.
-  const double v_turn = std::max(v_path * std::cos(r.alpha_rad), std::min(v_path, config.creep_speed_mps));
+  // Slow down for a large turn angle, but turning alone never drops the speed below creep speed.
+  const double turn = config.slow_for_goal_angle ? r.alpha_rad : r.heading_error_rad;
+  const double v_turn = std::max(v_path * std::cos(turn), std::min(v_path, config.creep_speed_mps));
   r.command.speed_mps = std::min(v_turn, v_stop);
 }
 

@@ -238,6 +238,45 @@ TEST(PurePursuit, SlowsDownForLargeAlpha) {
   EXPECT_LT(turned.command.steering_rad, 0.0);  // turn right, back towards the path
 }
 
+TEST(PurePursuit, TheHeadingErrorSlowdownDrivesATightCircleAtThePathSpeed) {
+  // A circle of the car's full-lock radius, time-stamped at the speed limit, tracked from on it.
+  const RobotLimits limits;
+  const double radius = limits.wheelbase_m / std::tan(limits.max_steering_rad);
+  const Vec2 centre{0.0, 0.0};
+  const TimedPath path = circle_path(centre, radius, 0.9, limits.max_speed_mps);
+  CarState start;
+  start.position = {radius, 0.0};
+  start.heading_rad = std::numbers::pi / 2;
+  start.speed_mps = limits.max_speed_mps;
+  start.steering_rad = limits.max_steering_rad;
+  PurePursuitConfig goal_angle;
+  PurePursuitConfig heading_error;
+  heading_error.slow_for_goal_angle = false;
+  // The speed after 3 s on the circle, well before either run slows for the end.
+  const auto settled_speed = [&](const PurePursuitConfig& config, double& worst_off) {
+    const ClosedLoop run = drive(path, start, 3.0, true, limits, config);
+    worst_off = 0.0;
+    for (const CarState& s : run.states) worst_off = std::max(worst_off, std::abs(distance(s.position, centre) - radius));
+    return run.final_state.speed_mps;
+  };
+  double off_goal_angle = 0.0;
+  double off_heading_error = 0.0;
+  const double v_goal_angle = settled_speed(goal_angle, off_goal_angle);
+  const double v_heading_error = settled_speed(heading_error, off_heading_error);
+  EXPECT_LT(v_goal_angle, 0.9 * limits.max_speed_mps) << "the angle to the goal point slows a tight arc";
+  EXPECT_GT(v_heading_error, 0.97 * limits.max_speed_mps) << "an arc tracked exactly is driven at its speed";
+  EXPECT_LT(off_heading_error, settled_cross_track_m);
+  EXPECT_LT(off_goal_angle, settled_cross_track_m);
+  // A car pointing away from its path still slows down.
+  const TimedPath line = sampled({{0, 0}, {10, 0}}, 0.5, 1.2);
+  CarState away;
+  away.speed_mps = 1.0;
+  away.heading_rad = 1.0;
+  const PursuitResult r = pure_pursuit(away, line, limits, heading_error);
+  EXPECT_NEAR(r.heading_error_rad, -1.0, 1e-9);
+  EXPECT_NEAR(r.command.speed_mps, 1.2 * std::cos(1.0), 1e-9);
+}
+
 TEST(PurePursuit, AGoalBehindTheRobotMeansFullSteeringAndCreeping) {
   const TimedPath path = sampled({{-5, 0.5}, {-10, 0.5}}, 0.5, 1.0);
   CarState s;

@@ -32,6 +32,12 @@ struct PurePursuitConfig {
   /// With a previous projection, the new one is searched on [previous, previous + window] (m).
   /// [Limit: > 0]
   double search_window_m = 5.0;
+  /// What the turn slowdown measures: the angle alpha from the heading to the goal point (true),
+  /// which slows the car on an arc it tracks exactly (at full lock to about 0.7 m/s with the
+  /// defaults); or the heading error, the angle from the heading to the path's direction at the
+  /// projection (false), which leaves a curve the car can drive at the path's own speed and still
+  /// slows a car that points away from its path. [Limit: true or false]
+  bool slow_for_goal_angle = true;
 };
 
 /// Throws std::invalid_argument naming the first field of `config` out of its range.
@@ -60,6 +66,8 @@ struct PursuitResult {
   double alpha_rad = 0.0;        ///< Angle from the heading to the goal point, in [-pi, pi] (rad).
   double remaining_m = 0.0;      ///< Path length left after the projection (m).
   double path_speed_mps = 0.0;   ///< Speed implied by the path's time stamps at the projection (m/s).
+  Vec2 path_direction;           ///< The path's segment at the projection, as a vector (zero for a one-point path).
+  double heading_error_rad = 0.0;  ///< Angle from the heading to the path's direction at the projection, in [-pi, pi] (rad).
 };
 
 /// One pure-pursuit control cycle.
@@ -73,8 +81,9 @@ struct PursuitResult {
 ///   steering = atan(2 * wheelbase * sin(alpha) / l),
 /// where l = max(|goal point - robot|, L_min) is the chord to the goal point (equal to L_d on a
 /// straight path; using the chord makes a circle of any radius a fixed point of the controller).
-/// Speed: v = min(path speed, max_speed_mps), slowed for large |alpha| to
-/// max(v * cos(alpha), min(v, creep_speed_mps)), and capped by
+/// Speed: v = min(path speed, max_speed_mps), slowed for a large turn angle a to
+/// max(v * cos(a), min(v, creep_speed_mps)), where a is alpha (config.slow_for_goal_angle) or the
+/// heading error to the path's direction at the projection (0 for a one-point path), and capped by
 /// sqrt(2 * stop_brake_fraction * max_brake_mps2 * remaining) so that the robot stops at the
 /// path end. Goal point behind (|alpha| > pi/2): steering +-max_steering_rad towards it (left when
 /// exactly behind) and speed min(creep_speed_mps, v, stop cap). At the end (remaining <=
