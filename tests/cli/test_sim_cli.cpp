@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -267,8 +268,53 @@ TEST_F(CliTest, TheTraceStatisticsScriptReadsATraceAndItsTrials) {
   // Every success ends within 0.5 m of its goal, so each came within 2 m of it first.
   EXPECT_EQ(read_file(out).rfind(std::to_string(successes) + " successful trials came within 2 m of the goal", 0), 0u)
       << read_file(out);
+  // The time budget: the classes share out the successes' travel times, cycle by cycle.
+  const fs::path oracle = dir_ / "oracle.csv";
+  ASSERT_EQ(run("sim --synthetic --trials 4 --jobs 2 --planner oracle --out " + shell_quote(oracle.string()) +
+                " --summary " + shell_quote((dir_ / "o.json").string()))
+                .exit_code,
+            0);
+  ASSERT_EQ(std::system((script + "time-budget " + shell_quote(csv.string()) + " " + shell_quote(trace.string()) +
+                         " --oracle " + shell_quote(oracle.string()) + " > " + shell_quote(out.string())).c_str()),
+            0);
+  {
+    std::istringstream budget(read_file(out));
+    std::string head;
+    std::getline(budget, head);
+    int counted = 0;
+    double total = 0.0;
+    ASSERT_EQ(std::sscanf(head.c_str(), "%d trials both succeed in, %lf s of travel", &counted, &total), 2) << head;
+    double travel = 0.0;
+    std::istringstream again(read_file(csv));
+    std::getline(again, line);
+    while (std::getline(again, line)) {
+      if (line.find(",success,") == std::string::npos) continue;
+      const std::size_t at = line.find(",success,") + 9;
+      travel += std::stod(line.substr(at, line.find(',', at) - at));
+    }
+    EXPECT_LE(counted, successes);
+    if (counted == successes) {
+      EXPECT_NEAR(total, travel, 0.5) << read_file(out);
+    }
+    double classes = 0.0;
+    int lines = 0;
+    std::string row;
+    while (std::getline(budget, row)) {  // "  standing: planned wait: 12 s (4%)"
+      const std::size_t unit = row.find(" s (");
+      if (unit == std::string::npos) continue;
+      const std::size_t colon = row.rfind(": ", unit);
+      classes += std::stod(row.substr(colon + 2, unit - colon - 2));
+      ++lines;
+    }
+    EXPECT_EQ(lines, 6) << read_file(out);
+    EXPECT_NEAR(classes, total, 3.0) << read_file(out);  // six figures, each rounded to the second
+    EXPECT_NE(read_file(out).find("travel over the oracle's: mean "), std::string::npos) << read_file(out);
+  }
   // Bad input: one line, exit code 2.
   const fs::path err = dir_ / "err.txt";
+  const int other = std::system((script + "time-budget " + shell_quote(csv.string()) + " " + shell_quote(trace.string()) +
+                                 " --oracle " + shell_quote((dir_ / "s.json").string()) + " 2> " + shell_quote(err.string())).c_str());
+  EXPECT_TRUE(WIFEXITED(other) && WEXITSTATUS(other) == 2) << other;
   const int bad = std::system((script + "goal-approach " + shell_quote(trace.string()) + " " + shell_quote(trace.string()) +
                                " 2> " + shell_quote(err.string())).c_str());
   EXPECT_TRUE(WIFEXITED(bad) && WEXITSTATUS(bad) == 2) << bad;
