@@ -40,7 +40,7 @@ double ChannelPath::arrival_s(const FunnelPath& path) const {
 // The search ranks channels by the time through its crossing points, but the robot drives the
 // funnel's path, and the two orders can differ.
 void ChannelPath::choose_channel(SearchResult& found) {
-  ws_.others.clear();
+  ws_.others_count = 0;
   pull(found.gates, ws_.channel, result_.funnel);
   if (found.alternatives.empty()) return;
   double best_s = arrival_s(result_.funnel);
@@ -56,7 +56,10 @@ void ChannelPath::choose_channel(SearchResult& found) {
       std::swap(result_.funnel, ws_.candidate_funnel);
     }
     // The one not chosen (the candidate, or the one it replaced; t its arrival), when returnable.
-    if (config_.alternatives && std::isfinite(t)) ws_.others.push_back(ws_.candidate_funnel);
+    if (config_.alternatives && std::isfinite(t)) {
+      if (ws_.others_count == ws_.others.size()) ws_.others.emplace_back();
+      ws_.others[ws_.others_count++] = ws_.candidate_funnel;
+    }
   }
 }
 
@@ -120,7 +123,8 @@ void ChannelPath::finish() {
   time_stamp_path(problem_, result_);
   // choose_channel() kept only the funnel paths with a finite arrival: settled, and short enough
   // to sample.
-  for (const FunnelPath& f : ws_.others) {
+  for (std::size_t i = 0; i < ws_.others_count; ++i) {
+    const FunnelPath& f = ws_.others[i];
     TimedPath& alt = result_.alternatives.emplace_back();
     alt.points = sample_path(f, config_.sample_step_m);
     stamp(problem_, f.length_m, alt);

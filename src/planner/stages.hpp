@@ -153,7 +153,10 @@ struct PathWorkspace {
   ChannelCircles channel;               // The chosen channel's circles (see ChannelCircles).
   ChannelCircles candidate;             // A candidate channel's circles (see choose_channel).
   FunnelPath candidate_funnel;          // Its funnel path.
-  std::vector<FunnelPath> others;       // PlannerConfig::alternatives: the funnel paths not chosen.
+  // PlannerConfig::alternatives: the funnel paths not chosen, the first others_count of others (the
+  // rest keep their storage for the next plan, so that copying one in allocates nothing).
+  std::vector<FunnelPath> others;
+  std::size_t others_count = 0;
 };
 
 /// The funnel stage of one plan() call, after the search found a channel: the path through the
