@@ -58,7 +58,7 @@ void ChannelPath::choose_channel(SearchResult& found) {
     // The one not chosen (the candidate, or the one it replaced; t its arrival), when returnable.
     if (config_.alternatives && std::isfinite(t)) {
       if (ws_.others_count == ws_.others.size()) ws_.others.emplace_back();
-      ws_.others[ws_.others_count++] = ws_.candidate_funnel;
+      std::swap(ws_.others[ws_.others_count++], ws_.candidate_funnel);  // the next pull() overwrites it
     }
   }
 }

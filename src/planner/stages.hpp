@@ -153,8 +153,8 @@ struct PathWorkspace {
   ChannelCircles channel;               // The chosen channel's circles (see ChannelCircles).
   ChannelCircles candidate;             // A candidate channel's circles (see choose_channel).
   FunnelPath candidate_funnel;          // Its funnel path.
-  // PlannerConfig::alternatives: the funnel paths not chosen, the first others_count of others (the
-  // rest keep their storage for the next plan, so that copying one in allocates nothing).
+  // PlannerConfig::alternatives: the funnel paths not chosen, the first others_count of others,
+  // swapped in from candidate_funnel (the rest are left over from earlier plans).
   std::vector<FunnelPath> others;
   std::size_t others_count = 0;
 };

@@ -88,8 +88,8 @@ struct SafeChannelConfig {
   /// Arcs at the planned speed: pure pursuit slows the car for its heading error to the route
   /// (PurePursuitConfig::slow_for_goal_angle false), so that a drivable arc is driven at the speed
   /// the speed planner timed (1); or for the angle to its goal point, as the trials' tracker does,
-  /// which slows every tight arc to about 0.7 m/s, below the timing the predictions were checked
-  /// at (0). [Limit: 0 or 1]
+  /// which slows every tight arc (a full-lock circle to about 0.94 m/s), below the timing the
+  /// predictions were checked at (0). [Limit: 0 or 1]
   int arc_speed = 0;
   /// Control cycles between two plans of the route; in between, the previous route is followed
   /// while it stays safe (its speed planned afresh every cycle). 1 (every cycle) by default: a

@@ -33,8 +33,8 @@ struct PurePursuitConfig {
   /// [Limit: > 0]
   double search_window_m = 5.0;
   /// What the turn slowdown measures: the angle alpha from the heading to the goal point (true),
-  /// which slows the car on an arc it tracks exactly (at full lock to about 0.7 m/s with the
-  /// defaults); or the heading error, the angle from the heading to the path's direction at the
+  /// which slows the car on an arc it tracks exactly (on a full-lock circle to about 0.94 m/s with
+  /// the defaults, tests/sim/test_pure_pursuit.cpp); or the heading error, the angle from the heading to the path's direction at the
   /// projection (false), which leaves a curve the car can drive at the path's own speed and still
   /// slows a car that points away from its path. [Limit: true or false]
   bool slow_for_goal_angle = true;
