@@ -111,7 +111,7 @@ dynchan_add_layer(sim SOURCES src/sim/robot.cpp src/sim/pure_pursuit.cpp src/sim
 # --- the planners: the Planner interface, the registry, dc, dc-paper, dc-static, gvo, wait-and-go,
 # orca, social-force and velocity tracking; they steer the world's robot ---
 dynchan_add_layer(planners SOURCES src/planners/planner.cpp src/planners/registry.cpp src/planners/dc_planner.cpp
-                                   src/planners/safe_channel_planner.cpp src/planners/evasion.cpp src/planners/drivable_start.cpp src/planners/dc_static.cpp
+                                   src/planners/safe_channel_planner.cpp src/planners/evasion.cpp src/planners/motion_search.cpp src/planners/drivable_start.cpp src/planners/dc_static.cpp
                                    src/planners/velocity_tracking.cpp src/planners/gvo.cpp src/planners/wait_and_go.cpp
                                    src/planners/orca.cpp src/planners/social_force.cpp
                   DEPS dynchan::sim)

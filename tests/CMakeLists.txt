@@ -48,7 +48,7 @@ dynchan_add_test(test_trial SOURCES trials/test_trial.cpp sim/test_prediction.cp
 dynchan_add_test(test_oracle SOURCES trials/test_oracle.cpp DEPS dynchan::trials)
 dynchan_add_test(test_baselines SOURCES planners/test_baselines.cpp planners/test_planner_conformance.cpp planners/test_planner_prediction.cpp
                  DEPS dynchan::trials)
-dynchan_add_test(test_evasion SOURCES planners/test_evasion.cpp planners/test_drivable_start.cpp DEPS dynchan::planners)
+dynchan_add_test(test_evasion SOURCES planners/test_evasion.cpp planners/test_drivable_start.cpp planners/test_motion_search.cpp DEPS dynchan::planners)
 dynchan_add_test(test_robustness SOURCES robustness/test_hostile.cpp robustness/test_sim_robustness.cpp
                  robustness/test_regressions.cpp
                  DEPS dynchan::trials dynchan::io dynchan::datasets)

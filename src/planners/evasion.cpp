@@ -189,14 +189,6 @@ double route_deviation(const Vec2* positions, const std::vector<Vec2>& route, co
   return worst;
 }
 
-/// The longest distance the car can drive in `t_s` from speed `v0_mps`: speeding up at full
-/// acceleration to full speed, then holding it (m).
-double farthest_travel_m(double v0_mps, const sim::RobotLimits& limits, double t_s) {
-  const double v0 = std::clamp(v0_mps, 0.0, limits.max_speed_mps);
-  const double t_up = (limits.max_speed_mps - v0) / limits.max_accel_mps2;
-  if (t_s <= t_up) return v0 * t_s + 0.5 * limits.max_accel_mps2 * t_s * t_s;
-  return v0 * t_up + 0.5 * limits.max_accel_mps2 * t_up * t_up + limits.max_speed_mps * (t_s - t_up);
-}
 
 }  // namespace
 
@@ -244,7 +236,7 @@ void Evasion::gather_crowd(const sim::CarState& robot, const sim::RobotLimits& l
     margin_m_[row] = margin_at_m(config_, t);
     // Every candidate is within the farthest the car can drive of the robot's position, so a
     // pedestrian farther than that plus the reach is out of every candidate's reach.
-    const double radius = (farthest_travel_m(robot.speed_mps, limits, t) + reach) * (1.0 + kNearSlack) + slack;
+    const double radius = (sim::farthest_travel_m(robot.speed_mps, limits, t) + reach) * (1.0 + kNearSlack) + slack;
     for (const Vec2& q : crowd.row(k)) {
       if (!is_finite(q)) fail("the prediction holds a non-finite position at row " + std::to_string(k));
       const Vec2 offset = q - robot.position;

@@ -14,10 +14,11 @@ struct StatusWord {
   std::string_view word;
 };
 
-constexpr std::array<StatusWord, 13> kStatusWords{{
+constexpr std::array<StatusWord, 14> kStatusWords{{
     {DecisionStatus::ok, "ok"},
     {DecisionStatus::stray_path, "stray_path"},
     {DecisionStatus::kept, "kept"},
+    {DecisionStatus::motion, "motion"},
     {DecisionStatus::at_goal, "at_goal"},
     {DecisionStatus::go, "go"},
     {DecisionStatus::wait, "wait"},

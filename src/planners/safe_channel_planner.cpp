@@ -16,7 +16,7 @@ namespace dynchan::planners {
 
 std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   using C = SafeChannelConfig;
-  static const std::array<ConfigField<C>, 18> f{{
+  static const std::array<ConfigField<C>, 24> f{{
       {"predict_check", &C::predict_check, "1", 0, false, 1, "check the car's motion along the route against the predictions"},
       {"speed_planning", &C::speed_planning, "1", 0, false, 1, "plan the speed along the route against the predictions"},
       {"evasion", &C::evasion, "1", 0, false, 1, "evade (1) or brake (0) when no safe continuation exists"},
@@ -33,6 +33,14 @@ std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
        "a narrow gate keeps a standing pedestrian's circle and takes the room from the walker's"},
       {"arc_speed", &C::arc_speed, "1", 0, false, 1,
        "pure pursuit slows for the heading error to the route, not for the angle to its goal point"},
+      {"motion_search", &C::motion_search, "1", 0, false, 1,
+       "drive the car's own motions in space and time found along the route (1), or the route (0)"},
+      {"motion_clearance_m", &C::motion_clearance_m, "m", 0, false, 100,
+       "the motion search's centre distance kept from where a pedestrian is now"},
+      {"motion_beam_width", &C::motion_beam_width, "1", 1, false, 1000, "sequences the motion search keeps after each hold"},
+      {"motion_hold_s", &C::motion_hold_s, "s", 0, true, 10, "how long the motion search holds each command"},
+      {"motion_speed_levels", &C::motion_speed_levels, "1", 1, false, 20, "forward speeds the motion search samples besides braking"},
+      {"motion_period", &C::motion_period, "cycles", 1, false, 100, "control cycles between two full motion searches"},
       {"route_period", &C::route_period, "cycles", 1, false, 100, "control cycles between route replans"},
       {"passive_safety", &C::passive_safety, "1", 0, false, 1,
        "evasion without a free manoeuvre: least likely to collide (0), or stand when no sooner to collide (1)"},
@@ -48,7 +56,14 @@ std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
   return f;
 }
 
-void validate(const SafeChannelConfig& config) { validate_fields(config, "dc"); }
+void validate(const SafeChannelConfig& config) {
+  validate_fields(config, "dc");
+  const double rows = config.motion_hold_s / config.dt_s;
+  if (std::abs(rows - std::round(rows)) > 1e-6 * std::max(1.0, rows) || std::round(rows) < 1.0) {
+    throw std::invalid_argument("dc: motion_hold_s = " + std::to_string(config.motion_hold_s) +
+                                " s is not a whole number of safety_dt_s = " + std::to_string(config.dt_s) + " s");
+  }
+}
 
 namespace {
 
@@ -59,6 +74,15 @@ SpeedPlanConfig speed_plan_config(const SafeChannelConfig& c) {
   out.clearance_growth_mps = c.clearance_growth_mps;
   out.horizon_s = c.horizon_s;
   out.resolution_s = c.dt_s;
+  return out;
+}
+
+MotionSearchConfig motion_config(const SafeChannelConfig& c) {
+  MotionSearchConfig out;
+  out.horizon_s = c.horizon_s;
+  out.hold_s = c.motion_hold_s;
+  out.speed_levels = c.motion_speed_levels;
+  out.beam_width = c.motion_beam_width;
   return out;
 }
 
@@ -84,7 +108,7 @@ PlannerConfig route_config(PlannerConfig c, const SafeChannelConfig& safety) {
 }  // namespace
 
 SafeChannelPlanner::SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety)
-    : given_(route), route_(route_config(route, safety)), safety_(safety), evasion_(evasion_config(safety)), speed_(speed_plan_config(safety)) {
+    : given_(route), route_(route_config(route, safety)), safety_(safety), evasion_(evasion_config(safety)), motion_(motion_config(safety)), speed_(speed_plan_config(safety)) {
   pursuit_.slow_for_goal_angle = safety_.arc_speed == 0;
 }
 
@@ -99,6 +123,7 @@ void SafeChannelPlanner::reset(std::uint64_t seed) {
   cycle_ = 0;
   previous_.reset();
   driven_ = {};
+  motion_previous_.clear();
 }
 
 namespace {
@@ -298,6 +323,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   // The speed planner and the evasion look equally far ahead.
   predict_crowd(predictor_of(obs), obs.pedestrians, safety_.dt_s,
                 static_cast<int>(std::ceil(safety_.horizon_s / safety_.dt_s - 1e-9)), predicted_);
+  if (safety_.motion_search) return decide_by_motion(obs);
   candidates_.clear();
   Candidate kept;
   kept.status = DecisionStatus::kept;
@@ -352,23 +378,110 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
     d.command = {std::min(pr.command.speed_mps, chosen->command_speed_mps), pr.command.steering_rad};
     return d;
   }
-  // No safe continuation: evade, preferring what pure pursuit of the chosen route would do; or
-  // brake and hold, as the paper's planner does without a path.
+  // No safe continuation.
+  if (chosen == nullptr) return evade(obs, nullptr, fresh.status);
+  if (keeps_routes) previous_ = chosen->route;
+  Decision e = evade(obs, &chosen->route, DecisionStatus::conflict);
+  e.path = std::move(chosen->path);
+  return e;
+}
+
+Decision SafeChannelPlanner::evade(const Observation& obs, const TimedPath* route, DecisionStatus status) {
+  // Evade, preferring what pure pursuit of the route would do; or brake and hold, as the paper's
+  // planner does without a path.
+  Decision d;
   d.kind = Decision::Kind::command;
   d.command = {0.0, obs.robot.steering_rad};
-  d.status = chosen == nullptr ? fresh.status : DecisionStatus::conflict;
-  if (chosen != nullptr) {
-    if (keeps_routes) previous_ = chosen->route;
-    d.path = std::move(chosen->path);
-  }
+  d.status = status;
+  if (route != nullptr) d.path = *route;
   if (safety_.evasion) {
     sim::Command preferred = d.command;
-    if (chosen != nullptr) preferred = pure_pursuit(obs.robot, chosen->route, obs.limits, pursuit_).command;
+    if (route != nullptr) preferred = pure_pursuit(obs.robot, *route, obs.limits, pursuit_).command;
     const EvasionChoice e = evasion_.choose(obs.robot, obs.limits, predicted_, preferred);
     d.command = e.manoeuvre.command;
     d.status = e.status == EvasionStatus::free ? DecisionStatus::evade_free : DecisionStatus::evade_best_effort;
   }
   return d;
+}
+
+Decision SafeChannelPlanner::decide_by_motion(const Observation& obs) {
+  // The guide: the route planned afresh every route_period cycles, in between the previous one
+  // from where the robot is now; as the car can drive it.
+  TimedPath route;
+  DecisionStatus status = DecisionStatus::no_path;
+  const bool due = cycle_++ % safety_.route_period == 0;
+  if (!due && previous_route(obs, route)) {
+    status = DecisionStatus::kept;
+  } else {
+    route = {};
+    if (safety_.time_consistent) pass_timing(obs);
+    Decision fresh = route_.decide(route_observation(obs));
+    status = fresh.status;
+    if (fresh.kind == Decision::Kind::path) route = std::move(fresh.path);
+  }
+  const bool has_route = route.points.size() >= 2;
+  if (has_route && safety_.drivable_start) {
+    Candidate c{{}, std::move(route), status};
+    make_drivable(obs, c);
+    route = std::move(c.path);
+  }
+  previous_.reset();
+  if (has_route) previous_ = route;
+  Decision d;
+  if (!search_motion(obs, route.points, d)) {
+    // No conflict-free sequence of the car's own motions; the route's own timing, keeping a larger
+    // clearance, would find none either: evade.
+    d = evade(obs, has_route ? &route : nullptr, has_route ? DecisionStatus::conflict : status);
+  }
+  if (safety_.time_consistent) {
+    driven_ = d.path;
+    driven_at_s_ = obs.time_s;
+  }
+  return d;
+}
+
+bool SafeChannelPlanner::search_motion(const Observation& obs, std::span<const Vec2> route, Decision& d) {
+  // Last cycle's sequence from now on, hold by hold (the command under way at each hold's start),
+  // its last command held to the horizon.
+  shifted_.clear();
+  if (!motion_previous_.empty()) {
+    const double hold = motion_.config().hold_s;
+    const double elapsed = std::max(0.0, obs.time_s - motion_at_s_);
+    const std::size_t n = motion_previous_.size();
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto i = static_cast<std::size_t>(std::floor((elapsed + static_cast<double>(j) * hold) / hold + 1e-9));
+      shifted_.push_back(motion_previous_[std::min(i, n - 1)]);
+    }
+  }
+  const std::array<Vec2, 2> straight{obs.robot.position, obs.goal};
+  const std::span<const Vec2> guide = route.size() >= 2 ? route : std::span<const Vec2>(straight);
+  const GrowingClearance clearance{safety_.motion_clearance_m, safety_.clearance_growth_mps};
+  // Between full searches, last cycle's sequence while it stays conflict-free.
+  MotionPlan m;
+  const bool follow = !shifted_.empty() && motion_age_ + 1 < safety_.motion_period;
+  if (follow) {
+    m = motion_.search(obs.robot, obs.limits, predicted_, clearance, guide, obs.goal, obs.goal_tolerance_m, shifted_, true);
+  }
+  if (follow && m.found) {
+    ++motion_age_;
+  } else {
+    m = motion_.search(obs.robot, obs.limits, predicted_, clearance, guide, obs.goal, obs.goal_tolerance_m, shifted_);
+    motion_age_ = 0;
+  }
+  if (!m.found) {
+    motion_previous_.clear();
+    return false;
+  }
+  // The sequence as found, and when; a sequence followed keeps the time its holds began.
+  if (motion_age_ == 0 || motion_previous_.empty()) {
+    motion_previous_ = m.command_indices;
+    motion_at_s_ = obs.time_s;
+  }
+  d.kind = Decision::Kind::command;
+  d.command = m.command;
+  d.status = DecisionStatus::motion;
+  d.path = std::move(m.path);
+  return true;
 }
 
 std::unique_ptr<Planner> make_safe_channel_planner(std::span<const NamedParam> overrides) {

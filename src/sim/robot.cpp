@@ -158,6 +158,13 @@ double turning_radius(double steering_rad, const RobotLimits& limits) {
   return limits.wheelbase_m / t;
 }
 
+double farthest_travel_m(double v0_mps, const RobotLimits& limits, double t_s) {
+  const double v0 = std::clamp(v0_mps, 0.0, limits.max_speed_mps);
+  const double t_up = (limits.max_speed_mps - v0) / limits.max_accel_mps2;
+  if (t_s <= t_up) return v0 * t_s + 0.5 * limits.max_accel_mps2 * t_s * t_s;
+  return v0 * t_up + 0.5 * limits.max_accel_mps2 * t_up * t_up + limits.max_speed_mps * (t_s - t_up);
+}
+
 RobotState to_robot_state(const CarState& state) {
   RobotState r;
   r.position = state.position;

@@ -43,7 +43,7 @@ TEST(Episode, RecordsEveryCycleWithTheChannelOfTheDynamicChannelPlanner) {
     ASSERT_EQ(f.sensed.size(), f.pedestrians.size());
     for (std::size_t i = 0; i < f.pedestrians.size(); ++i)
       EXPECT_EQ(f.sensed[i], distance(f.pedestrians[i].position, f.robot.position) <= 8.0) << "t = " << f.time_s;
-    if (f.status == "ok") {
+    if (f.status == "ok" || f.status == "motion") {
       EXPECT_FALSE(f.channel.empty()) << "t = " << f.time_s;
       EXPECT_GE(f.path.size(), 2u) << "t = " << f.time_s;
       for (const EpisodeGate& g : f.gates) EXPECT_TRUE(g.feasible) << "a found channel crosses only open gates, t = " << f.time_s;

@@ -124,7 +124,7 @@ TEST(SafeChannel, PlansItsRouteAmongThePedestriansWithinReachOfTheRoutesHorizon)
 
 TEST(SafeChannel, StartsItsRouteAlongTheCarsHeadingWhenTheGoalIsBehindIt) {
   // The car faces away from its goal: the route as planned starts backwards, the drivable one
-  // forwards, turning round no tighter than the car can.
+  // forwards, turning round no tighter than the car can (the route as pursued: no motion search).
   Observation obs;
   obs.robot.position = {0.0, 0.0};
   obs.robot.heading_rad = M_PI;
@@ -132,6 +132,7 @@ TEST(SafeChannel, StartsItsRouteAlongTheCarsHeadingWhenTheGoalIsBehindIt) {
   obs.workspace = {{-10.0, -10.0}, {25.0, 10.0}};
   for (const int drivable : {0, 1}) {
     SafeChannelConfig safety;
+    safety.motion_search = 0;
     safety.drivable_start = drivable;
     SafeChannelPlanner dc(PlannerConfig{}, safety);
     dc.reset(1);
@@ -149,7 +150,8 @@ TEST(SafeChannel, StartsItsRouteAlongTheCarsHeadingWhenTheGoalIsBehindIt) {
 
 TEST(SafeChannel, ChoosingAmongTheCandidateChannelsNeverTradesASafeRouteForAnUnsafeOne) {
   // Random moving crowds, the car driving through at 1 m/s: with route_choice, a route the speed
-  // planner delays or finds unsafe is weighed against the other candidate channels' paths.
+  // planner delays or finds unsafe is weighed against the other candidate channels' paths (the
+  // route as pursued: no motion search).
   const std::uint64_t seed = testkit::test_seed();
   const int count = testkit::test_count(150);
   int changed = 0;
@@ -166,6 +168,7 @@ TEST(SafeChannel, ChoosingAmongTheCandidateChannelsNeverTradesASafeRouteForAnUns
     Decision d[2];
     for (const int choice : {0, 1}) {
       SafeChannelConfig safety;
+      safety.motion_search = 0;
       safety.route_choice = choice;
       SafeChannelPlanner dc(PlannerConfig{}, safety);
       dc.reset(1);

@@ -43,6 +43,7 @@ enum class DecisionStatus {
   ok,          ///< A solution: a path or command the planner stands by.
   stray_path,  ///< dc-paper, dc: a path that strays from its channel (PlanStatus::stray_path), followed.
   kept,        ///< dc: the previous cycle's route, kept.
+  motion,      ///< dc: the first command of the motion search's conflict-free sequence (motion_search).
   at_goal,     ///< The robot stands on its goal and stops.
   go,          ///< wait-and-go: driving at the goal.
   wait,        ///< wait-and-go: waiting for the way to clear.

@@ -22,6 +22,7 @@
 #include "dynchan/planner/plan.hpp"
 #include "dynchan/planners/dc_planner.hpp"
 #include "dynchan/planners/evasion.hpp"
+#include "dynchan/planners/motion_search.hpp"
 #include "dynchan/planners/planner.hpp"
 #include "dynchan/planner/predicted_crowd.hpp"
 #include "dynchan/sim/pure_pursuit.hpp"
@@ -91,6 +92,27 @@ struct SafeChannelConfig {
   /// which slows every tight arc (a full-lock circle to about 0.94 m/s), below the timing the
   /// predictions were checked at (0). [Limit: 0 or 1]
   int arc_speed = 0;
+  /// The motion search: every cycle the route is planned, search the car's own motions in space
+  /// and time along it (MotionSearch: sequences of held commands stepped with the car model and
+  /// checked against the predictions) and drive the first command of the best conflict-free
+  /// sequence; the route is timed, pursued or evaded on only when the search finds none (1). Or
+  /// pursue the route as the speed planner times it (0). [Limit: 0 or 1]
+  int motion_search = 1;
+  /// The motion search's centre-to-centre distance from where a pedestrian is now (m), growing by
+  /// clearance_growth_mps per second of look-ahead: it checks the car's own motion, with no tracking
+  /// error, so it keeps less than the route's timing does (clearance_m). [Limit: >= 0, <= 100]
+  double motion_clearance_m = 1.2;
+  /// Control cycles between two full motion searches; in between, the last one's sequence is
+  /// followed while it stays conflict-free. [Limit: 1..100]
+  int motion_period = 2;
+  /// Sequences the motion search keeps after each hold (MotionSearchConfig::beam_width). [Limit: 1..1000]
+  int motion_beam_width = 6;
+  /// How long the motion search holds each command (s); a whole number of safety_dt_s (validate()
+  /// checks). [Limit: > 0, <= 10]
+  double motion_hold_s = 1.0;
+  /// Forward speeds the motion search samples besides braking (MotionSearchConfig::speed_levels).
+  /// [Limit: 1..20]
+  int motion_speed_levels = 2;
   /// Control cycles between two plans of the route; in between, the previous route is followed
   /// while it stays safe (its speed planned afresh every cycle). 1 (every cycle) by default: a
   /// longer period lowered success (docs/ablation.md). [Limit: 1..100]
@@ -158,6 +180,14 @@ class SafeChannelPlanner final : public Planner {
   void time_along(const Observation& obs, TimedPath& path) const;
   void plan_speed_along(const Observation& obs, Candidate& c);
   void check_own_timing(Candidate& c);
+  /// motion_search: the route as the guide of the motion search, evading when it finds nothing.
+  Decision decide_by_motion(const Observation& obs);
+  /// An evasive manoeuvre (or braking without evasion), preferring pure pursuit of `route` when
+  /// there is one; `status` unless evasion is on.
+  Decision evade(const Observation& obs, const TimedPath* route, DecisionStatus status);
+  /// motion_search: the search's first command into `d`, guided by `route` (the straight line to
+  /// the goal when it has fewer than two points); false when no sequence is conflict-free.
+  bool search_motion(const Observation& obs, std::span<const Vec2> route, Decision& d);
   [[nodiscard]] int check_rows() const;
   /// The observation the route is planned on: with route_range, only the pedestrians within
   /// route_range_m() of the robot.
@@ -178,6 +208,11 @@ class SafeChannelPlanner final : public Planner {
   TimedPath driven_;                   // time_consistent: the path planned to be driven last cycle
   double driven_at_s_ = 0.0;           // the observation time it was planned at
   Evasion evasion_;
+  MotionSearch motion_;
+  std::vector<std::size_t> motion_previous_;  // the motion search's sequence (command indices)
+  double motion_at_s_ = 0.0;                   // the observation time its first hold began
+  int motion_age_ = 0;                          // cycles since the last full motion search
+  std::vector<std::size_t> shifted_;
   long cycle_ = 0;
   SpeedPlanner speed_;
   SpeedPlan plan_;

@@ -60,6 +60,11 @@ CarState step(const CarState& state, const Command& command, const RobotLimits& 
 /// (m); +infinity for delta = 0.
 double turning_radius(double steering_rad, const RobotLimits& limits);
 
+/// The longest distance the car can drive in t_s from speed v0_mps (clamped to [0, max]): speeding
+/// up at full acceleration to full speed, then holding it (m). Every motion from that state stays
+/// within this distance of where it starts.
+double farthest_travel_m(double v0_mps, const RobotLimits& limits, double t_s);
+
 /// The planner's view of the car (position, heading, speed).
 RobotState to_robot_state(const CarState& state);
 
