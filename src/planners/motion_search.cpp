@@ -40,9 +40,11 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kRowRounding = 1e-9;
 /// Heading bins of a cell (the beam keeps one sequence per cell, heading bin and speed level).
 constexpr int kHeadingBins = 16;
-/// The grid the table of held commands is stepped from: speed (m/s) and steering angle (rad).
+/// The grid the table of held commands is stepped from: speed (m/s) and steering angle (rad), and
+/// the most speed cells (a faster car gets a coarser grid; steering stays under pi/2).
 constexpr double kTableSpeedStep = 0.05;
 constexpr double kTableSteeringStep = 0.05;
+constexpr int kMostSpeedCells = 65;
 /// Guide segments searched behind and ahead of a sequence's parent's for the nearest point.
 constexpr std::size_t kSegmentsBehind = 2;
 constexpr std::size_t kSegmentsAhead = 8;
@@ -87,6 +89,7 @@ struct MotionSearch::HeldTable {
   std::vector<sim::Command> commands;
   int speed_cells = 0;
   int steering_cells = 0;
+  double speed_step = kTableSpeedStep;
   std::vector<Vec2> rows;  // per entry, hold_rows positions
   struct End {
     Vec2 position;
@@ -107,7 +110,7 @@ struct MotionSearch::HeldTable {
   }
 
   [[nodiscard]] std::size_t entry(double speed_mps, double steering_rad, std::size_t command) const {
-    const int vi = std::clamp(static_cast<int>(std::lround(speed_mps / kTableSpeedStep)), 0, speed_cells - 1);
+    const int vi = std::clamp(static_cast<int>(std::lround(speed_mps / speed_step)), 0, speed_cells - 1);
     const int half = steering_cells / 2;
     const int si = std::clamp(static_cast<int>(std::lround(steering_rad / kTableSteeringStep)), -half, half) + half;
     return (static_cast<std::size_t>(vi) * static_cast<std::size_t>(steering_cells) + static_cast<std::size_t>(si)) *
@@ -116,7 +119,8 @@ struct MotionSearch::HeldTable {
 
   HeldTable(const sim::RobotLimits& l, double dt, int rows_per_hold, std::vector<sim::Command> cs)
       : limits(l), dt_s(dt), hold_rows(rows_per_hold), commands(std::move(cs)) {
-    speed_cells = static_cast<int>(std::ceil(l.max_speed_mps / kTableSpeedStep)) + 1;
+    speed_step = std::max(kTableSpeedStep, l.max_speed_mps / (kMostSpeedCells - 1));
+    speed_cells = std::min(kMostSpeedCells, static_cast<int>(std::ceil(l.max_speed_mps / speed_step)) + 1);
     steering_cells = 2 * static_cast<int>(std::ceil(l.max_steering_rad / kTableSteeringStep)) + 1;
     const std::size_t n = static_cast<std::size_t>(speed_cells) * static_cast<std::size_t>(steering_cells) * commands.size();
     const auto r = static_cast<std::size_t>(hold_rows);
@@ -127,7 +131,7 @@ struct MotionSearch::HeldTable {
       for (int si = 0; si < steering_cells; ++si) {
         for (std::size_t ci = 0; ci < commands.size(); ++ci) {
           sim::CarState s;
-          s.speed_mps = std::min(vi * kTableSpeedStep, l.max_speed_mps);
+          s.speed_mps = std::min(vi * speed_step, l.max_speed_mps);
           s.steering_rad = std::clamp((si - half) * kTableSteeringStep, -l.max_steering_rad, l.max_steering_rad);
           const std::size_t e = entry(s.speed_mps, s.steering_rad, ci);
           for (std::size_t k = 0; k < r; ++k) {
@@ -164,6 +168,24 @@ MotionSearch::MotionSearch(MotionSearchConfig config) : config_(config) { valida
 MotionSearch::~MotionSearch() = default;
 MotionSearch::MotionSearch(MotionSearch&&) noexcept = default;
 MotionSearch& MotionSearch::operator=(MotionSearch&&) noexcept = default;
+
+void MotionSearch::prepare(const sim::RobotLimits& limits, double dt_s) {
+  validate(limits);
+  if (!std::isfinite(dt_s) || dt_s <= 0.0) fail("the time step must be finite and > 0");
+  const double per_hold = config_.hold_s / dt_s;
+  const int hold_rows = static_cast<int>(std::lround(per_hold));
+  if (hold_rows < 1 || std::abs(per_hold - hold_rows) > 1e-6) {
+    fail("hold_s = " + std::to_string(config_.hold_s) + " s is not a whole number of rows of " + std::to_string(dt_s) + " s");
+  }
+  // The commands: braking and each forward speed level, at each steering angle.
+  commands_.clear();
+  const int ns = config_.steering_levels;
+  for (int i = 0; i < ns; ++i) {
+    const double delta = ns == 1 ? 0.0 : limits.max_steering_rad * (2 * i - (ns - 1)) / (ns - 1);
+    for (int j = 0; j <= config_.speed_levels; ++j) commands_.push_back({limits.max_speed_mps * j / config_.speed_levels, delta});
+  }
+  if (!table_ || !table_->made_for(limits, dt_s, hold_rows, commands_)) table_ = shared_table(limits, dt_s, hold_rows, commands_);
+}
 
 Vec2 MotionSearch::point_at(double s_m, std::size_t from_segment) const {
   std::size_t i = std::min(from_segment, guide_.size() - 2);
@@ -282,16 +304,7 @@ MotionPlan MotionSearch::search(const sim::CarState& robot, const sim::RobotLimi
     near_begin_.push_back(near_.size());
   }
 
-  // The commands: braking and each forward speed level, at each steering angle.
-  commands_.clear();
-  const int ns = config_.steering_levels;
-  for (int i = 0; i < ns; ++i) {
-    const double delta = ns == 1 ? 0.0 : limits.max_steering_rad * (2 * i - (ns - 1)) / (ns - 1);
-    for (int j = 0; j <= config_.speed_levels; ++j) commands_.push_back({limits.max_speed_mps * j / config_.speed_levels, delta});
-  }
-  if (!table_ || !table_->made_for(limits, crowd.dt_s, hold_rows, commands_)) {
-    table_ = shared_table(limits, crowd.dt_s, hold_rows, commands_);
-  }
+  prepare(limits, crowd.dt_s);
 
   const bool has_previous = previous.size() >= static_cast<std::size_t>(holds) &&
                             std::all_of(previous.begin(), previous.begin() + holds,

@@ -110,6 +110,8 @@ PlannerConfig route_config(PlannerConfig c, const SafeChannelConfig& safety) {
 SafeChannelPlanner::SafeChannelPlanner(PlannerConfig route, SafeChannelConfig safety)
     : given_(route), route_(route_config(route, safety)), safety_(safety), evasion_(evasion_config(safety)), motion_(motion_config(safety)), speed_(speed_plan_config(safety)) {
   pursuit_.slow_for_goal_angle = safety_.arc_speed == 0;
+  // The motion search's table for the default car, ahead of the first cycle.
+  if (safety_.motion_search) motion_.prepare(sim::RobotLimits{}, safety_.dt_s);
 }
 
 std::vector<NamedParam> SafeChannelPlanner::params() const {

@@ -239,6 +239,13 @@ TEST(MotionSearch, RejectsBadInputNamingTheProblem) {
   const std::vector<Vec2> bad_guide{{0.0, 0.0}, {std::numeric_limits<double>::quiet_NaN(), 1.0}};
   EXPECT_NE(message([&] { search.search(car(1.0), limits, none, kClearance, bad_guide, {5.0, 0.0}, kTolerance); }).find("guide"),
             std::string::npos);
+  // A fast car: a coarser table, not a huge one; still a way down an open road.
+  sim::RobotLimits fast;
+  fast.max_speed_mps = 100.0;
+  fast.max_accel_mps2 = 50.0;
+  fast.max_brake_mps2 = 50.0;
+  MotionSearch quick(config_with_holds_of(1.0));
+  EXPECT_TRUE(quick.search(car(10.0), fast, none, kClearance, {}, {500.0, 0.0}, kTolerance).found);
   MotionSearchConfig zero_beam;
   zero_beam.beam_width = 0;
   EXPECT_THROW(MotionSearch{zero_beam}, std::invalid_argument);

@@ -78,10 +78,16 @@ class MotionSearch {
   MotionSearch(const MotionSearch&) = delete;
   MotionSearch& operator=(const MotionSearch&) = delete;
   [[nodiscard]] const MotionSearchConfig& config() const { return config_; }
+  /// Makes (or finds, made by another search) the table of held commands for these limits and a
+  /// prediction step of dt_s: search() does when they change, this does it ahead (tens of
+  /// milliseconds, once per process and car). Throws std::invalid_argument for invalid limits or
+  /// a hold that is not a whole number of steps.
+  void prepare(const sim::RobotLimits& limits, double dt_s);
   /// Searches from `robot` against `crowd` (rows every crowd.dt_s from now), keeping `clearance`
   /// from every pedestrian at each row, towards `goal` along `guide` (a polyline from near the
   /// robot to the goal; the straight line when empty). Every hold comes from a table of each
-  /// command held from a grid of speeds (0.05 m/s) and steering angles (0.05 rad), stepped with
+  /// command held from a grid of speeds (0.05 m/s, or max_speed_mps / 64 for a car faster than
+  /// 3.2 m/s) and steering angles (0.05 rad), stepped with
   /// sim::step and made once per process for these limits and shared: the car's state is rounded to
   /// the grid at the start of each hold. `previous`, when it names a command (MotionPlan::
   /// command_indices) for every hold to the horizon, is a sequence kept in the beam while it is
