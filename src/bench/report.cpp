@@ -318,13 +318,13 @@ Claim claim_cheaper_than_gvo(const json& comparison, const json& scaling) {
                (s_tested ? "Scaling: cheaper at " + std::to_string(s_held) + " of " + std::to_string(s_tested) + " crowd sizes." : "");
   if (tested + s_tested == 0) c.evidence = "needs dc and gvo.";
   if (s_held < s_tested) {
-    c.why = "the scaling crowds stand the robot at rest in a dense random crowd, where dc often finds no "
-            "conflict-free timing of the route and runs its evasion (each call's `status` in the scaling cells' CSVs; "
-            "docs/performance.md has the evasion's cost); on the real crowds, where it drives, it is cheaper than gvo "
+    c.why = "the scaling crowds stand the robot at rest in a dense random crowd, where dc's motion search often finds "
+            "no conflict-free sequence and dc runs its evasion too (each call's `status` in the scaling cells' CSVs; "
+            "docs/performance.md has what each costs); on the real crowds, where it drives, it is cheaper than gvo "
             "on " + std::to_string(held) + " of " + std::to_string(tested) + " sets.";
   } else if (held < tested) {
-    c.why = "dc's cycle is the route, the speed planner and, when no timing is safe, the evasion: docs/performance.md "
-            "has what each costs.";
+    c.why = "dc's cycle is the route, the motion search and, when no sequence is conflict-free, the evasion: "
+            "docs/performance.md has what each costs.";
   }
   return c;
 }
