@@ -9,6 +9,9 @@ target_link_libraries(plan_instructions PRIVATE dynchan::core CGAL::CGAL)
 # The evasive manoeuvre (docs/performance.md, "Evasive manoeuvre").
 add_executable(bench_evasion bench_evasion.cpp)
 target_link_libraries(bench_evasion PRIVATE dynchan::planners benchmark::benchmark)
+# The motion search as dc calls it (docs/performance.md, "The motion search").
+add_executable(bench_motion_search bench_motion_search.cpp)
+target_link_libraries(bench_motion_search PRIVATE dynchan::planners benchmark::benchmark)
 # The speed planner along plan()'s path against the crowd's predictions (docs/performance.md).
 add_executable(bench_speed_plan bench_speed_plan.cpp)
 target_link_libraries(bench_speed_plan PRIVATE dynchan::core benchmark::benchmark)

@@ -12,7 +12,7 @@
 #include <numbers>
 #include <vector>
 
-#include "benchmark_crowds.hpp"
+#include "car_in_crowd.hpp"
 #include "dynchan/planners/evasion.hpp"
 #include "dynchan/sim/prediction.hpp"
 
@@ -34,20 +34,11 @@ struct Input {
 std::vector<Input> inputs_of(int n, const sim::RobotLimits& limits, double grid_step_s = kGridStepS,
                              double horizon_s = kHorizonS) {
   std::vector<Input> inputs;
-  Random rng(77);
-  for (const Scene& scene : bench::benchmark_crowds(n)) {
-    Input in;
-    const Workspace w = scene.workspace.value();
-    in.robot.position = (w.min + w.max) * 0.5;
-    in.robot.heading_rad = rng.uniform(-std::numbers::pi, std::numbers::pi);
-    in.robot.speed_mps = rng.uniform(0.0, limits.max_speed_mps);
-    in.robot.steering_rad = rng.uniform(-limits.max_steering_rad, limits.max_steering_rad);
-    const Vec2 to_goal = scene.goal - in.robot.position;
-    const double error = std::remainder(std::atan2(to_goal.y, to_goal.x) - in.robot.heading_rad, 2 * std::numbers::pi);
-    in.preferred = {limits.max_speed_mps, error};  // clamped to the steering limit by choose()
-    sim::predict_crowd(sim::constant_velocity_predictor(), n == 0 ? std::span<const Pedestrian>{} : scene.pedestrians,
-                       grid_step_s, static_cast<int>(std::ceil(horizon_s / grid_step_s - 1e-9)), in.crowd);
-    inputs.push_back(std::move(in));
+  for (bench::CarInCrowd& c : bench::cars_in_crowds(n, limits, grid_step_s, horizon_s)) {
+    const Vec2 to_goal = c.goal - c.robot.position;
+    const double error = std::remainder(std::atan2(to_goal.y, to_goal.x) - c.robot.heading_rad, 2 * std::numbers::pi);
+    // Clamped to the steering limit by choose().
+    inputs.push_back({c.robot, std::move(c.crowd), {limits.max_speed_mps, error}});
   }
   return inputs;
 }

@@ -319,7 +319,8 @@ int SafeChannelPlanner::check_rows() const {
 }
 
 Decision SafeChannelPlanner::decide(const Observation& obs) {
-  if (!safety_.predict_check && !safety_.speed_planning && !safety_.hysteresis && !safety_.evasion) {
+  if (!safety_.motion_search && !safety_.predict_check && !safety_.speed_planning && !safety_.hysteresis &&
+      !safety_.evasion) {
     return route_.decide(obs);
   }
   // The speed planner and the evasion look equally far ahead.

@@ -71,8 +71,8 @@ TEST(SafeChannel, GetsOutOfTheWayOfAWalkerHeadingStraightForIt) {
 }
 
 TEST(SafeChannel, WithEveryAdditionOffDecidesAsThePapersPipeline) {
-  const std::vector<NamedParam> off{{"predict_check", 0}, {"speed_planning", 0}, {"evasion", 0}, {"hysteresis", 0},
-                                    {"standing_gates", 0}};
+  const std::vector<NamedParam> off{{"motion_search", 0}, {"predict_check", 0}, {"speed_planning", 0},
+                                    {"evasion", 0},        {"hysteresis", 0},    {"standing_gates", 0}};
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     CrowdSpec spec;
     spec.pedestrians = 5 + static_cast<int>(seed) * 4;
@@ -88,8 +88,9 @@ TEST(SafeChannel, WithEveryAdditionOffDecidesAsThePapersPipeline) {
 
 TEST(SafeChannel, EveryAdditionSwitchedOnAloneStillReachesAnEmptyGoal) {
   const LinearCrowd crowd({}, {{0, 0}, {20, 20}});
-  for (const char* name : {"predict_check", "speed_planning", "evasion", "hysteresis"}) {
-    std::vector<NamedParam> only{{"predict_check", 0}, {"speed_planning", 0}, {"evasion", 0}, {"hysteresis", 0}};
+  for (const char* name : {"motion_search", "predict_check", "speed_planning", "evasion", "hysteresis"}) {
+    std::vector<NamedParam> only{
+        {"motion_search", 0}, {"predict_check", 0}, {"speed_planning", 0}, {"evasion", 0}, {"hysteresis", 0}};
     for (NamedParam& p : only) p.second = p.first == name ? 1.0 : 0.0;
     const sim::TrialResult r = drive("dc", crowd, {0, 10}, {20, 10}, 60, only);
     EXPECT_EQ(r.outcome, sim::Outcome::success) << name << ": " << r.reason;
