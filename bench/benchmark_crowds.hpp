@@ -12,12 +12,13 @@ namespace dynchan::bench {
 
 inline constexpr int kCrowdsPerSize = 16;  ///< Distinct seeded crowds cycled through per size.
 
-/// The kCrowdsPerSize crowds of n pedestrians.
-inline std::vector<Scene> benchmark_crowds(int n) {
+/// The kCrowdsPerSize crowds of n pedestrians (at 0.2 per m^2 unless told).
+inline std::vector<Scene> benchmark_crowds(int n, double density_per_m2 = 0.2) {
   std::vector<Scene> scenes;
   for (int s = 0; s < kCrowdsPerSize; ++s) {
     CrowdSpec spec;
     spec.pedestrians = n;
+    spec.density_per_m2 = density_per_m2;
     scenes.push_back(random_crowd(spec, 1000u * static_cast<unsigned>(n) + static_cast<unsigned>(s)));
   }
   return scenes;

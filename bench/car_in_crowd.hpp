@@ -22,11 +22,12 @@ struct CarInCrowd {
   PredictedCrowd crowd;
 };
 
-/// The kCrowdsPerSize inputs of n pedestrians (n = 0: the first crowd's car, with nobody around).
-inline std::vector<CarInCrowd> cars_in_crowds(int n, const sim::RobotLimits& limits, double grid_step_s, double horizon_s) {
+/// The kCrowdsPerSize inputs of n pedestrians (n = 0: each crowd's car, with nobody around).
+inline std::vector<CarInCrowd> cars_in_crowds(int n, const sim::RobotLimits& limits, double grid_step_s, double horizon_s,
+                                              double density_per_m2 = 0.2) {
   std::vector<CarInCrowd> inputs;
   Random rng(77);
-  for (const Scene& scene : benchmark_crowds(n)) {
+  for (const Scene& scene : benchmark_crowds(n, density_per_m2)) {
     CarInCrowd in;
     const Workspace w = scene.workspace.value();
     in.robot.position = (w.min + w.max) * 0.5;
