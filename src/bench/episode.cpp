@@ -89,6 +89,7 @@ Episode record_episode(const sim::CrowdSource& crowd, planners::Planner& planner
     for (const Pedestrian& p : f.pedestrians) f.sensed.push_back(sensed.contains(p.id.value));
     f.status = to_string(step.decision->status);
     f.ok = step.decision->ok();
+    if (step.decision->status == planners::DecisionStatus::motion) f.motion = step.decision->path.points;
     if (const planners::DynamicChannelPlanner* dc = channel_planner(step.planner)) {
       record_channel(*dc, f);
     } else if (step.decision->kind == planners::Decision::Kind::path) {
@@ -114,6 +115,8 @@ json episode_json(const Episode& e) {
     const std::size_t step = std::max<std::size_t>(1, f.path.size() / 80);
     for (std::size_t i = 0; i < f.path.size(); i += step) path.push_back({r2(f.path[i].x), r2(f.path[i].y)});
     if (!f.path.empty() && (f.path.size() - 1) % step != 0) path.push_back({r2(f.path.back().x), r2(f.path.back().y)});
+    json motion = json::array();
+    for (const Vec2& q : f.motion) motion.push_back({r2(q.x), r2(q.y)});
     json channel = json::array();
     for (const auto& t : f.channel) channel.push_back({r2(t[0].x), r2(t[0].y), r2(t[1].x), r2(t[1].y), r2(t[2].x), r2(t[2].y)});
     json gates = json::array();
@@ -126,6 +129,7 @@ json episode_json(const Episode& e) {
                       {"s", f.status},
                       {"ok", f.ok ? 1 : 0},
                       {"path", path},
+                      {"m", motion},
                       {"ch", channel},
                       {"g", gates},
                       {"u", unsafe}});
@@ -184,6 +188,7 @@ h1 { font-size: 17px; margin: 0 0 6px 0; }
   <span><span class="sw" style="background:#d62728"></span>robot and heading</span>
   <span><span class="sw" style="background:#9467bd"></span>trail</span>
   <span><span class="sw" style="background:#17becf"></span>planned path</span>
+  <span><span class="sw" style="background:#e377c2"></span>the car's planned motion (dc's motion search, 4 s)</span>
   <span><span class="sw" style="background:#2ca02c;opacity:.5"></span>channel</span>
   <span><span class="sw" style="background:#1f77b4"></span>gate open at ETA</span>
   <span><span class="sw" style="background:#d62728"></span>gate closed / unsafe edge (dashed)</span>
@@ -273,6 +278,13 @@ h1 { font-size: 17px; margin: 0 0 6px 0; }
       ctx.strokeStyle = '#17becf'; ctx.lineWidth = 2.5; ctx.beginPath();
       f.path.forEach(function (p, j) { if (j === 0) ctx.moveTo(X(p[0]), Y(p[1])); else ctx.lineTo(X(p[0]), Y(p[1])); });
       ctx.stroke();
+    }
+    // The car's own planned motion (absent in episodes without it).
+    var m = f.m || [];
+    if (m.length > 1) {
+      ctx.strokeStyle = '#e377c2'; ctx.lineWidth = 2.5; ctx.setLineDash([6, 4]); ctx.beginPath();
+      m.forEach(function (p, j) { if (j === 0) ctx.moveTo(X(p[0]), Y(p[1])); else ctx.lineTo(X(p[0]), Y(p[1])); });
+      ctx.stroke(); ctx.setLineDash([]);
     }
     // Pedestrians with velocity arrows; the collision distance as a faint ring.
     ctx.lineWidth = 1;

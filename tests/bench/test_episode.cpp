@@ -39,6 +39,7 @@ TEST(Episode, RecordsEveryCycleWithTheChannelOfTheDynamicChannelPlanner) {
   ASSERT_GT(e.frames.size(), 1u);
   EXPECT_EQ(e.planner, "dc");
   int with_channel = 0;
+  int with_motion = 0;
   for (const EpisodeFrame& f : e.frames) {
     ASSERT_EQ(f.sensed.size(), f.pedestrians.size());
     for (std::size_t i = 0; i < f.pedestrians.size(); ++i)
@@ -49,8 +50,17 @@ TEST(Episode, RecordsEveryCycleWithTheChannelOfTheDynamicChannelPlanner) {
       for (const EpisodeGate& g : f.gates) EXPECT_TRUE(g.feasible) << "a found channel crosses only open gates, t = " << f.time_s;
       ++with_channel;
     }
+    if (f.status == "motion") {
+      ASSERT_GE(f.motion.size(), 2u) << "t = " << f.time_s;
+      EXPECT_EQ(f.motion.front(), f.robot.position) << "the car's motion starts where it is, t = " << f.time_s;
+      EXPECT_LE(f.motion.size(), 41u) << "4 s every 0.1 s, t = " << f.time_s;
+      ++with_motion;
+    } else {
+      EXPECT_TRUE(f.motion.empty()) << "t = " << f.time_s;
+    }
   }
   EXPECT_GT(with_channel, 0);
+  EXPECT_GT(with_motion, 0) << "dc drives its motion search's sequences";
   EXPECT_NEAR(e.frames[1].time_s - e.frames[0].time_s, 1.0 / r.config.control_hz, 1e-9);
 }
 

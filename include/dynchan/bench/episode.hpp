@@ -32,6 +32,9 @@ struct EpisodeFrame {
   std::string status;                           ///< The planner's status word.
   bool ok = true;                               ///< The planner found a solution.
   std::vector<Vec2> path;                       ///< Planned path (path planners), may be empty.
+  /// The car's own planned motion, every 0.1 s from the robot (dc's motion search, status
+  /// `motion`), empty otherwise.
+  std::vector<Vec2> motion;
   std::vector<std::array<Vec2, 3>> channel;     ///< Channel faces (dc planners).
   std::vector<EpisodeGate> gates;               ///< Gates crossed (dc planners).
   std::vector<std::pair<Vec2, Vec2>> unsafe;    ///< Triangulation edges between pedestrians narrower than d_thresh now (dc).
