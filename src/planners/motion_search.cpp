@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The motion search: a beam search over sequences of held commands, each stepped with the car
-// model and checked against the predictions row by row (docs/design.md, "The motion search").
+// model and checked against the predictions row by row (docs/design.md, section 11, "The car's
+// own motions").
 #include "dynchan/planners/motion_search.hpp"
 
 #include <algorithm>
@@ -30,6 +31,14 @@ std::span<const ConfigField<MotionSearchConfig>> MotionSearchConfig::fields() {
 }
 
 void validate(const MotionSearchConfig& config) { validate_fields(config, "MotionSearchConfig"); }
+
+std::optional<int> rows_per_hold(double hold_s, double dt_s) {
+  if (!std::isfinite(hold_s) || !std::isfinite(dt_s) || dt_s <= 0.0) return std::nullopt;
+  const double rows = hold_s / dt_s;
+  const double whole = std::round(rows);
+  if (whole < 1.0 || whole > std::numeric_limits<int>::max() || std::abs(rows - whole) > 1e-6) return std::nullopt;
+  return static_cast<int>(whole);
+}
 
 namespace {
 
@@ -172,9 +181,8 @@ MotionSearch& MotionSearch::operator=(MotionSearch&&) noexcept = default;
 void MotionSearch::prepare(const sim::RobotLimits& limits, double dt_s) {
   validate(limits);
   if (!std::isfinite(dt_s) || dt_s <= 0.0) fail("the time step must be finite and > 0");
-  const double per_hold = config_.hold_s / dt_s;
-  const int hold_rows = static_cast<int>(std::lround(per_hold));
-  if (hold_rows < 1 || std::abs(per_hold - hold_rows) > 1e-6) {
+  const std::optional<int> hold_rows = rows_per_hold(config_.hold_s, dt_s);
+  if (!hold_rows) {
     fail("hold_s = " + std::to_string(config_.hold_s) + " s is not a whole number of rows of " + std::to_string(dt_s) + " s");
   }
   // The commands: braking and each forward speed level, at each steering angle.
@@ -184,7 +192,7 @@ void MotionSearch::prepare(const sim::RobotLimits& limits, double dt_s) {
     const double delta = ns == 1 ? 0.0 : limits.max_steering_rad * (2 * i - (ns - 1)) / (ns - 1);
     for (int j = 0; j <= config_.speed_levels; ++j) commands_.push_back({limits.max_speed_mps * j / config_.speed_levels, delta});
   }
-  if (!table_ || !table_->made_for(limits, dt_s, hold_rows, commands_)) table_ = shared_table(limits, dt_s, hold_rows, commands_);
+  if (!table_ || !table_->made_for(limits, dt_s, *hold_rows, commands_)) table_ = shared_table(limits, dt_s, *hold_rows, commands_);
 }
 
 Vec2 MotionSearch::point_at(double s_m, std::size_t from_segment) const {
@@ -251,17 +259,13 @@ void MotionSearch::step_from_table(Node& n, std::size_t command) {
 MotionPlan MotionSearch::search(const sim::CarState& robot, const sim::RobotLimits& limits, const PredictedCrowd& crowd,
                                 const GrowingClearance& clearance, std::span<const Vec2> guide, Vec2 goal,
                                 double goal_tolerance_m, std::span<const std::size_t> previous, bool only_previous) {
-  validate(limits);
   if (!std::isfinite(crowd.dt_s) || crowd.dt_s <= 0.0) fail("crowd.dt_s must be finite and > 0");
   if (crowd.steps < 0 || crowd.positions.size() != (static_cast<std::size_t>(crowd.steps) + 1) * crowd.count) {
     fail("crowd.positions does not hold (steps + 1) x count positions");
   }
-  const double per_hold = config_.hold_s / crowd.dt_s;
-  const int hold_rows = static_cast<int>(std::lround(per_hold));
-  if (hold_rows < 1 || std::abs(per_hold - hold_rows) > 1e-6) {
-    fail("hold_s = " + std::to_string(config_.hold_s) + " s is not a whole number of rows of " +
-         std::to_string(crowd.dt_s) + " s");
-  }
+  // The limits, the hold and the table of held commands for them.
+  prepare(limits, crowd.dt_s);
+  const int hold_rows = *rows_per_hold(config_.hold_s, crowd.dt_s);
   const int holds = std::max(1, static_cast<int>(std::ceil(config_.horizon_s / config_.hold_s - kRowRounding)));
   const int rows = holds * hold_rows;
   if (crowd.steps < rows) {
@@ -304,8 +308,6 @@ MotionPlan MotionSearch::search(const sim::CarState& robot, const sim::RobotLimi
     near_begin_.push_back(near_.size());
   }
 
-  prepare(limits, crowd.dt_s);
-
   const bool has_previous = previous.size() >= static_cast<std::size_t>(holds) &&
                             std::all_of(previous.begin(), previous.begin() + holds,
                                         [&](std::size_t c) { return c < commands_.size(); });
@@ -327,8 +329,8 @@ MotionPlan MotionSearch::search(const sim::CarState& robot, const sim::RobotLimi
     keys_.clear();
     for (std::size_t pi = 0; pi < parents.size(); ++pi) {
       const Node& parent = parents[pi];
-      // Each command of the grid, and the previous sequence's rows when the parent follows it; a
-      // sequence at the goal stays there.
+      // Each command of the grid, and the previous sequence's next command when the parent follows
+      // it; a sequence at the goal stays there.
       const std::size_t grid = parent.arrived || only_previous ? 0 : commands_.size();
       const std::size_t variants = parent.arrived ? 1 : grid + (parent.previous ? 1 : 0);
       for (std::size_t ci = 0; ci < variants; ++ci) {

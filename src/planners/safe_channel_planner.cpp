@@ -58,8 +58,7 @@ std::span<const ConfigField<SafeChannelConfig>> SafeChannelConfig::fields() {
 
 void validate(const SafeChannelConfig& config) {
   validate_fields(config, "dc");
-  const double rows = config.motion_hold_s / config.dt_s;
-  if (std::abs(rows - std::round(rows)) > 1e-6 * std::max(1.0, rows) || std::round(rows) < 1.0) {
+  if (!rows_per_hold(config.motion_hold_s, config.dt_s)) {
     throw std::invalid_argument("dc: motion_hold_s = " + std::to_string(config.motion_hold_s) +
                                 " s is not a whole number of safety_dt_s = " + std::to_string(config.dt_s) + " s");
   }
@@ -126,6 +125,7 @@ void SafeChannelPlanner::reset(std::uint64_t seed) {
   previous_.reset();
   driven_ = {};
   motion_previous_.clear();
+  motion_age_ = 0;
 }
 
 namespace {
@@ -229,18 +229,18 @@ void SafeChannelPlanner::plan_speed_along(const Observation& obs, Candidate& c) 
   c.path = std::move(timed);
 }
 
-void SafeChannelPlanner::make_drivable(const Observation& obs, Candidate& c) const {
+void SafeChannelPlanner::make_drivable(const Observation& obs, TimedPath& path) const {
   // The car's turning radii: at kDrivableTurnFraction of full lock, and at full lock.
   const sim::RobotLimits& l = obs.limits;
   const double tan_lock = std::tan(l.max_steering_rad);
-  c.path.points = drivable_start(c.path.points, obs.robot.position, obs.robot.heading_rad,
-                                 l.wheelbase_m / (kDrivableTurnFraction * tan_lock), route_.config().sample_step_m,
-                                 EndReach{l.wheelbase_m / tan_lock, obs.goal_tolerance_m});
-  time_along(obs, c.path);
+  path.points = drivable_start(path.points, obs.robot.position, obs.robot.heading_rad,
+                               l.wheelbase_m / (kDrivableTurnFraction * tan_lock), route_.config().sample_step_m,
+                               EndReach{l.wheelbase_m / tan_lock, obs.goal_tolerance_m});
+  time_along(obs, path);
 }
 
 void SafeChannelPlanner::judge(const Observation& obs, Candidate& c) {
-  if (safety_.drivable_start && c.path.points.size() >= 2) make_drivable(obs, c);
+  if (safety_.drivable_start && c.path.points.size() >= 2) make_drivable(obs, c.path);
   c.route = c.path;
   if (c.path.points.size() < 2) {
     c.safe = false;
@@ -385,7 +385,7 @@ Decision SafeChannelPlanner::decide(const Observation& obs) {
   if (chosen == nullptr) return evade(obs, nullptr, fresh.status);
   if (keeps_routes) previous_ = chosen->route;
   Decision e = evade(obs, &chosen->route, DecisionStatus::conflict);
-  e.path = std::move(chosen->path);
+  e.path = std::move(chosen->path);  // the route as it was to be driven
   return e;
 }
 
@@ -396,7 +396,6 @@ Decision SafeChannelPlanner::evade(const Observation& obs, const TimedPath* rout
   d.kind = Decision::Kind::command;
   d.command = {0.0, obs.robot.steering_rad};
   d.status = status;
-  if (route != nullptr) d.path = *route;
   if (safety_.evasion) {
     sim::Command preferred = d.command;
     if (route != nullptr) preferred = pure_pursuit(obs.robot, *route, obs.limits, pursuit_).command;
@@ -423,11 +422,7 @@ Decision SafeChannelPlanner::decide_by_motion(const Observation& obs) {
     if (fresh.kind == Decision::Kind::path) route = std::move(fresh.path);
   }
   const bool has_route = route.points.size() >= 2;
-  if (has_route && safety_.drivable_start) {
-    Candidate c{{}, std::move(route), status};
-    make_drivable(obs, c);
-    route = std::move(c.path);
-  }
+  if (has_route && safety_.drivable_start) make_drivable(obs, route);
   previous_.reset();
   if (has_route) previous_ = route;
   Decision d;
@@ -435,6 +430,7 @@ Decision SafeChannelPlanner::decide_by_motion(const Observation& obs) {
     // No conflict-free sequence of the car's own motions; the route's own timing, keeping a larger
     // clearance, would find none either: evade.
     d = evade(obs, has_route ? &route : nullptr, has_route ? DecisionStatus::conflict : status);
+    if (has_route) d.path = std::move(route);
   }
   if (safety_.time_consistent) {
     driven_ = d.path;
@@ -476,7 +472,7 @@ bool SafeChannelPlanner::search_motion(const Observation& obs, std::span<const V
     return false;
   }
   // The sequence as found, and when; a sequence followed keeps the time its holds began.
-  if (motion_age_ == 0 || motion_previous_.empty()) {
+  if (motion_age_ == 0) {
     motion_previous_ = m.command_indices;
     motion_at_s_ = obs.time_s;
   }

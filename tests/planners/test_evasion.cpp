@@ -32,9 +32,7 @@ constexpr int kSteps = 30;
 constexpr double kPathTolerance = 1e-5;
 
 PredictedCrowd predicted(const std::vector<Pedestrian>& peds, double dt_s = kDt, int steps = kSteps) {
-  PredictedCrowd grid;
-  sim::predict_crowd(sim::constant_velocity_predictor(), peds, dt_s, steps, grid);
-  return grid;
+  return testkit::cv_predictions(peds, dt_s, steps);
 }
 
 sim::CarState car_at_origin(double speed_mps, double steering_rad = 0.0) {

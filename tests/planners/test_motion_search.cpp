@@ -16,6 +16,7 @@
 #include "dynchan/planners/motion_search.hpp"
 #include "dynchan/planners/safe_channel_planner.hpp"
 #include "dynchan/sim/prediction.hpp"
+#include "testkit/sim_fixtures.hpp"
 #include "testkit/testkit.hpp"
 
 namespace dynchan::planners {
@@ -26,11 +27,7 @@ constexpr int kSteps = 40;  // the 4 s horizon
 constexpr double kTolerance = 0.5;
 const GrowingClearance kClearance{1.2, 0.1};
 
-PredictedCrowd predicted(const std::vector<Pedestrian>& peds) {
-  PredictedCrowd grid;
-  sim::predict_crowd(sim::constant_velocity_predictor(), peds, kDt, kSteps, grid);
-  return grid;
-}
+PredictedCrowd predicted(const std::vector<Pedestrian>& peds) { return testkit::cv_predictions(peds, kDt, kSteps); }
 
 sim::CarState car(double speed_mps, double heading_rad = 0.0) {
   sim::CarState s;

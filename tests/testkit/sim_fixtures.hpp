@@ -9,9 +9,18 @@
 #include <string>
 #include <vector>
 
+#include "dynchan/planner/predicted_crowd.hpp"
+#include "dynchan/sim/prediction.hpp"
 #include "dynchan/trials/trial.hpp"
 
 namespace dynchan::testkit {
+
+/// The pedestrians' constant-velocity predictions every dt_s for `steps` rows.
+inline PredictedCrowd cv_predictions(const std::vector<Pedestrian>& peds, double dt_s, int steps) {
+  PredictedCrowd grid;
+  sim::predict_crowd(sim::constant_velocity_predictor(), peds, dt_s, steps, grid);
+  return grid;
+}
 
 /// Pedestrians moving linearly for ever (p + v t), in a given workspace; timeline [0, t_last_s].
 class LinearCrowd final : public sim::CrowdSource {

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -41,6 +42,10 @@ struct MotionSearchConfig {
 
 /// Throws std::invalid_argument naming the first field out of its range.
 void validate(const MotionSearchConfig& config);
+
+/// The prediction rows a hold of hold_s spans on a grid of dt_s: hold_s / dt_s when that is a
+/// whole number >= 1 (within 1e-6 of one), nullopt otherwise.
+std::optional<int> rows_per_hold(double hold_s, double dt_s);
 
 /// What the search found.
 struct MotionPlan {
@@ -79,8 +84,8 @@ class MotionSearch {
   MotionSearch& operator=(const MotionSearch&) = delete;
   [[nodiscard]] const MotionSearchConfig& config() const { return config_; }
   /// Makes (or finds, made by another search) the table of held commands for these limits and a
-  /// prediction step of dt_s: search() does when they change, this does it ahead (tens of
-  /// milliseconds, once per process and car). Throws std::invalid_argument for invalid limits or
+  /// prediction step of dt_s: search() does when they change, this does it ahead (once per
+  /// process and car; about 215 million instructions for dc's defaults). Throws std::invalid_argument for invalid limits or
   /// a hold that is not a whole number of steps.
   void prepare(const sim::RobotLimits& limits, double dt_s);
   /// Searches from `robot` against `crowd` (rows every crowd.dt_s from now), keeping `clearance`

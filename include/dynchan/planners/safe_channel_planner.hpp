@@ -174,7 +174,8 @@ class SafeChannelPlanner final : public Planner {
   /// route_choice: candidates_[0] replaced by the best of it and the route planner's alternatives
   /// when it is delayed or unsafe.
   void choose_route(const Observation& obs);
-  void make_drivable(const Observation& obs, Candidate& c) const;
+  /// `path` replaced by the car's drivable way onto it (drivable_start()), time-stamped.
+  void make_drivable(const Observation& obs, TimedPath& path) const;
   /// Time-stamps `path`'s points as the route's speed profile drives them from the robot's state,
   /// with its length and duration.
   void time_along(const Observation& obs, TimedPath& path) const;
@@ -183,7 +184,7 @@ class SafeChannelPlanner final : public Planner {
   /// motion_search: the route as the guide of the motion search, evading when it finds nothing.
   Decision decide_by_motion(const Observation& obs);
   /// An evasive manoeuvre (or braking without evasion), preferring pure pursuit of `route` when
-  /// there is one; `status` unless evasion is on.
+  /// there is one; `status` unless evasion is on. The decision's path is left to the caller.
   Decision evade(const Observation& obs, const TimedPath* route, DecisionStatus status);
   /// motion_search: the search's first command into `d`, guided by `route` (the straight line to
   /// the goal when it has fewer than two points); false when no sequence is conflict-free.
